@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.25)
+project(stochspec VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(STOCHSPEC_WERROR "Treat compiler warnings as errors" ON)
+option(STOCHSPEC_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+include(cmake/warnings.cmake)
+include(cmake/shaders.cmake)
+
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE STOCHSPEC_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT STOCHSPEC_GIT_COMMIT)
+  set(STOCHSPEC_GIT_COMMIT unknown)
+endif()
+
+stochspec_add_shaders(stochspec_shaders
+  shaders/samplers/stratified.comp
+  shaders/samplers/random.comp
+  shaders/spectrum/phasors.comp
+  shaders/spectrum/outer_product.comp
+  shaders/spectrum/accumulate.comp
+)
+
+add_library(stochspec_core STATIC
+  host/common/rng.cpp
+  host/vk/context.cpp
+  host/vk/buffer.cpp
+  host/vk/program.cpp
+  host/vk/timer.cpp
+  host/samplers/sampler_key.cpp
+  host/samplers/cpu_samplers.cpp
+  host/samplers/poisson.cpp
+  host/samplers/gpu_samplers.cpp
+  host/spectrum/stats.cpp
+  host/spectrum/reference.cpp
+  host/spectrum/gpu_spectrum.cpp
+  host/spectrum/check.cpp
+  host/io/atomic_file.cpp
+  host/io/spectrum_files.cpp
+  host/io/points_file.cpp
+  host/io/manifest.cpp
+  host/io/experiment.cpp
+)
+target_include_directories(stochspec_core PUBLIC host shaders/common)
+target_compile_definitions(stochspec_core PUBLIC
+  STOCHSPEC_VERSION="${PROJECT_VERSION}" STOCHSPEC_GIT_COMMIT="${STOCHSPEC_GIT_COMMIT}")
+target_link_libraries(stochspec_core PUBLIC stochspec_shaders Vulkan::Vulkan glm::glm OpenEXR::OpenEXR
+  CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+stochspec_warnings(stochspec_core)
+
+add_executable(stochspec
+  host/app/main.cpp
+  host/app/progress.cpp
+  host/app/cmd_devices.cpp
+  host/app/cmd_spectrum.cpp
+  host/app/cmd_run.cpp
+)
+target_link_libraries(stochspec PRIVATE stochspec_core)
+stochspec_warnings(stochspec)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

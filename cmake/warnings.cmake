@@ -1,0 +1,14 @@
+# Warnings as errors (STOCHSPEC_WERROR) and optional sanitizers, applied per target.
+function(stochspec_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+                                           -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused
+                                           # Vulkan structs are initialized as {sType} and filled field by field.
+                                           -Wno-missing-field-initializers)
+  if(STOCHSPEC_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(STOCHSPEC_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()

@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""Radial spectra of one run, drawn like Figure 2 of Subr & Kautz 2013.
+
+Usage: plot_radial.py OUT.png RUN_DIR [--title T]
+
+Reads every RUN_DIR/*.radial.csv written by stochspec ('# key: value' comment lines, then
+radius,count,periodogram,amplitude,variance,anisotropy_db) and draws three panels against radial frequency:
+(a) the periodogram N<|S|^2>, (b) the amplitude of the expected spectrum |<S>|, (c) the variance N V(S).
+"""
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless: CI and the GPU machines have no display
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+COLUMNS = ("radius", "count", "periodogram", "amplitude", "variance", "anisotropy_db")
+AMPLITUDE_FLOOR = 1e-4  # grid aliases sit at 1 and everything else near 0: a log axis needs a floor
+
+
+def fail(message):
+    sys.exit(f"plot_radial.py: {message}")
+
+
+def read_radial(path):
+    """Returns ({comment key: value}, {column: array}) for one CSV."""
+    meta, header, rows = {}, None, []
+    with open(path, encoding="utf-8") as f:
+        for lineno, line in enumerate(f, 1):
+            line = line.strip()
+            if not line:
+                continue
+            if line.startswith("#"):
+                key, sep, value = line[1:].strip().partition(":")
+                if sep:
+                    meta.setdefault(key.strip(), value.strip())
+            elif header is None:
+                header = line.split(",")
+                missing = [c for c in COLUMNS if c not in header]
+                if missing:
+                    fail(f"{path}:{lineno}: missing column(s) {', '.join(missing)}")
+            else:
+                fields = line.split(",")
+                if len(fields) != len(header):
+                    fail(f"{path}:{lineno}: expected {len(header)} fields, got {len(fields)}")
+                try:
+                    rows.append([float(x) for x in fields])
+                except ValueError as e:
+                    fail(f"{path}:{lineno}: {e}")
+    if header is None or not rows:
+        fail(f"{path}: no data rows")
+    data = np.array(rows)
+    return meta, {name: data[:, header.index(name)] for name in COLUMNS}
+
+
+def main():
+    parser = argparse.ArgumentParser(description="Plot the radial spectra of a stochspec run.")
+    parser.add_argument("out", type=Path, help="output image (PNG, or any format matplotlib knows)")
+    parser.add_argument("run_dir", type=Path, help="folder holding *.radial.csv")
+    parser.add_argument("--title", help="figure title")
+    args = parser.parse_args()
+
+    if not args.run_dir.is_dir():
+        fail(f"{args.run_dir}: not a folder")
+    paths = sorted(args.run_dir.glob("*.radial.csv"))
+    if not paths:
+        fail(f"{args.run_dir}: no *.radial.csv files")
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    devices, commands = [], []
+    for path in paths:
+        meta, col = read_radial(path)
+        label = meta.get("label") or path.name[: -len(".radial.csv")]
+        for seen, key in ((devices, "device"), (commands, "command")):
+            if meta.get(key) and meta[key] not in seen:
+                seen.append(meta[key])
+        keep = col["radius"] > 0  # DC is 1 (amplitude) and N (periodogram) by definition: skip it
+        r = col["radius"][keep]
+        axes[0].plot(r, col["periodogram"][keep], lw=1, label=label)
+        axes[1].plot(r, np.maximum(col["amplitude"][keep], AMPLITUDE_FLOOR), lw=1, label=label)
+        axes[2].plot(r, col["variance"][keep], lw=1, label=label)
+
+    panels = (
+        ("(a) periodogram  N⟨|S|²⟩", "linear"),
+        ("(b) amplitude of the expected spectrum  |⟨S⟩|", "log"),
+        ("(c) variance of the spectrum  N·V(S)", "linear"),
+    )
+    for ax, (title, scale) in zip(axes, panels):
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("radial frequency |ω|")
+        ax.set_xlim(left=0)
+        ax.grid(alpha=0.3)
+        ax.set_yscale(scale)
+        if scale == "log":
+            ax.set_ylim(AMPLITUDE_FLOOR * 0.8, 2)
+        else:
+            ax.set_ylim(0, 2.5)  # white noise is 1; peaks above 2.5 (grid aliases reach N) are clipped
+    axes[0].legend(fontsize=8, loc="best")
+    if args.title:
+        fig.suptitle(args.title)
+
+    footer = [f"device: {', '.join(devices)}"] if devices else []
+    footer += [f"command: {c}" for c in commands]
+    fig.text(0.01, 0.01, "\n".join(footer), fontsize=7, family="monospace", va="bottom", wrap=True)
+    fig.tight_layout(rect=(0, 0.025 * len(footer) + 0.01, 1, 1))
+
+    # Atomic, like every stochspec output: a temp name beside the target, then rename.
+    out = args.out
+    tmp = out.with_name(f"{out.name}.tmp-{os.getpid()}")
+    fmt = out.suffix[1:].lower() or "png"
+    try:
+        fig.savefig(tmp, format=fmt, dpi=150)
+        os.replace(tmp, out)
+    except (OSError, ValueError) as e:
+        tmp.unlink(missing_ok=True)
+        fail(f"cannot write {out}: {e}")
+
+
+if __name__ == "__main__":
+    main()

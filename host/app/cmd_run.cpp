@@ -1,0 +1,81 @@
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "app/commands.h"
+#include "common/error.h"
+#include "io/atomic_file.h"
+#include "io/experiment.h"
+#include "io/manifest.h"
+
+namespace stochspec {
+namespace {
+
+// Debian's interpreter carries python3-matplotlib; a python3 earlier on PATH (pyenv, conda) may not.
+std::string pythonInterpreter() {
+  if (const char* p = std::getenv("STOCHSPEC_PYTHON"); p && *p) return p;
+  return access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+}
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
+  CLI::App* cmd = app.add_subcommand("run", "Run an experiment file (the paper's figures live in experiments/)");
+  auto file = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto noPlot = std::make_shared<bool>(false);
+  cmd->add_option("experiment", *file, "Experiment TOML")->required();
+  cmd->add_option("--out", *out, "Output folder (default results/<name>)");
+  cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
+  return [=, &global] {
+    const Experiment ex = loadExperiment(*file);
+    const std::filesystem::path outDir = out->empty() ? std::filesystem::path("results") / ex.name : std::filesystem::path(*out);
+    ensureWritableDir(outDir);
+    int code = withContext(global, [&](vk::Context& ctx) {
+      nlohmann::json runs = nlohmann::json::array();
+      bool passed = true;
+      for (const ExperimentRun& r : ex.runs) {
+        SpectrumJob job;
+        job.run = r.sampler;
+        job.options.k = ex.k;
+        job.options.realizations = r.realizations;
+        job.outDir = outDir;
+        job.stem = r.stem;
+        job.label = r.label;
+        nlohmann::json manifest = runSpectrumJob(ctx, job);
+        passed = passed && manifest["check"]["passed"].get<bool>();
+        runs.push_back({{"label", r.label},
+                        {"sampler", r.sampler.spec.key},
+                        {"manifest", r.stem + ".json"},
+                        {"spectrum_ms_per_realization", manifest["timings"]["spectrum_ms_per_realization"]},
+                        {"check_passed", manifest["check"]["passed"]}});
+      }
+      writeJsonFile(outDir / "experiment.json", {{"tool", toolJson()},
+                                                 {"command", commandLine()},
+                                                 {"experiment", ex.name},
+                                                 {"description", ex.description},
+                                                 {"device", deviceJson(ctx.info)},
+                                                 {"runs", runs}});
+      return passed ? 0 : int(Exit::checkFailed);
+    });
+    if (code != 0 || ex.plotScript.empty() || *noPlot) return code;
+    const std::string png = (outDir / (ex.name + ".png")).string();
+    const std::string command = quoted(pythonInterpreter()) + " " + quoted(ex.plotScript.string()) + " " +
+                                quoted(png) + " " + quoted(outDir.string()) + " --title " + quoted(ex.plotTitle);
+    const int status = std::system(command.c_str());
+    if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      throw Error(Exit::plot, "plot script failed (" + command + "); the data files are written");
+    std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
+    return 0;
+  };
+}
+
+}  // namespace stochspec

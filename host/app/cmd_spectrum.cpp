@@ -1,0 +1,136 @@
+#include <cstdio>
+
+#include "app/commands.h"
+#include "app/progress.h"
+#include "common/error.h"
+#include "io/atomic_file.h"
+#include "io/experiment.h"
+#include "io/manifest.h"
+#include "io/points_file.h"
+#include "io/spectrum_files.h"
+#include "samplers/poisson.h"
+#include "spectrum/check.h"
+
+namespace stochspec {
+namespace {
+
+const char* kNormalization =
+    "S(w) = (1/N) sum_j exp(-2 pi i w.x_j); mean = <S>; amplitude = |<S>|; periodogram = N <|S|^2>; "
+    "variance = N (V(Re S) + V(Im S)), unbiased (M - 1); pixel (x, y) <-> w = (x - K/2, y - K/2)";
+
+nlohmann::json samplerJson(const SamplerRun& run) {
+  nlohmann::json j = {{"key", run.spec.key}, {"n", run.n}, {"seed", run.seed},
+                      {"generated_on", run.spec.onGpu() ? "device" : "host"}};
+  if (run.spec.family == Family::gjitter) j["sigma_fraction_of_spacing"] = run.spec.sigma;
+  if (run.spec.family == Family::poisson) {
+    j["relative_radius"] = run.spec.poissonRadius;
+    j["min_distance"] = poissonMinDistance(run.n, run.spec.poissonRadius);
+    j["method"] = "dart throwing on the torus, counter-based candidates";
+  }
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
+  SpectrumOptions options = job.options;
+  options.keepAllPoints = !job.dumpPoints.empty();
+  Progress progress(job.stem);
+  options.progress = [&progress](int done, int total) { progress.update(done, total); };
+  SpectrumResult result = computeSpectrum(ctx, job.run, options);
+  CheckResult check = checkAgainstCpu(job.run, options, result);
+
+  double spectrumMs = 0;
+  for (const char* stage : kSpectrumStages) spectrumMs += result.gpuMs.count(stage) ? result.gpuMs.at(stage) : 0;
+  const int m = options.realizations;
+  nlohmann::json manifest = {
+      {"tool", toolJson()},
+      {"command", commandLine()},
+      {"device", deviceJson(ctx.info)},
+      {"label", job.label},
+      {"sampler", samplerJson(job.run)},
+      {"config", {{"k", options.k}, {"realizations", m}, {"batch", result.batch}, {"precision", "exact32"}}},
+      {"normalization", kNormalization},
+      {"timings",
+       {{"gpu_ms", result.gpuMs},
+        {"spectrum_ms", spectrumMs},
+        {"spectrum_ms_per_realization", spectrumMs / m},
+        {"wall_ms", result.wallMs},
+        {"source", ctx.timestamps ? "timestamps" : "unavailable"}}},
+      {"check",
+       {{"passed", check.passed},
+        {"points_max_diff", check.pointsMaxDiff},
+        {"points_tolerance", check.pointsTolerance},
+        {"frequencies", check.frequencies},
+        {"mean_max_abs_error", check.meanMaxError},
+        {"periodogram_max_rel_error", check.periodogramMaxError},
+        {"variance_max_rel_error", check.varianceMaxError},
+        {"mean_tolerance", kMeanTolerance},
+        {"moment_tolerance", kMomentTolerance},
+        {"worst_frequency", check.worstFrequency},
+        {"failures", check.failures},
+        {"skipped", check.skipped}}},
+      {"outputs", {{"exr", job.stem + ".exr"}, {"radial_csv", job.stem + ".radial.csv"}}},
+  };
+  const std::vector<std::string> comments = {
+      "stochspec " + std::string(STOCHSPEC_VERSION) + " (" + STOCHSPEC_GIT_COMMIT + ")",
+      "label: " + job.label,
+      "sampler: " + job.run.spec.key + "  n: " + std::to_string(job.run.n) + "  realizations: " + std::to_string(m) +
+          "  k: " + std::to_string(options.k) + "  seed: " + std::to_string(job.run.seed),
+      "device: " + ctx.info.name + " (" + ctx.info.driver + " " + ctx.info.driverInfo + ")",
+      "command: " + commandLine(),
+      "normalization: " + std::string(kNormalization),
+      "rings: radius r holds |w| in [r - 1/2, r + 1/2); anisotropy_db = 10 log10(var/mean^2) of the periodogram"};
+  writeSpectrumExr(job.outDir / (job.stem + ".exr"), result.stats);
+  writeRadialCsv(job.outDir / (job.stem + ".radial.csv"), radialAverage(result.stats), comments);
+  if (!job.dumpPoints.empty()) writeUtkText(job.dumpPoints, result.points);
+  writeJsonFile(job.outDir / (job.stem + ".json"), manifest);
+  std::fprintf(stderr, "stochspec: %s: %.2f ms per realization on %s; check %s\n", job.stem.c_str(), spectrumMs / m,
+               ctx.info.name.c_str(), check.passed ? "passed" : "FAILED");
+  return manifest;
+}
+
+Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
+  CLI::App* cmd = app.add_subcommand("spectrum", "Spectral statistics of one sampling strategy");
+  auto key = std::make_shared<std::string>();
+  auto n = std::make_shared<long long>(256), m = std::make_shared<long long>(20), k = std::make_shared<long long>(512);
+  auto seed = std::make_shared<std::uint32_t>(1);
+  auto batch = std::make_shared<int>(0);
+  auto precision = std::make_shared<std::string>("exact32");
+  auto dump = std::make_shared<std::string>(), out = std::make_shared<std::string>("results/spectrum");
+  cmd->add_option("-s,--sampler", *key, "Sampler key, e.g. jitter, gjitter:0.1, poisson")->required();
+  cmd->add_option("-n,--points", *n, "Points per realization")->capture_default_str();
+  cmd->add_option("-m,--realizations", *m, "Realizations M")->capture_default_str();
+  cmd->add_option("-r,--resolution", *k, "Frequency grid K×K (even)")->capture_default_str();
+  cmd->add_option("--seed", *seed, "Seed of the counter-based random numbers")->capture_default_str();
+  cmd->add_option("--precision", *precision, "Precision mode (exact32)")->capture_default_str();
+  cmd->add_option("--batch", *batch, "Realizations per submission (0 = automatic)")->capture_default_str();
+  cmd->add_option("--dump-points", *dump, "Write the points used to FILE (UTK text)");
+  cmd->add_option("--out", *out, "Output folder")->capture_default_str();
+  return [=, &global] {
+    SpectrumJob job;
+    job.run.spec = parseSamplerKey(*key);
+    validatePointCount(job.run.spec, *n);
+    validateGrid(*k, *m);
+    if (*precision != kPrecisionModes[0])
+      throw Error(Exit::usage, "unknown precision mode '" + *precision + "' (this build implements: exact32)");
+    if (*batch < 0) throw Error(Exit::usage, "--batch must be ≥ 0");
+    job.run.n = int(*n);
+    job.run.seed = *seed;
+    job.options.k = int(*k);
+    job.options.realizations = int(*m);
+    job.options.batch = *batch;
+    job.outDir = *out;
+    job.dumpPoints = *dump;
+    job.stem = stemForKey(job.run.spec.key);
+    job.label = job.run.spec.key;
+    ensureWritableDir(job.outDir);
+    if (!job.dumpPoints.empty()) ensureWritableDir(job.dumpPoints.parent_path().empty() ? "." : job.dumpPoints.parent_path());
+    return withContext(global, [&](vk::Context& ctx) {
+      nlohmann::json manifest = runSpectrumJob(ctx, job);
+      return manifest["check"]["passed"].get<bool>() ? 0 : int(Exit::checkFailed);
+    });
+  };
+}
+
+}  // namespace stochspec

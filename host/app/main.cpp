@@ -1,0 +1,43 @@
+// stochspec: spectral statistics of stochastic sampling strategies on any Vulkan device.
+#include <cstdio>
+#include <map>
+
+#include "app/commands.h"
+#include "common/error.h"
+#include "io/manifest.h"
+
+int main(int argc, char** argv) {
+  using namespace stochspec;
+  setCommandLine(argc, argv);
+  CLI::App app{"stochspec " STOCHSPEC_VERSION ": spectral statistics of stochastic sampling (Subr & Kautz 2013)"};
+  app.require_subcommand(1);
+  GlobalOptions global;
+  app.add_option("--device", global.device, "Vulkan device: index or name substring (see `stochspec devices`)");
+  app.add_flag("--validate", global.validate, "Enable the Vulkan validation layer (also STOCHSPEC_VALIDATION=1)");
+  std::map<const CLI::App*, Command> commands;
+  auto add = [&](Command (*make)(CLI::App&, const GlobalOptions&)) {
+    Command c = make(app, global);
+    commands[app.get_subcommands({}).back()] = c;
+  };
+  add(addDevicesCommand);
+  add(addSpectrumCommand);
+  add(addRunCommand);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "stochspec: %s\n", e.what());
+    return int(Exit::usage);
+  }
+  try {
+    for (const auto& [sub, run] : commands)
+      if (sub->parsed()) return run();
+  } catch (const Error& e) {
+    std::fprintf(stderr, "stochspec: %s\n", e.what());
+    return int(e.code());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stochspec: internal error: %s\n", e.what());
+    return int(Exit::internal);
+  }
+  return int(Exit::internal);
+}

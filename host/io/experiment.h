@@ -1,0 +1,50 @@
+// Experiment files (TOML): a named list of spectrum runs that share a grid, and an optional plot script.
+//
+//   name = "fig2"
+//   k = 512                    # frequency grid (even)
+//   n = 256                    # points per realization (a run may override)
+//   realizations = 20
+//   seed = 1
+//   [[spectrum]]
+//   sampler = "gjitter:0.1"
+//   label = "Gaussian jitter σ = 0.1"
+//   [plot]
+//   script = "plot_radial.py"  # relative to the experiment file; called as script OUT.png RUN_DIR --title T
+//   title = "…"
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "samplers/sampler_key.h"
+
+namespace stochspec {
+
+struct ExperimentRun {
+  SamplerRun sampler;
+  int realizations = 0;
+  std::string label, stem;  // stem: output file name without extension
+};
+
+struct Experiment {
+  std::filesystem::path file;
+  std::string name, description;
+  int k = 512;
+  std::vector<ExperimentRun> runs;
+  std::filesystem::path plotScript;  // empty: no plot
+  std::string plotTitle;
+};
+
+// Parses and validates everything (keys, counts, grid size) so that no GPU work starts on a bad file.
+// Throws Error(Exit::input, file, line, …) for syntax errors and Error(Exit::usage, file, line, …) for bad values.
+Experiment loadExperiment(const std::filesystem::path& file);
+
+// Validation shared with the `spectrum` verb: K even and positive, M ≥ 1. Throws Error(Exit::usage).
+void validateGrid(long long k, long long realizations);
+
+// A file-name-safe stem for a sampler key ("gjitter:0.1" → "gjitter_0.1").
+std::string stemForKey(const std::string& key);
+
+}  // namespace stochspec

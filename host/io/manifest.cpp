@@ -1,0 +1,31 @@
+#include "io/manifest.h"
+
+#include "io/atomic_file.h"
+
+namespace stochspec {
+namespace {
+std::string gCommandLine;
+}
+
+nlohmann::json toolJson() { return {{"name", "stochspec"}, {"version", STOCHSPEC_VERSION}, {"commit", STOCHSPEC_GIT_COMMIT}}; }
+
+nlohmann::json deviceJson(const vk::DeviceInfo& d) {
+  return {{"name", d.name}, {"type", d.type}, {"driver", d.driver}, {"driver_info", d.driverInfo}, {"api", d.api}};
+}
+
+void writeJsonFile(const std::filesystem::path& path, const nlohmann::json& json) {
+  writeTextFile(path, json.dump(2) + "\n");
+}
+
+void setCommandLine(int argc, char** argv) {
+  gCommandLine.clear();
+  for (int i = 0; i < argc; ++i) {
+    std::string arg = i == 0 ? "stochspec" : argv[i];
+    if (!gCommandLine.empty()) gCommandLine += ' ';
+    gCommandLine += arg.find(' ') == std::string::npos ? arg : "'" + arg + "'";
+  }
+}
+
+const std::string& commandLine() { return gCommandLine; }
+
+}  // namespace stochspec

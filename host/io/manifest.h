@@ -1,0 +1,23 @@
+// JSON manifests: what ran, where, with which configuration and how long it took.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "vk/context.h"
+
+namespace stochspec {
+
+// {"name", "version", "commit"}
+nlohmann::json toolJson();
+// {"name", "type", "driver", "driver_info", "api"}
+nlohmann::json deviceJson(const vk::DeviceInfo& device);
+// Pretty-printed, written atomically.
+void writeJsonFile(const std::filesystem::path& path, const nlohmann::json& json);
+
+// The command line as typed, for manifests ("stochspec spectrum -s jitter …").
+void setCommandLine(int argc, char** argv);
+const std::string& commandLine();
+
+}  // namespace stochspec

@@ -1,0 +1,42 @@
+// Sampler keys: family[:params], e.g. `random`, `grid`, `ujitter`, `jitter`, `gjitter:0.1`, `poisson:0.75`.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace stochspec {
+
+enum class Family { random, grid, ujitter, jitter, gjitter, poisson };
+
+struct SamplerSpec {
+  Family family = Family::random;
+  double sigma = 0;           // gjitter: σ as a fraction of the grid spacing 1/√N
+  double poissonRadius = 0;   // poisson: minimum distance as a fraction of the densest (hexagonal) packing's
+  std::string key;            // canonical key, as written to outputs
+
+  bool gridBased() const { return family == Family::grid || family == Family::ujitter ||
+                                  family == Family::jitter || family == Family::gjitter; }
+  bool onGpu() const { return family != Family::poisson; }
+};
+
+// Throws Error(Exit::usage) for an unknown family or bad parameter.
+SamplerSpec parseSamplerKey(const std::string& key);
+
+// Throws Error(Exit::usage) unless n > 0 and, for grid-based strategies, n = k².
+void validatePointCount(const SamplerSpec& spec, long long n);
+
+// k for n = k², or 0 when n is not a perfect square.
+int gridSide(long long n);
+
+// Keys the CLI documents (for --help and error messages).
+std::vector<std::string> knownFamilies();
+
+// Everything that defines a set of realizations.
+struct SamplerRun {
+  SamplerSpec spec;
+  int n = 0;
+  std::uint32_t seed = 0;
+};
+
+}  // namespace stochspec

@@ -1,0 +1,28 @@
+// The check every run makes: GPU points against the CPU twin, GPU statistics against an fp64 direct sum at a
+// set of frequencies (DC, the grid's corners and aliases, seeded random ω) over all realizations.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "samplers/sampler_key.h"
+#include "spectrum/gpu_spectrum.h"
+
+namespace stochspec {
+
+struct CheckResult {
+  bool passed = true;
+  double pointsMaxDiff = 0, pointsTolerance = 0;  // toroidal distance, realization 0
+  int frequencies = 0;
+  double meanMaxError = 0, periodogramMaxError = 0, varianceMaxError = 0;  // the last two relative to max(1, ref)
+  std::string worstFrequency;
+  std::vector<std::string> failures;
+  std::string skipped;  // why the spectrum comparison was not made (workload too large to twin on the CPU)
+};
+
+// Tolerances: mean 2e-6 absolute; periodogram and variance 1e-4 · max(1, |reference|).
+inline constexpr double kMeanTolerance = 2e-6, kMomentTolerance = 1e-4;
+
+CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& options, const SpectrumResult& result);
+
+}  // namespace stochspec

@@ -1,0 +1,165 @@
+#include "spectrum/gpu_spectrum.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+
+#include "common/error.h"
+#include "common/scope_exit.h"
+#include "samplers/gpu_samplers.h"
+#include "shared.h"
+#include "vk/buffer.h"
+#include "vk/program.h"
+#include "vk/timer.h"
+
+namespace stochspec {
+namespace {
+
+using vk::Buffer;
+using vk::Memory;
+
+// A rectangle of ω computed directly: rows index the row table, columns the column table.
+// main: ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2); edge: ωx = −K/2 × ωy ∈ [1, K/2). Everything else is a mirror.
+struct Region {
+  bool transposed;  // rows are ωx (row table = x phasors)
+  std::uint32_t rowStart, rows, colStart, cols;
+  Buffer spectrum, state;
+  std::uint32_t elements() const { return rows * cols; }
+};
+
+struct Stage {
+  SamplerStage samplers;
+  vk::Program phasors, outerProduct, accumulate;
+};
+
+std::uint32_t ceilDiv(std::uint32_t a, std::uint32_t b) { return (a + b - 1) / b; }
+
+constexpr std::uint32_t kTileCols = gpu::kOpLanes * gpu::kOpCols;
+
+}  // namespace
+
+SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const SpectrumOptions& options) {
+  auto start = std::chrono::steady_clock::now();
+  if (!ctx.info.float64) throw Error(Exit::noDevice, "device lacks shaderFloat64 (needed for fp64 accumulation)");
+  const auto k = std::uint32_t(options.k), n = std::uint32_t(run.n);
+  const std::uint32_t width = k + kTileCols;  // padding: tiles may read past the last column they write
+  const std::uint64_t tableBytesPerRealization = std::uint64_t(n) * width * 8;
+  const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
+  std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>(limit / tableBytesPerRealization, 64));
+  if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
+  batch = std::min(batch, std::uint32_t(options.realizations));
+  if (batch == 0)
+    throw Error(Exit::usage, "N = " + std::to_string(n) + " needs phasor tables larger than the device's buffer "
+                             "limit for one realization");
+
+  Stage st{createSamplerStage(ctx),
+           vk::createProgram(ctx, "phasors", 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
+           vk::createProgram(ctx, "outer_product", 3, sizeof(gpu::OuterProductPush), {gpu::kOpLanes}),
+           vk::createProgram(ctx, "accumulate", 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
+  Buffer points = vk::createBuffer(ctx, std::uint64_t(batch) * n * 8, Memory::host);
+  Buffer tableX = vk::createBuffer(ctx, batch * tableBytesPerRealization, Memory::device);
+  Buffer tableY = vk::createBuffer(ctx, batch * tableBytesPerRealization, Memory::device);
+  std::vector<Region> regions = {{false, 0, k / 2 + 1, 0, k, {}, {}}};
+  if (k > 2) regions.push_back({true, 0, 1, k / 2 + 1, k / 2 - 1, {}, {}});
+  for (Region& g : regions) {
+    g.spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * g.elements() * 8, Memory::device);
+    g.state = vk::createBuffer(ctx, std::uint64_t(g.elements()) * 32, Memory::device);
+  }
+  vk::GpuTimer timer(ctx, 16);
+
+  SpectrumResult result;
+  result.batch = int(batch);
+  result.points.n = run.n;
+  const int total = options.realizations;
+  ScopeExit release([&] {
+    for (Region& g : regions) vk::destroyBuffer(ctx, g.spectrum), vk::destroyBuffer(ctx, g.state);
+    vk::destroyBuffer(ctx, points), vk::destroyBuffer(ctx, tableX), vk::destroyBuffer(ctx, tableY);
+    destroySamplerStage(ctx, st.samplers);
+    vk::destroyProgram(ctx, st.phasors), vk::destroyProgram(ctx, st.outerProduct), vk::destroyProgram(ctx, st.accumulate);
+  });
+  {
+    vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+      for (Region& g : regions) vkCmdFillBuffer(cmd, g.state.buffer, 0, VK_WHOLE_SIZE, 0);
+      warmUpSamplerStage(ctx, st.samplers, cmd, points);
+      gpu::PhasorPush phasorPush{};
+      gpu::OuterProductPush opPush{};
+      gpu::AccumulatePush accPush{};
+      vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, 1);
+      vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &regions[0].spectrum}, &opPush, 1);
+      vk::dispatch(ctx, cmd, st.accumulate, {&regions[0].spectrum, &regions[0].state}, &accPush, 1);
+      vk::computeBarrier(cmd);
+    });
+    for (int done = 0; done < total;) {
+      const std::uint32_t count = std::min<std::uint32_t>(batch, std::uint32_t(total - done));
+      vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+        timer.reset(cmd);
+        recordSampler(ctx, st.samplers, cmd, run, std::uint32_t(done), int(count), points);
+        vk::computeBarrier(cmd);
+        timer.mark(cmd, "sampler");
+
+        gpu::PhasorPush phasorPush{n, width, -int(k / 2), count};
+        const std::uint32_t rows = count * n;
+        const std::uint32_t ySplit = std::min<std::uint32_t>(rows, 65535);
+        vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, ceilDiv(width, gpu::kPhasorGroup),
+                     ySplit, ceilDiv(rows, ySplit));
+        vk::computeBarrier(cmd);
+        timer.mark(cmd, "phasors");
+
+        for (Region& g : regions) {
+          gpu::OuterProductPush push{n, width, g.rowStart, g.colStart, g.rows, g.cols, count, 1.0f / float(n)};
+          const Buffer& rowTable = g.transposed ? tableX : tableY;
+          const Buffer& colTable = g.transposed ? tableY : tableX;
+          vk::dispatch(ctx, cmd, st.outerProduct, {&rowTable, &colTable, &g.spectrum}, &push,
+                       ceilDiv(g.cols, kTileCols), ceilDiv(g.rows, gpu::kOpRows), count);
+        }
+        vk::computeBarrier(cmd);
+        timer.mark(cmd, "outer_product");
+
+        for (Region& g : regions) {
+          gpu::AccumulatePush push{std::uint32_t(done), g.elements(), count};
+          vk::dispatch(ctx, cmd, st.accumulate, {&g.spectrum, &g.state}, &push,
+                       ceilDiv(g.elements(), gpu::kAccumulateGroup));
+        }
+        vk::computeBarrier(cmd);
+        timer.mark(cmd, "accumulate");
+      });
+      timer.collect();
+      const auto* words = static_cast<const std::uint32_t*>(points.mapped);
+      const std::size_t keep = options.keepAllPoints ? count : (done == 0 ? 1 : 0);
+      result.points.xy.insert(result.points.xy.end(), words, words + 2 * keep * n);
+      result.points.realizations += int(keep);
+      done += int(count);
+      if (options.progress) options.progress(done, total);
+    }
+
+    // Read back the regions' states and fill the whole grid, mirroring through S(−ω) = conj S(ω).
+    std::vector<Welford> grid(std::size_t(k) * k);
+    const int half = int(k / 2);
+    auto at = [&](int wx, int wy) -> Welford& { return grid[std::size_t(wy + half) * k + std::size_t(wx + half)]; };
+    for (Region& g : regions) {
+      Buffer readback = vk::createBuffer(ctx, g.state.size, Memory::host);
+      vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+        VkBufferCopy copy{0, 0, g.state.size};
+        vkCmdCopyBuffer(cmd, g.state.buffer, readback.buffer, 1, &copy);
+        vk::computeBarrier(cmd);
+      });
+      const auto* s = static_cast<const double*>(readback.mapped);
+      for (std::uint32_t row = 0; row < g.rows; ++row)
+        for (std::uint32_t col = 0; col < g.cols; ++col) {
+          const double* e = s + 4 * (std::size_t(row) * g.cols + col);
+          int a = int(g.rowStart + row) - half, b = int(g.colStart + col) - half;  // ω along rows, columns
+          int wx = g.transposed ? a : b, wy = g.transposed ? b : a;
+          at(wx, wy) = {double(total), e[0], e[1], e[2], e[3]};
+          if (!g.transposed && wy < 0 && wy > -half && wx > -half)
+            at(-wx, -wy) = {double(total), e[0], -e[1], e[2], e[3]};
+        }
+      vk::destroyBuffer(ctx, readback);
+    }
+    result.stats = finalize(options.k, run.n, grid);
+  }
+  result.gpuMs = timer.totalsMs();
+  result.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace stochspec

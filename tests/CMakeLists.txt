@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# unit: CPU only. gpu: needs a Vulkan device (lavapipe in CI). cli: runs the stochspec binary.
+add_executable(stochspec_unit_tests test_stats.cpp test_io.cpp test_samplers.cpp test_reference.cpp test_experiment.cpp)
+target_link_libraries(stochspec_unit_tests PRIVATE stochspec_core GTest::gtest_main)
+stochspec_warnings(stochspec_unit_tests)
+gtest_discover_tests(stochspec_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(stochspec_gpu_tests test_gpu_spectrum.cpp)
+target_link_libraries(stochspec_gpu_tests PRIVATE stochspec_core GTest::gtest_main)
+stochspec_warnings(stochspec_gpu_tests)
+gtest_discover_tests(stochspec_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT STOCHSPEC_VALIDATION=1 DISCOVERY_TIMEOUT 60)
+
+add_executable(stochspec_cli_tests test_cli.cpp)
+target_link_libraries(stochspec_cli_tests PRIVATE stochspec_core GTest::gtest_main)
+target_compile_definitions(stochspec_cli_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>"
+                           STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(stochspec_cli_tests stochspec)
+stochspec_warnings(stochspec_cli_tests)
+gtest_discover_tests(stochspec_cli_tests PROPERTIES LABELS cli ENVIRONMENT STOCHSPEC_VALIDATION=1 DISCOVERY_TIMEOUT 60)
