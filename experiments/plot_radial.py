@@ -9,6 +9,7 @@ radius,count,periodogram,amplitude,variance,anisotropy_db) and draws three panel
 """
 
 import argparse
+import json
 import os
 import sys
 from pathlib import Path
@@ -68,6 +69,12 @@ def main():
     if not args.run_dir.is_dir():
         fail(f"{args.run_dir}: not a folder")
     paths = sorted(args.run_dir.glob("*.radial.csv"))
+    # Keep the experiment's order (experiment.json lists its runs) so colours follow the TOML file.
+    order = args.run_dir / "experiment.json"
+    if order.is_file():
+        stems = [r["manifest"][: -len(".json")] for r in json.loads(order.read_text()).get("runs", [])]
+        rank = {stem: i for i, stem in enumerate(stems)}
+        paths.sort(key=lambda p: rank.get(p.name[: -len(".radial.csv")], len(rank)))
     if not paths:
         fail(f"{args.run_dir}: no *.radial.csv files")
 
@@ -81,9 +88,12 @@ def main():
                 seen.append(meta[key])
         keep = col["radius"] > 0  # DC is 1 (amplitude) and N (periodogram) by definition: skip it
         r = col["radius"][keep]
-        axes[0].plot(r, col["periodogram"][keep], lw=1, label=label)
-        axes[1].plot(r, np.maximum(col["amplitude"][keep], AMPLITUDE_FLOOR), lw=1, label=label)
-        axes[2].plot(r, col["variance"][keep], lw=1, label=label)
+        # Lattices (grid, uniform jitter) are spikes at the aliases: draw them thin and behind the rest.
+        lattice = meta.get("sampler", "").split()[0:1] in (["grid"], ["ujitter"])
+        style = dict(lw=0.7, ls="--", zorder=1) if lattice else dict(lw=1.1, zorder=2)
+        axes[0].plot(r, col["periodogram"][keep], label=label, **style)
+        axes[1].plot(r, np.maximum(col["amplitude"][keep], AMPLITUDE_FLOOR), label=label, **style)
+        axes[2].plot(r, col["variance"][keep], label=label, **style)
 
     panels = (
         ("(a) periodogram  N⟨|S|²⟩", "linear"),
