@@ -63,6 +63,7 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
                                                  {"experiment", ex.name},
                                                  {"description", ex.description},
                                                  {"device", deviceJson(ctx.info)},
+      {"host", hostJson()},
                                                  {"runs", runs}});
       return passed ? 0 : int(Exit::checkFailed);
     });

@@ -47,6 +47,7 @@ nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
       {"tool", toolJson()},
       {"command", commandLine()},
       {"device", deviceJson(ctx.info)},
+      {"host", hostJson()},
       {"label", job.label},
       {"sampler", samplerJson(job.run)},
       {"config", {{"k", options.k}, {"realizations", m}, {"batch", result.batch}, {"precision", "exact32"}}},

@@ -1,5 +1,8 @@
 #include "io/manifest.h"
 
+#include <fstream>
+#include <thread>
+
 #include "io/atomic_file.h"
 
 namespace stochspec {
@@ -11,6 +14,17 @@ nlohmann::json toolJson() { return {{"name", "stochspec"}, {"version", STOCHSPEC
 
 nlohmann::json deviceJson(const vk::DeviceInfo& d) {
   return {{"name", d.name}, {"type", d.type}, {"driver", d.driver}, {"driver_info", d.driverInfo}, {"api", d.api}};
+}
+
+nlohmann::json hostJson() {
+  std::string cpu = "unknown";
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);)
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  return {{"cpu", cpu}, {"threads", std::thread::hardware_concurrency()}};
 }
 
 void writeJsonFile(const std::filesystem::path& path, const nlohmann::json& json) {

@@ -13,6 +13,8 @@ namespace stochspec {
 nlohmann::json toolJson();
 // {"name", "type", "driver", "driver_info", "api"}
 nlohmann::json deviceJson(const vk::DeviceInfo& device);
+// {"cpu", "threads"}: the machine the host ran on (for lavapipe, also the device's silicon).
+nlohmann::json hostJson();
 // Pretty-printed, written atomically.
 void writeJsonFile(const std::filesystem::path& path, const nlohmann::json& json);
 

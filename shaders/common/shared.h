@@ -28,9 +28,9 @@ SS_CONST uint kPhasorGroup = 64u;
 SS_CONST uint kAccumulateGroup = 64u;
 
 // Outer-product tiling: one workgroup covers kOpLanes·kOpCols columns × kOpRows rows of ω.
-SS_CONST uint kOpLanes = 32u;
-SS_CONST uint kOpCols = 2u;
-SS_CONST uint kOpRows = 8u;
+SS_CONST uint kOpLanes = 64u;
+SS_CONST uint kOpCols = 8u;
+SS_CONST uint kOpRows = 4u;
 
 struct SamplerPush {
   uint seed;
