@@ -24,11 +24,12 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE STOCHSPEC_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT STOCHSPEC_GIT_COMMIT)
-  set(STOCHSPEC_GIT_COMMIT unknown)
-endif()
+# The commit is read at every build, not at configure time (cmake/git_commit.cmake).
+set(git_commit_cpp ${CMAKE_CURRENT_BINARY_DIR}/git_commit.cpp)
+add_custom_target(stochspec_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${git_commit_cpp} -P ${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${git_commit_cpp}
+  COMMENT "reading the git commit")
 
 stochspec_add_shaders(stochspec_shaders
   shaders/samplers/stratified.comp
@@ -57,10 +58,11 @@ add_library(stochspec_core STATIC
   host/io/points_file.cpp
   host/io/manifest.cpp
   host/io/experiment.cpp
+  ${git_commit_cpp}
 )
+add_dependencies(stochspec_core stochspec_git_commit)
 target_include_directories(stochspec_core PUBLIC host shaders/common)
-target_compile_definitions(stochspec_core PUBLIC
-  STOCHSPEC_VERSION="${PROJECT_VERSION}" STOCHSPEC_GIT_COMMIT="${STOCHSPEC_GIT_COMMIT}")
+target_compile_definitions(stochspec_core PUBLIC STOCHSPEC_VERSION="${PROJECT_VERSION}")
 target_link_libraries(stochspec_core PUBLIC stochspec_shaders Vulkan::Vulkan glm::glm OpenEXR::OpenEXR
   CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
 stochspec_warnings(stochspec_core)

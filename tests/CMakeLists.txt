@@ -19,3 +19,12 @@ target_compile_definitions(stochspec_cli_tests PRIVATE STOCHSPEC_BINARY="$<TARGE
 add_dependencies(stochspec_cli_tests stochspec)
 stochspec_warnings(stochspec_cli_tests)
 gtest_discover_tests(stochspec_cli_tests PROPERTIES LABELS cli ENVIRONMENT STOCHSPEC_VALIDATION=1 DISCOVERY_TIMEOUT 60)
+
+# Formatting is part of the build's contract (.clang-format); CI fails on drift.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  file(GLOB_RECURSE formatted CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp ${CMAKE_SOURCE_DIR}/host/*.h
+       ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/shaders/common/shared.h)
+  add_test(NAME clang-format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted})
+  set_tests_properties(clang-format PROPERTIES LABELS lint)
+endif()

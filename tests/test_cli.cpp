@@ -45,8 +45,8 @@ class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("stochspec-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    dir_ =
+        fs::temp_directory_path() / ("stochspec-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "logs");
     out_ = dir_ / "out";
@@ -152,8 +152,7 @@ TEST_F(Cli, SpectrumWritesExrCsvAndManifest) {
 TEST_F(Cli, DumpPointsWritesTheExactPointsOfEveryRealization) {
   const int n = 64, m = 3;
   const fs::path dump = dir_ / "points.txt";
-  const Outcome r =
-      run("spectrum -s jitter -n 64 -m 3 -r 16 --seed 9 --dump-points " + quoted(dump) + outArg());
+  const Outcome r = run("spectrum -s jitter -n 64 -m 3 -r 16 --seed 9 --dump-points " + quoted(dump) + outArg());
   ASSERT_EQ(r.code, 0) << r.err;
 
   // UTK text: "x y" per point, "#" between realizations; each value must be exactly u·2⁻³².
@@ -182,8 +181,7 @@ TEST_F(Cli, DumpPointsWritesTheExactPointsOfEveryRealization) {
   const PointSet expected = generatePoints(twin, 0, m);
   for (int b = 0; b < m; ++b) {
     ASSERT_EQ(blocks[std::size_t(b)].size(), std::size_t(2 * n)) << "realization " << b;
-    const std::vector<std::uint32_t> want(expected.xy.begin() + 2 * n * b,
-                                          expected.xy.begin() + 2 * n * (b + 1));
+    const std::vector<std::uint32_t> want(expected.xy.begin() + 2 * n * b, expected.xy.begin() + 2 * n * (b + 1));
     EXPECT_EQ(blocks[std::size_t(b)], want) << "realization " << b;
   }
 }
@@ -212,8 +210,7 @@ TEST_F(Cli, UnwritableOutputFolderIsAnOutputError) {
   const fs::path blocker = write("blocker", "a regular file\n");
   expectFailure("spectrum -s jitter -n 64 -m 3 -r 16 --out " + quoted(blocker / "sub"), 4);
   expectFailure("spectrum -s jitter -n 64 -m 3 -r 16 --out " + quoted(blocker), 4);
-  expectFailure("spectrum -s jitter -n 64 -m 3 -r 16 --dump-points " + quoted(blocker / "p.txt") + outArg(),
-                4);
+  expectFailure("spectrum -s jitter -n 64 -m 3 -r 16 --dump-points " + quoted(blocker / "p.txt") + outArg(), 4);
   EXPECT_EQ(readAll(blocker), "a regular file\n");
 }
 
@@ -274,8 +271,7 @@ TEST_F(Cli, FailingPlotScriptExitsSevenAfterWritingTheData) {
 }
 
 TEST_F(Cli, MalformedExperimentIsAnInputErrorNamingTheLine) {
-  const fs::path toml =
-      write("bad.toml", "name = \"bad\"\nk = 64\nn = = 64\n[[spectrum]]\nsampler = \"jitter\"\n");
+  const fs::path toml = write("bad.toml", "name = \"bad\"\nk = 64\nn = = 64\n[[spectrum]]\nsampler = \"jitter\"\n");
   expectFailure("run " + quoted(toml) + " --no-plot" + outArg(), 3, toml.string() + ":3:");
 }
 
@@ -298,8 +294,7 @@ TEST_F(Cli, TheFigure2ExperimentLoads) {
     EXPECT_EQ(r.sampler.n, 256);  // the paper's Figure 2: N = 256, M = 20
     EXPECT_EQ(r.realizations, 20);
   }
-  EXPECT_EQ(keys,
-            (std::vector<std::string>{"random", "jitter", "poisson", "gjitter:0.1", "ujitter", "grid"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"random", "jitter", "poisson", "gjitter:0.1", "ujitter", "grid"}));
   EXPECT_TRUE(fs::is_regular_file(ex.plotScript)) << ex.plotScript;
 }
 
@@ -315,8 +310,7 @@ TEST_F(Cli, DevicesListsLavapipe) {
 TEST_F(Cli, HelpExitsZero) {
   const Outcome r = run("--help");
   EXPECT_EQ(r.code, 0) << r.err;
-  for (const char* verb : {"spectrum", "run", "devices"})
-    EXPECT_NE(r.out.find(verb), std::string::npos) << verb;
+  for (const char* verb : {"spectrum", "run", "devices"}) EXPECT_NE(r.out.find(verb), std::string::npos) << verb;
   EXPECT_EQ(run("spectrum --help").code, 0);
 }
 

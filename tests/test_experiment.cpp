@@ -20,8 +20,8 @@ class ExperimentTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("stochspec-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    dir_ =
+        fs::temp_directory_path() / ("stochspec-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -43,8 +43,7 @@ class ExperimentTest : public ::testing::Test {
       const std::string message = e.what();
       EXPECT_EQ(e.code(), code) << message;
       bool named = false;
-      for (long line : lines)
-        named = named || message.rfind(path.string() + ":" + std::to_string(line) + ": ", 0) == 0;
+      for (long line : lines) named = named || message.rfind(path.string() + ":" + std::to_string(line) + ": ", 0) == 0;
       EXPECT_TRUE(named) << "wrong or missing file:line in: " << message;
       EXPECT_EQ(message.find('\n'), std::string::npos) << message;  // one line on stderr
       return message;
@@ -135,23 +134,21 @@ TEST_F(ExperimentTest, UnknownSamplerNamesTheSamplerLine) {
 
 TEST_F(ExperimentTest, NonSquarePointCountForJitter) {
   // Either the line of the offending run's sampler or the line of the count is a useful pointer.
-  expectError("k = 64\nn = 250\n[[spectrum]]\nsampler = \"random\"\n[[spectrum]]\nsampler = \"jitter\"\n",
-              Exit::usage, {6, 2});
+  expectError("k = 64\nn = 250\n[[spectrum]]\nsampler = \"random\"\n[[spectrum]]\nsampler = \"jitter\"\n", Exit::usage,
+              {6, 2});
   expectError("k = 64\n[[spectrum]]\nsampler = \"jitter\"\nn = 250\n", Exit::usage, {3, 4});
   expectError("k = 64\n[[spectrum]]\nsampler = \"random\"\nn = 0\n", Exit::usage, {3, 4});
 }
 
 TEST_F(ExperimentTest, ZeroRealizationsNamesTheRealizationsLine) {
-  expectError("name = \"x\"\nk = 64\nn = 64\nrealizations = 0\n[[spectrum]]\nsampler = \"jitter\"\n",
-              Exit::usage, {4});
+  expectError("name = \"x\"\nk = 64\nn = 64\nrealizations = 0\n[[spectrum]]\nsampler = \"jitter\"\n", Exit::usage, {4});
   expectError("k = 64\n[[spectrum]]\nsampler = \"jitter\"\nrealizations = 0\n", Exit::usage, {3, 4});
 }
 
 TEST_F(ExperimentTest, BadGridSizeNamesTheKLine) {
   for (const char* k : {"63", "0", "-2", "16384"}) {
     SCOPED_TRACE(k);
-    expectError("name = \"x\"\nk = " + std::string(k) + "\n[[spectrum]]\nsampler = \"jitter\"\n", Exit::usage,
-                {2});
+    expectError("name = \"x\"\nk = " + std::string(k) + "\n[[spectrum]]\nsampler = \"jitter\"\n", Exit::usage, {2});
   }
 }
 
@@ -174,8 +171,7 @@ TEST_F(ExperimentTest, NoRunsIsAnError) { expectError("name = \"x\"\nk = 64\n", 
 
 TEST_F(ExperimentTest, MissingPlotScriptNamesTheScriptLine) {
   const std::string message = expectError(
-      "k = 64\n[[spectrum]]\nsampler = \"jitter\"\n[plot]\ntitle = \"t\"\nscript = \"nowhere.py\"\n",
-      Exit::usage, {6});
+      "k = 64\n[[spectrum]]\nsampler = \"jitter\"\n[plot]\ntitle = \"t\"\nscript = \"nowhere.py\"\n", Exit::usage, {6});
   EXPECT_NE(message.find("nowhere.py"), std::string::npos) << message;
 }
 

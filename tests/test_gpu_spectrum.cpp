@@ -81,13 +81,11 @@ void expectWellFormed(const SpectrumStats& s, int k, int n, int m) {
   ASSERT_EQ(s.n, n);
   ASSERT_EQ(s.realizations, m);
   const std::size_t cells = std::size_t(k) * std::size_t(k);
-  for (const auto* c : {&s.meanRe, &s.meanIm, &s.amplitude, &s.periodogram, &s.variance})
-    ASSERT_EQ(c->size(), cells);
+  for (const auto* c : {&s.meanRe, &s.meanIm, &s.amplitude, &s.periodogram, &s.variance}) ASSERT_EQ(c->size(), cells);
   int bad = 0;
   for (std::size_t i = 0; i < cells; ++i) {
-    const bool ok = std::isfinite(s.meanRe[i]) && std::isfinite(s.meanIm[i]) &&
-                    std::isfinite(s.periodogram[i]) && std::isfinite(s.variance[i]) && s.variance[i] >= 0 &&
-                    s.periodogram[i] >= 0 && s.amplitude[i] >= 0;
+    const bool ok = std::isfinite(s.meanRe[i]) && std::isfinite(s.meanIm[i]) && std::isfinite(s.periodogram[i]) &&
+                    std::isfinite(s.variance[i]) && s.variance[i] >= 0 && s.periodogram[i] >= 0 && s.amplitude[i] >= 0;
     if (!ok && bad++ < 5)
       ADD_FAILURE() << "pixel " << i << ": mean (" << s.meanRe[i] << ", " << s.meanIm[i] << ") periodogram "
                     << s.periodogram[i] << " variance " << s.variance[i];
@@ -113,8 +111,7 @@ void expectBitwiseEqual(const SpectrumStats& a, const SpectrumStats& b) {
 
 // Every frequency of `gpu` against `ref`: mean within `meanTol` (complex modulus of the difference),
 // periodogram and variance within momentTol·max(1, |ref|). Reports the worst frequencies, not 262 144 lines.
-void expectMatchesReference(const SpectrumStats& gpu, const SpectrumStats& ref, double meanTol,
-                            double momentTol) {
+void expectMatchesReference(const SpectrumStats& gpu, const SpectrumStats& ref, double meanTol, double momentTol) {
   ASSERT_EQ(gpu.k, ref.k);
   const int k = ref.k, half = k / 2;
   double worstMean = 0, worstPer = 0, worstVar = 0;
@@ -124,8 +121,7 @@ void expectMatchesReference(const SpectrumStats& gpu, const SpectrumStats& ref, 
     for (int wx = -half; wx < half; ++wx) {
       const std::size_t i = ref.index(wx, wy);
       const double mean = std::hypot(gpu.meanRe[i] - ref.meanRe[i], gpu.meanIm[i] - ref.meanIm[i]);
-      const double per =
-          std::abs(gpu.periodogram[i] - ref.periodogram[i]) / std::max(1.0, ref.periodogram[i]);
+      const double per = std::abs(gpu.periodogram[i] - ref.periodogram[i]) / std::max(1.0, ref.periodogram[i]);
       const double var = std::abs(gpu.variance[i] - ref.variance[i]) / std::max(1.0, ref.variance[i]);
       const std::string w = "(" + std::to_string(wx) + ", " + std::to_string(wy) + ")";
       if (mean > worstMean) worstMean = mean, atMean = w;
@@ -179,8 +175,8 @@ TEST_P(GpuVsReference, PointsAndEveryFrequencyOfA512GridMatchTheFp64Reference) {
   if (run.spec.family == Family::gjitter)
     EXPECT_LE(maxPointDistance(res.points, twin), gjitterTolerance(run));
   else
-    EXPECT_TRUE(res.points.xy == twin.xy) << "device points differ from the CPU twin (max distance "
-                                          << maxPointDistance(res.points, twin) << ")";
+    EXPECT_TRUE(res.points.xy == twin.xy)
+        << "device points differ from the CPU twin (max distance " << maxPointDistance(res.points, twin) << ")";
 
   // The reference spectrum of the points the device used: this isolates the spectrum stage.
   const SpectrumStats ref = referenceStats(res.points, k);
@@ -221,12 +217,8 @@ INSTANTIATE_TEST_SUITE_P(K, GpuGridSizes, ::testing::Values(2, 4, 6, 130, 258));
 TEST_F(Gpu, DcIsOneWithZeroVariance) {
   // |S(0) − 1| ≤ 1e-6 and 0 ≤ V(0) ≤ 1e-12 (NUMERICS case 1), also for N that is not a power of two.
   const int k = 16, m = 5;
-  for (const auto& [key, n] : std::vector<std::pair<std::string, int>>{{"random", 100},
-                                                                       {"jitter", 100},
-                                                                       {"ujitter", 49},
-                                                                       {"gjitter:0.3", 64},
-                                                                       {"poisson", 100},
-                                                                       {"grid", 9}}) {
+  for (const auto& [key, n] : std::vector<std::pair<std::string, int>>{
+           {"random", 100}, {"jitter", 100}, {"ujitter", 49}, {"gjitter:0.3", 64}, {"poisson", 100}, {"grid", 9}}) {
     SCOPED_TRACE(key);
     const SpectrumResult res = compute(makeRun(key, n, 41), k, m);
     expectWellFormed(res.stats, k, n, m);
@@ -253,8 +245,7 @@ TEST_F(Gpu, RegularGridIsSignedOneAtTheAliasesZeroElsewhereWithZeroVariance) {
       const std::size_t i = s.index(wx, wy);
       if (isAlias(wx, wy, g)) {
         const double sign = (wx / g + wy / g) % 2 == 0 ? 1.0 : -1.0;
-        worstAlias =
-            std::max({worstAlias, std::hypot(s.meanRe[i] - sign, s.meanIm[i]), std::abs(s.amplitude[i] - 1)});
+        worstAlias = std::max({worstAlias, std::hypot(s.meanRe[i] - sign, s.meanIm[i]), std::abs(s.amplitude[i] - 1)});
         EXPECT_NEAR(s.periodogram[i], n, 1e-4 * n);
       } else {
         worstElsewhere = std::max(worstElsewhere, s.amplitude[i]);
@@ -406,8 +397,7 @@ TEST_F(Gpu, SameSeedIsBitwiseIdenticalAndBatchingDoesNotChangeTheResult) {
       EXPECT_TRUE(c.points.xy == generatePoints(run, 0, m).xy);  // every batch's points kept, in order
     }
     const SpectrumResult other = compute(makeRun(key, n, 104), k, m);
-    EXPECT_NE(firstDifference(a.stats.periodogram, other.stats.periodogram), -1)
-        << "another seed, same result";
+    EXPECT_NE(firstDifference(a.stats.periodogram, other.stats.periodogram), -1) << "another seed, same result";
   }
 }
 

@@ -1,11 +1,10 @@
 // Output files: atomic writes, the EXR spectrum round trip, the radial CSV and the UTK point dump.
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <ImfCompression.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfStringAttribute.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -27,8 +26,8 @@ class IoTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("stochspec-test-" + std::to_string(::getpid()) + "-" +
-                                        info->test_suite_name() + "-" + info->name());
+    dir_ = fs::temp_directory_path() /
+           ("stochspec-test-" + std::to_string(::getpid()) + "-" + info->test_suite_name() + "-" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -42,21 +42,17 @@ PointSet randomPoints(int n, int m, unsigned seed) {
 PointSet onePoint(std::uint32_t x, std::uint32_t y) { return PointSet{1, 1, {x, y}}; }
 
 // Index of ω in a K×K grid (pixel (x, y) ↔ ω = (x − K/2, y − K/2)).
-std::size_t at(int k, int wx, int wy) {
-  return std::size_t(wy + k / 2) * std::size_t(k) + std::size_t(wx + k / 2);
-}
+std::size_t at(int k, int wx, int wy) { return std::size_t(wy + k / 2) * std::size_t(k) + std::size_t(wx + k / 2); }
 
 TEST(Reference, PhasorMatchesPolarOfTheExactAngle) {
   std::mt19937 rng(1);
   std::uniform_int_distribution<int> freq(-4096, 4095);
-  std::vector<std::pair<int, std::uint32_t>> cases = {
-      {0, 0},           {0, 0x80000000u},   {1, 0x80000000u},
-      {-256, 1},        {255, 0xffffffffu}, {-4096, 0x12345678u},
-      {1, 0x40000000u}, {3, 0xc0000000u}};
+  std::vector<std::pair<int, std::uint32_t>> cases = {{0, 0},           {0, 0x80000000u},   {1, 0x80000000u},
+                                                      {-256, 1},        {255, 0xffffffffu}, {-4096, 0x12345678u},
+                                                      {1, 0x40000000u}, {3, 0xc0000000u}};
   for (int i = 0; i < 20000; ++i) cases.push_back({freq(rng), std::uint32_t(rng())});
   double worst = 0;
-  for (const auto& [w, u] : cases)
-    worst = std::max(worst, std::abs(referencePhasor(w, u) - naivePhasor(w, u)));
+  for (const auto& [w, u] : cases) worst = std::max(worst, std::abs(referencePhasor(w, u) - naivePhasor(w, u)));
   EXPECT_LE(worst, 1e-15);
   EXPECT_EQ(referencePhasor(0, 0x9abcdef0u), cd(1, 0));  // ω = 0 is exactly 1
 }
@@ -168,8 +164,7 @@ TEST(Reference, CentredGridIsOneAtTheAliasesAndZeroElsewhere) {
   p.realizations = 2;
   for (int r = 0; r < 2; ++r)
     for (int j = 0; j < g * g; ++j)
-      p.xy.push_back(std::uint32_t(2 * (j % g) + 1) << 27),
-          p.xy.push_back(std::uint32_t(2 * (j / g) + 1) << 27);
+      p.xy.push_back(std::uint32_t(2 * (j % g) + 1) << 27), p.xy.push_back(std::uint32_t(2 * (j / g) + 1) << 27);
   const SpectrumStats s = referenceStats(p, k);
   double worstAlias = 0, worstElsewhere = 0;
   for (int wy = -k / 2; wy < k / 2; ++wy)
@@ -194,8 +189,7 @@ TEST(Reference, ManyCopiesOfOnePointHaveUnitModulusAndThatPointsPhase) {
   p.n = 65536;
   p.realizations = 1;
   for (int j = 0; j < p.n; ++j) p.xy.push_back(ux), p.xy.push_back(uy);
-  for (const auto& [wx, wy] :
-       std::vector<std::pair<int, int>>{{0, 0}, {1, 0}, {0, -1}, {255, -256}, {-77, 131}}) {
+  for (const auto& [wx, wy] : std::vector<std::pair<int, int>>{{0, 0}, {1, 0}, {0, -1}, {255, -256}, {-77, 131}}) {
     const cd s = directSpectrum(p, 0, wx, wy);
     EXPECT_NEAR(std::abs(s), 1.0, 1e-10) << wx << "," << wy;
     EXPECT_LE(std::abs(s - naivePhasor(wx, ux) * naivePhasor(wy, uy)), 1e-10) << wx << "," << wy;

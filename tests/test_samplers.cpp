@@ -83,8 +83,7 @@ TEST(SamplerKey, GridBasedAndDeviceFamilies) {
 }
 
 TEST(SamplerKey, CanonicalKeyIsStableUnderReparsing) {
-  for (const char* key :
-       {"random", "grid", "ujitter", "jitter", "gjitter:0.25", "gjitter:0", "poisson:0.5"}) {
+  for (const char* key : {"random", "grid", "ujitter", "jitter", "gjitter:0.25", "gjitter:0", "poisson:0.5"}) {
     const SamplerSpec spec = parseSamplerKey(key);
     EXPECT_EQ(spec.key, key);  // an already canonical key is written to outputs as typed
     const SamplerSpec again = parseSamplerKey(spec.key);
@@ -130,8 +129,7 @@ TEST(SamplerKey, Errors) {
   EXPECT_NE(expectError(Exit::usage, [] { parseSamplerKey("foo"); }).find("foo"), std::string::npos);
   EXPECT_NE(expectError(Exit::usage, [] { parseSamplerKey("gjitter"); }).find("σ"), std::string::npos);
   EXPECT_NE(expectError(Exit::usage, [] { parseSamplerKey("gjitter:abc"); }).find("abc"), std::string::npos);
-  EXPECT_NE(expectError(Exit::usage, [] { parseSamplerKey("random:1"); }).find("random:1"),
-            std::string::npos);
+  EXPECT_NE(expectError(Exit::usage, [] { parseSamplerKey("random:1"); }).find("random:1"), std::string::npos);
 }
 
 // ---- point counts ----------------------------------------------------------------------------------------
@@ -148,8 +146,7 @@ TEST(PointCount, Validation) {
   }
   for (const char* key : {"grid", "ujitter", "jitter", "gjitter:0.1"}) {
     SCOPED_TRACE(key);
-    const std::string message =
-        expectError(Exit::usage, [&] { validatePointCount(parseSamplerKey(key), 250); });
+    const std::string message = expectError(Exit::usage, [&] { validatePointCount(parseSamplerKey(key), 250); });
     EXPECT_NE(message.find("250"), std::string::npos) << message;
     validatePointCount(parseSamplerKey(key), 4096);
   }
@@ -177,8 +174,7 @@ TEST(Points, RandomIsUniformByChiSquare) {
   const PointSet p = generatePoints(makeRun("random", n, 3), 0, 4);
   for (int r = 0; r < p.realizations; ++r) {
     std::vector<int> count(cells * cells, 0);
-    for (int j = 0; j < n; ++j)
-      count[std::size_t(stratumOf(p.y(r, j), cells) * cells + stratumOf(p.x(r, j), cells))]++;
+    for (int j = 0; j < n; ++j) count[std::size_t(stratumOf(p.y(r, j), cells) * cells + stratumOf(p.x(r, j), cells))]++;
     const double expected = double(n) / (cells * cells);
     double chi2 = 0;
     for (int c : count) chi2 += (c - expected) * (c - expected) / expected;
@@ -401,15 +397,13 @@ TEST(Points, SameSeedIsBitwiseEqualAndRealizationsDiffer) {
     const SamplerRun run = makeRun(key, 64, 15);
     const PointSet a = generatePoints(run, 0, 3), b = generatePoints(run, 0, 3);
     EXPECT_EQ(a.xy, b.xy);
-    const std::vector<std::uint32_t> r0(a.xy.begin(), a.xy.begin() + 128),
-        r1(a.xy.begin() + 128, a.xy.begin() + 256);
+    const std::vector<std::uint32_t> r0(a.xy.begin(), a.xy.begin() + 128), r1(a.xy.begin() + 128, a.xy.begin() + 256);
     EXPECT_NE(r0, r1);
     const PointSet other = generatePoints(makeRun(key, 64, 16), 0, 3);
     EXPECT_NE(other.xy, a.xy);  // another seed, another set
   }
   // The grid is deterministic: every realization and every seed gives the same points.
-  const PointSet g = generatePoints(makeRun("grid", 64, 17), 0, 2),
-                 h = generatePoints(makeRun("grid", 64, 18), 0, 1);
+  const PointSet g = generatePoints(makeRun("grid", 64, 17), 0, 2), h = generatePoints(makeRun("grid", 64, 18), 0, 1);
   EXPECT_TRUE(std::equal(h.xy.begin(), h.xy.end(), g.xy.begin()));
   EXPECT_TRUE(std::equal(h.xy.begin(), h.xy.end(), g.xy.begin() + 128));
 }

@@ -18,8 +18,7 @@ SpectrumStats fieldOf(int k, F f) {
   s.n = 1;
   s.realizations = 1;
   const std::size_t cells = std::size_t(k) * std::size_t(k);
-  for (auto* channel : {&s.meanRe, &s.meanIm, &s.amplitude, &s.periodogram, &s.variance})
-    channel->assign(cells, 0);
+  for (auto* channel : {&s.meanRe, &s.meanIm, &s.amplitude, &s.periodogram, &s.variance}) channel->assign(cells, 0);
   for (int wy = -k / 2; wy < k / 2; ++wy)
     for (int wx = -k / 2; wx < k / 2; ++wx) {
       const double v = f(wx, wy);
@@ -166,8 +165,7 @@ TEST(RadialAverage, CountsCoverEveryFrequencyInsideTheLastRing) {
 }
 
 TEST(RadialAverage, RadiallySymmetricFieldHitsTheAnisotropyFloor) {
-  const auto rows =
-      radialAverage(fieldOf(64, [](int wx, int wy) { return 1.0 + double(ringOf(wx, wy)) / 7; }));
+  const auto rows = radialAverage(fieldOf(64, [](int wx, int wy) { return 1.0 + double(ringOf(wx, wy)) / 7; }));
   for (std::size_t r = 1; r < rows.size(); ++r) {
     const double v = 1.0 + double(r) / 7;
     EXPECT_EQ(rows[r].periodogram, v) << "ring " << r;  // Welford's mean of equal values is exact

@@ -37,7 +37,8 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
   return [=, &global] {
     const Experiment ex = loadExperiment(*file);
-    const std::filesystem::path outDir = out->empty() ? std::filesystem::path("results") / ex.name : std::filesystem::path(*out);
+    const std::filesystem::path outDir =
+        out->empty() ? std::filesystem::path("results") / ex.name : std::filesystem::path(*out);
     ensureWritableDir(outDir);
     int code = withContext(global, [&](vk::Context& ctx) {
       nlohmann::json runs = nlohmann::json::array();
@@ -63,14 +64,14 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
                                                  {"experiment", ex.name},
                                                  {"description", ex.description},
                                                  {"device", deviceJson(ctx.info)},
-      {"host", hostJson()},
+                                                 {"host", hostJson()},
                                                  {"runs", runs}});
       return passed ? 0 : int(Exit::checkFailed);
     });
     if (code != 0 || ex.plotScript.empty() || *noPlot) return code;
     const std::string png = (outDir / (ex.name + ".png")).string();
-    const std::string command = quoted(pythonInterpreter()) + " " + quoted(ex.plotScript.string()) + " " +
-                                quoted(png) + " " + quoted(outDir.string()) + " --title " + quoted(ex.plotTitle);
+    const std::string command = quoted(pythonInterpreter()) + " " + quoted(ex.plotScript.string()) + " " + quoted(png) +
+                                " " + quoted(outDir.string()) + " --title " + quoted(ex.plotTitle);
     const int status = std::system(command.c_str());
     if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
       throw Error(Exit::plot, "plot script failed (" + command + "); the data files are written");

@@ -19,8 +19,8 @@ const char* kNormalization =
     "variance = N (V(Re S) + V(Im S)), unbiased (M - 1); pixel (x, y) <-> w = (x - K/2, y - K/2)";
 
 nlohmann::json samplerJson(const SamplerRun& run) {
-  nlohmann::json j = {{"key", run.spec.key}, {"n", run.n}, {"seed", run.seed},
-                      {"generated_on", run.spec.onGpu() ? "device" : "host"}};
+  nlohmann::json j = {
+      {"key", run.spec.key}, {"n", run.n}, {"seed", run.seed}, {"generated_on", run.spec.onGpu() ? "device" : "host"}};
   if (run.spec.family == Family::gjitter) j["sigma_fraction_of_spacing"] = run.spec.sigma;
   if (run.spec.family == Family::poisson) {
     j["relative_radius"] = run.spec.poissonRadius;
@@ -74,7 +74,7 @@ nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
       {"outputs", {{"exr", job.stem + ".exr"}, {"radial_csv", job.stem + ".radial.csv"}}},
   };
   const std::vector<std::string> comments = {
-      "stochspec " + std::string(STOCHSPEC_VERSION) + " (" + STOCHSPEC_GIT_COMMIT + ")",
+      "stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")",
       "label: " + job.label,
       "sampler: " + job.run.spec.key + "  n: " + std::to_string(job.run.n) + "  realizations: " + std::to_string(m) +
           "  k: " + std::to_string(options.k) + "  seed: " + std::to_string(job.run.seed),
@@ -126,7 +126,8 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
     job.stem = stemForKey(job.run.spec.key);
     job.label = job.run.spec.key;
     ensureWritableDir(job.outDir);
-    if (!job.dumpPoints.empty()) ensureWritableDir(job.dumpPoints.parent_path().empty() ? "." : job.dumpPoints.parent_path());
+    if (!job.dumpPoints.empty())
+      ensureWritableDir(job.dumpPoints.parent_path().empty() ? "." : job.dumpPoints.parent_path());
     return withContext(global, [&](vk::Context& ctx) {
       nlohmann::json manifest = runSpectrumJob(ctx, job);
       return manifest["check"]["passed"].get<bool>() ? 0 : int(Exit::checkFailed);

@@ -9,13 +9,13 @@ namespace stochspec {
 // Exit codes (documented in README.md, "Exit codes").
 enum class Exit : int {
   ok = 0,
-  internal = 1,      // a bug or an unexpected failure
-  usage = 2,         // bad command line or bad value in an experiment
-  input = 3,         // unreadable or malformed input file (TOML, points)
-  output = 4,        // output folder or file cannot be written
-  noDevice = 5,      // no usable Vulkan device / driver failure
-  checkFailed = 6,   // a GPU result disagreed with its CPU reference
-  plot = 7,          // the results were written but the plot script failed
+  internal = 1,     // a bug or an unexpected failure
+  usage = 2,        // bad command line or bad value in an experiment
+  input = 3,        // unreadable or malformed input file (TOML, points)
+  output = 4,       // output folder or file cannot be written
+  noDevice = 5,     // no usable Vulkan device / driver failure
+  checkFailed = 6,  // a GPU result disagreed with its CPU reference
+  plot = 7,         // the results were written but the plot script failed
 };
 
 class Error : public std::runtime_error {

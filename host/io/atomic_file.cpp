@@ -66,8 +66,7 @@ void writeTextFile(const fs::path& path, const std::string& text) {
   const int writeErr = errno;
   // fclose flushes: its failure (e.g. a full disk) is a write failure too.
   if (std::fclose(f) != 0 || !wrote)
-    throw Error(Exit::output,
-                "cannot write " + path.string() + ": " + std::strerror(wrote ? errno : writeErr));
+    throw Error(Exit::output, "cannot write " + path.string() + ": " + std::strerror(wrote ? errno : writeErr));
   file.commit();
 }
 

@@ -49,7 +49,8 @@ Experiment loadExperiment(const std::filesystem::path& path) {
   try {
     root = toml::parse_file(file);
   } catch (const toml::parse_error& e) {
-    if (e.source().begin.line == 0) throw Error(Exit::input, "cannot read experiment " + file + ": " + std::string(e.description()));
+    if (e.source().begin.line == 0)
+      throw Error(Exit::input, "cannot read experiment " + file + ": " + std::string(e.description()));
     throw Error(Exit::input, file, long(e.source().begin.line), std::string(e.description()));
   }
   Experiment ex;
@@ -61,11 +62,17 @@ Experiment loadExperiment(const std::filesystem::path& path) {
   const long long m = integer(root, "realizations", 20, file);
   const long long seed = integer(root, "seed", 1, file);
   try {
-    validateGrid(k, m);
+    validateGrid(k, 1);
   } catch (const Error& e) {
-    throw Error(Exit::usage, file, line(root.get("k") ? root.get("k") : root.get("realizations"), root), e.what());
+    throw Error(Exit::usage, file, line(root.get("k"), root), e.what());
   }
-  if (seed < 0 || seed > 0xffffffffLL) throw Error(Exit::usage, file, line(root.get("seed"), root), "'seed' must be in [0, 2^32)");
+  try {
+    validateGrid(2, m);
+  } catch (const Error& e) {
+    throw Error(Exit::usage, file, line(root.get("realizations"), root), e.what());
+  }
+  if (seed < 0 || seed > 0xffffffffLL)
+    throw Error(Exit::usage, file, line(root.get("seed"), root), "'seed' must be in [0, 2^32)");
   ex.k = int(k);
 
   const toml::array* runs = root["spectrum"].as_array();
@@ -99,7 +106,8 @@ Experiment loadExperiment(const std::filesystem::path& path) {
     if (script.empty()) throw Error(Exit::usage, file, line(nullptr, *plot), "[plot] needs 'script'");
     ex.plotScript = path.parent_path() / script;
     if (!std::filesystem::exists(ex.plotScript))
-      throw Error(Exit::usage, file, line(plot->get("script"), *plot), "plot script not found: " + ex.plotScript.string());
+      throw Error(Exit::usage, file, line(plot->get("script"), *plot),
+                  "plot script not found: " + ex.plotScript.string());
     ex.plotTitle = text(*plot, "title", ex.name, file);
   }
   return ex;

@@ -9,6 +9,9 @@
 
 namespace stochspec {
 
+// The commit the binary was built from ("-dirty" with local changes); generated at build time.
+extern const char* const kGitCommit;
+
 // {"name", "version", "commit"}
 nlohmann::json toolJson();
 // {"name", "type", "driver", "driver_info", "api"}

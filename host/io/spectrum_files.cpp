@@ -1,5 +1,6 @@
 #include "io/spectrum_files.h"
 
+#include <Iex.h>
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -7,8 +8,6 @@
 #include <ImfIntAttribute.h>
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
-
-#include <Iex.h>
 
 #include <array>
 #include <cinttypes>
@@ -29,8 +28,7 @@ constexpr const char* kNormalizationAttr = "stochspec.normalization";
 constexpr const char* kNAttr = "stochspec.n";
 constexpr const char* kRealizationsAttr = "stochspec.realizations";
 
-constexpr std::array<const char*, 5> kChannels = {"mean.re", "mean.im", "amplitude", "periodogram",
-                                                  "variance"};
+constexpr std::array<const char*, 5> kChannels = {"mean.re", "mean.im", "amplitude", "periodogram", "variance"};
 
 // The channels in kChannels order, so writer and reader cannot disagree on which vector is which.
 template <class Stats>
@@ -45,8 +43,7 @@ void writeSpectrumExr(const fs::path& path, const SpectrumStats& stats) {
   const auto channels = channelsOf(stats);
   for (const auto* channel : channels)
     if (stats.k <= 0 || channel->size() != cells)
-      throw Error(Exit::internal,
-                  "writeSpectrumExr: channel size does not match K = " + std::to_string(stats.k));
+      throw Error(Exit::internal, "writeSpectrumExr: channel size does not match K = " + std::to_string(stats.k));
 
   // OpenEXR stores float; convert every channel first (the buffers must outlive writePixels).
   std::array<std::vector<float>, 5> pixels;
@@ -85,9 +82,8 @@ SpectrumStats readSpectrumExr(const fs::path& path) {
     const int width = window.max.x - window.min.x + 1;
     const int height = window.max.y - window.min.y + 1;
     if (width != height || width % 2 != 0)
-      throw Error(Exit::input, path.string() + ": not a stochspec spectrum (data window " +
-                                   std::to_string(width) + "x" + std::to_string(height) +
-                                   ", expected K x K with K even)");
+      throw Error(Exit::input, path.string() + ": not a stochspec spectrum (data window " + std::to_string(width) +
+                                   "x" + std::to_string(height) + ", expected K x K with K even)");
     const auto* n = header.findTypedAttribute<Imf::IntAttribute>(kNAttr);
     const auto* m = header.findTypedAttribute<Imf::IntAttribute>(kRealizationsAttr);
     if (!n || !m)
@@ -110,8 +106,7 @@ SpectrumStats readSpectrumExr(const fs::path& path) {
     in.readPixels(window.min.y, window.max.y);
 
     const auto channels = channelsOf(s);
-    for (std::size_t c = 0; c < kChannels.size(); ++c)
-      channels[c]->assign(pixels[c].begin(), pixels[c].end());
+    for (std::size_t c = 0; c < kChannels.size(); ++c) channels[c]->assign(pixels[c].begin(), pixels[c].end());
   } catch (const Iex::BaseExc& e) {
     throw Error(Exit::input, "cannot read " + path.string() + ": " + e.what());
   }

@@ -33,10 +33,18 @@ void recordSampler(vk::Context& ctx, const SamplerStage& stage, VkCommandBuffer 
   push.k = std::uint32_t(gridSide(run.n));
   push.sigma = float(run.spec.sigma);
   switch (run.spec.family) {
-    case Family::grid: push.family = gpu::kStratGrid; break;
-    case Family::ujitter: push.family = gpu::kStratUJitter; break;
-    case Family::jitter: push.family = gpu::kStratJitter; break;
-    default: push.family = gpu::kStratGJitter; break;
+    case Family::grid:
+      push.family = gpu::kStratGrid;
+      break;
+    case Family::ujitter:
+      push.family = gpu::kStratUJitter;
+      break;
+    case Family::jitter:
+      push.family = gpu::kStratJitter;
+      break;
+    default:
+      push.family = gpu::kStratGJitter;
+      break;
   }
   const vk::Program& program = run.spec.family == Family::random ? stage.random : stage.stratified;
   std::uint32_t groups = (push.n + gpu::kSamplerGroup - 1) / gpu::kSamplerGroup;

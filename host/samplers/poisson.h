@@ -11,7 +11,7 @@ namespace stochspec {
 double poissonMinDistance(int n, double relativeRadius);
 
 // Writes n points (fixed point, interleaved) of one realization. Candidates are the counter-based words
-// randomWords(seed, realization, attempt, 1), so the set is a pure function of (seed, realization).
+// randomWords(seed, realization, attempt, 1 + pass), so the set is a pure function of (seed, realization).
 // Throws Error(Exit::usage) if the disk cannot be filled within a bounded number of attempts.
 void poissonDisk(const SamplerRun& run, std::uint32_t realization, std::uint32_t* out);
 

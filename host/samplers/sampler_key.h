@@ -9,19 +9,25 @@ namespace stochspec {
 
 enum class Family { random, grid, ujitter, jitter, gjitter, poisson };
 
+inline constexpr double kDefaultPoissonRadius = 0.75;
+
 struct SamplerSpec {
   Family family = Family::random;
-  double sigma = 0;           // gjitter: σ as a fraction of the grid spacing 1/√N
-  double poissonRadius = 0;   // poisson: minimum distance as a fraction of the densest (hexagonal) packing's
-  std::string key;            // canonical key, as written to outputs
+  double sigma = 0;          // gjitter: σ as a fraction of the grid spacing 1/√N
+  double poissonRadius = 0;  // poisson: minimum distance as a fraction of the densest (hexagonal) packing's
+  std::string key;           // canonical key, as written to outputs
 
-  bool gridBased() const { return family == Family::grid || family == Family::ujitter ||
-                                  family == Family::jitter || family == Family::gjitter; }
+  bool gridBased() const {
+    return family == Family::grid || family == Family::ujitter || family == Family::jitter || family == Family::gjitter;
+  }
   bool onGpu() const { return family != Family::poisson; }
 };
 
 // Throws Error(Exit::usage) for an unknown family or bad parameter.
 SamplerSpec parseSamplerKey(const std::string& key);
+
+// The key written to outputs, rebuilt from the parsed values (numbers in their shortest round-trip form).
+std::string canonicalKey(const SamplerSpec& spec);
 
 // Throws Error(Exit::usage) unless n > 0 and, for grid-based strategies, n = k².
 void validatePointCount(const SamplerSpec& spec, long long n);

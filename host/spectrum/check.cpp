@@ -51,7 +51,8 @@ CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& option
     SpectrumStats one = finalize(1, run.n, {ref});
     const std::size_t i = result.stats.index(wx, wy);
     const double meanErr = std::hypot(result.stats.meanRe[i] - one.meanRe[0], result.stats.meanIm[i] - one.meanIm[0]);
-    const double perErr = std::abs(result.stats.periodogram[i] - one.periodogram[0]) / std::max(1.0, one.periodogram[0]);
+    const double perErr =
+        std::abs(result.stats.periodogram[i] - one.periodogram[0]) / std::max(1.0, one.periodogram[0]);
     const double varErr = std::abs(result.stats.variance[i] - one.variance[0]) / std::max(1.0, one.variance[0]);
     c.meanMaxError = std::max(c.meanMaxError, meanErr);
     c.periodogramMaxError = std::max(c.periodogramMaxError, perErr);

@@ -43,29 +43,32 @@ SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const Sp
   if (!ctx.info.float64) throw Error(Exit::noDevice, "device lacks shaderFloat64 (needed for fp64 accumulation)");
   const auto k = std::uint32_t(options.k), n = std::uint32_t(run.n);
   const std::uint32_t width = k + kTileCols;  // padding: tiles may read past the last column they write
-  const std::uint64_t tableBytesPerRealization = std::uint64_t(n) * width * 8;
-  const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
-  std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>(limit / tableBytesPerRealization, 64));
-  if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
-  batch = std::min(batch, std::uint32_t(options.realizations));
-  if (batch == 0)
-    throw Error(Exit::usage, "N = " + std::to_string(n) + " needs phasor tables larger than the device's buffer "
-                             "limit for one realization");
-
-  Stage st{createSamplerStage(ctx),
-           vk::createProgram(ctx, "phasors", 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
-           vk::createProgram(ctx, "outer_product", 3, sizeof(gpu::OuterProductPush), {gpu::kOpLanes}),
-           vk::createProgram(ctx, "accumulate", 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
-  Buffer points = vk::createBuffer(ctx, std::uint64_t(batch) * n * 8, Memory::host);
-  Buffer tableX = vk::createBuffer(ctx, batch * tableBytesPerRealization, Memory::device);
-  Buffer tableY = vk::createBuffer(ctx, batch * tableBytesPerRealization, Memory::device);
+  const std::uint32_t chunk = std::min(n, gpu::kSampleChunk);
   std::vector<Region> regions = {{false, 0, k / 2 + 1, 0, k, {}, {}}};
   if (k > 2) regions.push_back({true, 0, 1, k / 2 + 1, k / 2 - 1, {}, {}});
+
+  // Realizations per submission: every buffer must fit the device's storage-buffer range (capped at 64 MiB).
+  const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
+  const std::uint64_t tableBytes = std::uint64_t(chunk) * width * 8, pointBytes = std::uint64_t(n) * 8;
+  const std::uint64_t spectrumBytes = std::uint64_t(regions[0].elements()) * 16;
+  std::uint64_t fit = limit / std::max({tableBytes, pointBytes, spectrumBytes});
+  std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
+  if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
+  if (batch == 0)
+    throw Error(Exit::usage, "N = " + std::to_string(n) + ", K = " + std::to_string(k) +
+                                 " needs buffers larger than the device's storage-buffer range for one realization");
+
+  Stage st{createSamplerStage(ctx), vk::createProgram(ctx, "phasors", 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
+           vk::createProgram(ctx, "outer_product", 3, sizeof(gpu::OuterProductPush), {gpu::kOpLanes}),
+           vk::createProgram(ctx, "accumulate", 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
+  Buffer points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
+  Buffer tableX = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
+  Buffer tableY = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
   for (Region& g : regions) {
-    g.spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * g.elements() * 8, Memory::device);
+    g.spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * g.elements() * 16, Memory::device);
     g.state = vk::createBuffer(ctx, std::uint64_t(g.elements()) * 32, Memory::device);
   }
-  vk::GpuTimer timer(ctx, 16);
+  vk::GpuTimer timer(ctx, 4 + 2 * ceilDiv(n, chunk));
 
   SpectrumResult result;
   result.batch = int(batch);
@@ -75,7 +78,8 @@ SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const Sp
     for (Region& g : regions) vk::destroyBuffer(ctx, g.spectrum), vk::destroyBuffer(ctx, g.state);
     vk::destroyBuffer(ctx, points), vk::destroyBuffer(ctx, tableX), vk::destroyBuffer(ctx, tableY);
     destroySamplerStage(ctx, st.samplers);
-    vk::destroyProgram(ctx, st.phasors), vk::destroyProgram(ctx, st.outerProduct), vk::destroyProgram(ctx, st.accumulate);
+    vk::destroyProgram(ctx, st.phasors), vk::destroyProgram(ctx, st.outerProduct),
+        vk::destroyProgram(ctx, st.accumulate);
   });
   {
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
@@ -97,23 +101,27 @@ SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const Sp
         vk::computeBarrier(cmd);
         timer.mark(cmd, "sampler");
 
-        gpu::PhasorPush phasorPush{n, width, -int(k / 2), count};
-        const std::uint32_t rows = count * n;
-        const std::uint32_t ySplit = std::min<std::uint32_t>(rows, 65535);
-        vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, ceilDiv(width, gpu::kPhasorGroup),
-                     ySplit, ceilDiv(rows, ySplit));
-        vk::computeBarrier(cmd);
-        timer.mark(cmd, "phasors");
-
-        for (Region& g : regions) {
-          gpu::OuterProductPush push{n, width, g.rowStart, g.colStart, g.rows, g.cols, count, 1.0f / float(n)};
-          const Buffer& rowTable = g.transposed ? tableX : tableY;
-          const Buffer& colTable = g.transposed ? tableY : tableX;
-          vk::dispatch(ctx, cmd, st.outerProduct, {&rowTable, &colTable, &g.spectrum}, &push,
-                       ceilDiv(g.cols, kTileCols), ceilDiv(g.rows, gpu::kOpRows), count);
+        // One pass per sample chunk: phasor tables of the chunk, then its outer product added into S (fp64).
+        for (std::uint32_t sample0 = 0; sample0 < n; sample0 += chunk) {
+          const std::uint32_t samples = std::min(chunk, n - sample0);
+          gpu::PhasorPush phasorPush{n, sample0, samples, width, -int(k / 2), count};
+          const std::uint32_t rows = count * samples;
+          const std::uint32_t ySplit = std::min<std::uint32_t>(rows, 65535);
+          vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush,
+                       ceilDiv(width, gpu::kPhasorGroup), ySplit, ceilDiv(rows, ySplit));
+          vk::computeBarrier(cmd);
+          timer.mark(cmd, "phasors");
+          for (Region& g : regions) {
+            gpu::OuterProductPush push{
+                samples, sample0 > 0 ? 1u : 0u, width, g.rowStart, g.colStart, g.rows, g.cols, count, n};
+            const Buffer& rowTable = g.transposed ? tableX : tableY;
+            const Buffer& colTable = g.transposed ? tableY : tableX;
+            vk::dispatch(ctx, cmd, st.outerProduct, {&rowTable, &colTable, &g.spectrum}, &push,
+                         ceilDiv(g.cols, kTileCols), ceilDiv(g.rows, gpu::kOpRows), count);
+          }
+          vk::computeBarrier(cmd);
+          timer.mark(cmd, "outer_product");
         }
-        vk::computeBarrier(cmd);
-        timer.mark(cmd, "outer_product");
 
         for (Region& g : regions) {
           gpu::AccumulatePush push{std::uint32_t(done), g.elements(), count};

@@ -22,14 +22,12 @@ void Welford::add(double re, double im) {
 SpectrumStats finalize(int k, int n, const std::vector<Welford>& states) {
   const std::size_t cells = std::size_t(k) * std::size_t(k);
   if (k <= 0 || states.size() != cells)
-    throw Error(Exit::internal,
-                "finalize: " + std::to_string(states.size()) + " states for K = " + std::to_string(k));
+    throw Error(Exit::internal, "finalize: " + std::to_string(states.size()) + " states for K = " + std::to_string(k));
   SpectrumStats s;
   s.k = k;
   s.n = n;
   s.realizations = int(states.front().count);
-  for (auto* channel : {&s.meanRe, &s.meanIm, &s.amplitude, &s.periodogram, &s.variance})
-    channel->assign(cells, 0.0);
+  for (auto* channel : {&s.meanRe, &s.meanIm, &s.amplitude, &s.periodogram, &s.variance}) channel->assign(cells, 0.0);
   const double nd = n;
   for (std::size_t i = 0; i < cells; ++i) {
     const Welford& w = states[i];

@@ -16,9 +16,7 @@ struct SpectrumStats {
   int realizations = 0;  // M
   std::vector<double> meanRe, meanIm, amplitude, periodogram, variance;
 
-  std::size_t index(int wx, int wy) const {
-    return std::size_t(wy + k / 2) * std::size_t(k) + std::size_t(wx + k / 2);
-  }
+  std::size_t index(int wx, int wy) const { return std::size_t(wy + k / 2) * std::size_t(k) + std::size_t(wx + k / 2); }
 };
 
 // Running Welford state for one frequency (fp64). Merging batches uses Chan's formula.

@@ -19,8 +19,10 @@ uint32_t findMemoryType(const Context& ctx, uint32_t allowed, VkMemoryPropertyFl
 
 Buffer createBuffer(Context& ctx, VkDeviceSize size, Memory memory) {
   if (size > ctx.properties.limits.maxStorageBufferRange)
-    throw Error(Exit::usage, "a buffer of " + std::to_string(size) + " bytes exceeds the device's storage buffer "
-                             "range (" + std::to_string(ctx.properties.limits.maxStorageBufferRange) + " bytes)");
+    throw Error(Exit::usage, "a buffer of " + std::to_string(size) +
+                                 " bytes exceeds the device's storage buffer "
+                                 "range (" +
+                                 std::to_string(ctx.properties.limits.maxStorageBufferRange) + " bytes)");
   Buffer b;
   b.size = size;
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
@@ -35,7 +37,8 @@ Buffer createBuffer(Context& ctx, VkDeviceSize size, Memory memory) {
   alloc.allocationSize = req.size;
   alloc.memoryTypeIndex =
       memory == Memory::host
-          ? findMemoryType(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+          ? findMemoryType(ctx, req.memoryTypeBits,
+                           VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
                            VK_MEMORY_PROPERTY_HOST_CACHED_BIT)
           : findMemoryType(ctx, req.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   VkResult result = vkAllocateMemory(ctx.device, &alloc, nullptr, &b.memory);
@@ -59,9 +62,10 @@ void computeBarrier(VkCommandBuffer cmd) {
   barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
   barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
                           VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
-  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
-                       0, 1, &barrier, 0, nullptr, 0, nullptr);
+  vkCmdPipelineBarrier(
+      cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+      VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+      &barrier, 0, nullptr, 0, nullptr);
 }
 
 }  // namespace stochspec::vk

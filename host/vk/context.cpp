@@ -17,11 +17,16 @@ const char* kNoDeviceHint =
 
 const char* typeName(VkPhysicalDeviceType type) {
   switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete-gpu";
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated-gpu";
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual-gpu";
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return "cpu";
-    default: return "other";
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return "discrete-gpu";
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return "integrated-gpu";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return "virtual-gpu";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return "cpu";
+    default:
+      return "other";
   }
 }
 
@@ -94,8 +99,9 @@ VkInstance createInstance(bool validation, Context* messengerOwner, VkDebugUtils
   std::vector<const char*> layers, extensions;
   if (validation) {
     if (!hasLayer(kValidationLayer))
-      throw Error(Exit::noDevice, "validation requested but VK_LAYER_KHRONOS_validation is not installed "
-                                  "(Debian: apt-get install vulkan-validationlayers)");
+      throw Error(Exit::noDevice,
+                  "validation requested but VK_LAYER_KHRONOS_validation is not installed "
+                  "(Debian: apt-get install vulkan-validationlayers)");
     layers.push_back(kValidationLayer);
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
@@ -141,8 +147,9 @@ int choose(const std::vector<DeviceInfo>& infos, const std::string& selector) {
     for (const auto& d : infos)
       if ((*end == '\0' && d.index == index) || (*end != '\0' && d.name.find(selector) != std::string::npos)) {
         if (!d.usable())
-          throw Error(Exit::noDevice, "device '" + d.name + "' lacks shaderInt64, VK_KHR_push_descriptor or a "
-                                      "compute queue");
+          throw Error(Exit::noDevice, "device '" + d.name +
+                                          "' lacks shaderInt64, VK_KHR_push_descriptor or a "
+                                          "compute queue");
         return d.index;
       }
     throw Error(Exit::noDevice, "no Vulkan device matches --device '" + selector + "' (see `stochspec devices`)");

@@ -27,6 +27,13 @@ SS_CONST uint kSamplerGroup = 64u;
 SS_CONST uint kPhasorGroup = 64u;
 SS_CONST uint kAccumulateGroup = 64u;
 
+// Samples per outer-product pass: phasor tables hold one chunk, so their size does not grow with N, and the
+// chunks' partial spectra are added in fp64.
+SS_CONST uint kSampleChunk = 256u;
+// Inside a chunk, fp32 sums run over blocks of kOpBlock samples before joining the chunk's sum: rounding grows
+// with the length of a sum of equal terms (a lattice alias), so two short levels keep it near 1e-7.
+SS_CONST uint kOpBlock = 16u;
+
 // Outer-product tiling: one workgroup covers kOpLanes·kOpCols columns × kOpRows rows of ω.
 SS_CONST uint kOpLanes = 64u;
 SS_CONST uint kOpCols = 8u;
@@ -38,28 +45,32 @@ struct SamplerPush {
   uint n;             // points per realization
   uint k;             // strata per axis (n = k²) for stratified families
   uint family;
-  float sigma;        // Gaussian σ as a fraction of the spacing 1/k
+  float sigma;  // Gaussian σ as a fraction of the spacing 1/k
 };
 
-// Phasor tables: table[(r·n + j)·width + f] = exp(−2πi (f + freq0)·u_j·2⁻³²), for the x and y coordinate.
+// Phasor tables of one sample chunk: table[(r·samples + i)·width + f] = exp(−2πi (f + freq0)·u·2⁻³²) for the
+// point j = sample0 + i of realization r, one table for x and one for y.
 struct PhasorPush {
-  uint n;
-  uint width;       // frequencies per table row (K plus padding)
-  int freq0;        // ω of column 0 (−K/2)
+  uint n;        // points per realization (stride of the points buffer)
+  uint sample0;  // first point of the chunk
+  uint samples;  // points in the chunk
+  uint width;    // frequencies per table row (K plus padding)
+  int freq0;     // ω of column 0 (−K/2)
   uint realizations;
 };
 
-// S over a rectangle of ω for every realization of the batch: S[r][row][col], rows/cols relative to the
-// region's origin (rowFreq0, colFreq0) in table coordinates.
+// S over a rectangle of ω for every realization of the batch: S[r][row][col] (fp64), rows and columns
+// relative to the region's origin in table coordinates. Chunk 0 stores, later chunks add.
 struct OuterProductPush {
-  uint n;
+  uint samples;     // points in this chunk
+  uint accumulate;  // 0: S = chunk sum / N; 1: S += chunk sum / N
   uint width;       // phasor table row width
   uint rowStart;    // first row, as a table column index (ωy − freq0)
   uint colStart;    // first column, as a table column index (ωx − freq0)
   uint rows;
-  uint cols;        // S is stored rows × cols per realization
+  uint cols;  // S is stored rows × cols per realization
   uint realizations;
-  float invN;
+  uint n;  // points per realization: S is normalized by 1/N
 };
 
 // Welford update of the per-frequency state with `realizations` new spectra, in order.

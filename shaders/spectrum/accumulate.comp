@@ -9,7 +9,7 @@
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint kGroup = kAccumulateGroup;
 layout(push_constant) uniform Push { AccumulatePush p; };
-layout(std430, binding = 0) readonly buffer Spectrum { vec2 spectrum[]; };
+layout(std430, binding = 0) readonly buffer Spectrum { f64vec2 spectrum[]; };
 layout(std430, binding = 1) buffer State { f64vec4 state[]; };
 
 void main() {
@@ -19,7 +19,7 @@ void main() {
   precise f64vec2 mean = st.xy;
   precise f64vec2 m2 = st.zw;
   for (uint r = 0u; r < p.realizations; ++r) {
-    precise f64vec2 x = f64vec2(spectrum[r * p.elements + e]);
+    precise f64vec2 x = spectrum[r * p.elements + e];
     precise f64vec2 d = x - mean;
     mean += d / double(p.count + r + 1u);
     m2 += d * (x - mean);

@@ -14,9 +14,10 @@ layout(std430, binding = 2) writeonly buffer TableY { vec2 tableY[]; };
 
 void main() {
   uint f = gl_GlobalInvocationID.x;
-  uint row = gl_WorkGroupID.y + gl_WorkGroupID.z * gl_NumWorkGroups.y;  // row = r·n + j
-  if (f >= p.width || row >= p.realizations * p.n) return;
-  uvec2 u = points[row];
+  uint row = gl_WorkGroupID.y + gl_WorkGroupID.z * gl_NumWorkGroups.y;  // row = r·samples + i
+  if (f >= p.width || row >= p.realizations * p.samples) return;
+  uint r = row / p.samples;
+  uvec2 u = points[r * p.n + p.sample0 + (row - r * p.samples)];
   uint w = uint(int(f) + p.freq0);  // two's complement: w·u wraps to ω·u mod 2³²
   tableX[row * p.width + f] = phasor(w * u.x);
   tableY[row * p.width + f] = phasor(w * u.y);
