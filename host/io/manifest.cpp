@@ -10,9 +10,7 @@ namespace {
 std::string gCommandLine;
 }
 
-nlohmann::json toolJson() {
-  return {{"name", "stochspec"}, {"version", STOCHSPEC_VERSION}, {"commit", kGitCommit}};
-}
+nlohmann::json toolJson() { return {{"name", "stochspec"}, {"version", STOCHSPEC_VERSION}, {"commit", kGitCommit}}; }
 
 nlohmann::json deviceJson(const vk::DeviceInfo& d) {
   return {{"name", d.name}, {"type", d.type}, {"driver", d.driver}, {"driver_info", d.driverInfo}, {"api", d.api}};

@@ -12,48 +12,44 @@ namespace {
 
 double toroidalDistance(std::uint32_t a, std::uint32_t b) { return std::abs(double(std::int32_t(a - b))) * 0x1p-32; }
 
-}  // namespace
-
-CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& options, const SpectrumResult& result) {
-  CheckResult c;
-  const int k = options.k, half = k / 2;
-  int m = options.realizations;
-
-  // Exact integer twins must agree bit for bit; gjitter's Gaussian is fp32 on the GPU.
+// Realization 0 of the device's points against the twin's: exact integer twins agree bit for bit; gjitter's
+// Gaussian is fp32 on the device.
+void checkPoints(const SamplerRun& run, const PointSet& twin, const PointSet& device, CheckResult& c) {
   const int side = std::max(1, gridSide(run.n));
   c.pointsTolerance = run.spec.family == Family::gjitter ? 1e-5 * run.spec.sigma / side + 0x1p-31 : 0.0;
-  if (double(run.n) * m > 5e7) {
-    c.skipped = "N·M > 5e7: the CPU twin would hold too many points; only realization 0's points are checked";
-    m = 1;
-  }
-  PointSet twin = generatePoints(run, 0, m);
   for (std::size_t i = 0; i < 2 * std::size_t(run.n); ++i)
-    c.pointsMaxDiff = std::max(c.pointsMaxDiff, toroidalDistance(twin.xy[i], result.points.xy[i]));
+    c.pointsMaxDiff = std::max(c.pointsMaxDiff, toroidalDistance(twin.xy[i], device.xy[i]));
   if (c.pointsMaxDiff > c.pointsTolerance) c.failures.push_back("points differ from the CPU twin");
+  c.passed = c.failures.empty();
+}
 
+}  // namespace
+
+CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, const SpectrumStats& stats) {
+  CheckResult c;
+  const int half = k / 2, m = all.realizations, n = all.n;
+  const int side = gridSide(n);
   std::vector<std::pair<int, int>> omegas = {{0, 0}, {half - 1, half - 1}, {-half, -half}, {-half, 0}, {1, 0}};
-  if (gridSide(run.n) > 0 && side < half) omegas.insert(omegas.end(), {{side, 0}, {0, side}, {-side, side}});
-  const double budget = 2e8 / (double(run.n) * m);  // direct-sum terms we are willing to spend
+  if (side > 0 && side < half) omegas.insert(omegas.end(), {{side, 0}, {0, side}, {-side, side}});
+  const double budget = 2e8 / (double(n) * m);  // direct-sum terms we are willing to spend
   const int wanted = int(std::clamp(budget, 16.0, 256.0));
   for (std::uint32_t i = 0; int(omegas.size()) < wanted; ++i) {
-    const auto w = randomWords(run.seed, 0xfffffffeu, i, 7);
+    const auto w = randomWords(seed, 0xfffffffeu, i, 7);
     omegas.push_back({int(w[0] % std::uint32_t(k)) - half, int(w[1] % std::uint32_t(k)) - half});
   }
-  if (!c.skipped.empty()) omegas.clear();
   c.frequencies = int(omegas.size());
   double worst = -1;
   for (const auto& [wx, wy] : omegas) {
     Welford ref;
     for (int r = 0; r < m; ++r) {
-      const auto s = directSpectrum(twin, r, wx, wy);
+      const auto s = directSpectrum(all, r, wx, wy);
       ref.add(s.real(), s.imag());
     }
-    SpectrumStats one = finalize(1, run.n, {ref});
-    const std::size_t i = result.stats.index(wx, wy);
-    const double meanErr = std::hypot(result.stats.meanRe[i] - one.meanRe[0], result.stats.meanIm[i] - one.meanIm[0]);
-    const double perErr =
-        std::abs(result.stats.periodogram[i] - one.periodogram[0]) / std::max(1.0, one.periodogram[0]);
-    const double varErr = std::abs(result.stats.variance[i] - one.variance[0]) / std::max(1.0, one.variance[0]);
+    SpectrumStats one = finalize(1, n, {ref});
+    const std::size_t i = stats.index(wx, wy);
+    const double meanErr = std::hypot(stats.meanRe[i] - one.meanRe[0], stats.meanIm[i] - one.meanIm[0]);
+    const double perErr = std::abs(stats.periodogram[i] - one.periodogram[0]) / std::max(1.0, one.periodogram[0]);
+    const double varErr = std::abs(stats.variance[i] - one.variance[0]) / std::max(1.0, one.variance[0]);
     c.meanMaxError = std::max(c.meanMaxError, meanErr);
     c.periodogramMaxError = std::max(c.periodogramMaxError, perErr);
     c.varianceMaxError = std::max(c.varianceMaxError, varErr);
@@ -64,6 +60,20 @@ CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& option
   if (c.periodogramMaxError > kMomentTolerance) c.failures.push_back("periodogram differs from the fp64 reference");
   if (c.varianceMaxError > kMomentTolerance) c.failures.push_back("variance differs from the fp64 reference");
   c.passed = c.failures.empty();
+  return c;
+}
+
+CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& options, const SpectrumResult& result) {
+  const int m = options.realizations;
+  if (double(run.n) * m > 5e7) {
+    CheckResult c;
+    c.skipped = "N·M > 5e7: the CPU twin would hold too many points; only realization 0's points are checked";
+    checkPoints(run, generatePoints(run, 0, 1), result.points, c);
+    return c;
+  }
+  const PointSet twin = generatePoints(run, 0, m);
+  CheckResult c = checkStatistics(twin, run.seed, options.k, result.stats);
+  checkPoints(run, twin, result.points, c);
   return c;
 }
 

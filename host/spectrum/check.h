@@ -23,6 +23,10 @@ struct CheckResult {
 // Tolerances: mean 2e-6 absolute; periodogram and variance 1e-4 · max(1, |reference|).
 inline constexpr double kMeanTolerance = 2e-6, kMomentTolerance = 1e-4;
 
+// The statistics of the points `all` (every realization) against an fp64 direct sum; `seed` picks the random ω.
+CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, const SpectrumStats& stats);
+
+// Both checks for a sampler run: the twin's points, then its statistics.
 CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& options, const SpectrumResult& result);
 
 }  // namespace stochspec

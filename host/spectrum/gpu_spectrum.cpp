@@ -28,20 +28,22 @@ struct Region {
 };
 
 struct Stage {
-  SamplerStage samplers;
   vk::Program phasors, outerProduct, accumulate;
 };
+
+// Writes the points of realizations [first, first + count) into the host-visible points buffer, or records
+// the commands that do.
+using FillPoints = std::function<void(VkCommandBuffer, std::uint32_t first, std::uint32_t count, const Buffer&)>;
 
 std::uint32_t ceilDiv(std::uint32_t a, std::uint32_t b) { return (a + b - 1) / b; }
 
 constexpr std::uint32_t kTileCols = gpu::kOpLanes * gpu::kOpCols;
 
-}  // namespace
-
-SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const SpectrumOptions& options) {
+SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& options, const FillPoints& fill,
+                       const std::function<void(VkCommandBuffer, const Buffer&)>& warmUp) {
   auto start = std::chrono::steady_clock::now();
   if (!ctx.info.float64) throw Error(Exit::noDevice, "device lacks shaderFloat64 (needed for fp64 accumulation)");
-  const auto k = std::uint32_t(options.k), n = std::uint32_t(run.n);
+  const auto k = std::uint32_t(options.k), n = std::uint32_t(pointCount);
   const std::uint32_t width = k + kTileCols;  // padding: tiles may read past the last column they write
   const std::uint32_t chunk = std::min(n, gpu::kSampleChunk);
   std::vector<Region> regions = {{false, 0, k / 2 + 1, 0, k, {}, {}}};
@@ -58,7 +60,7 @@ SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const Sp
     throw Error(Exit::usage, "N = " + std::to_string(n) + ", K = " + std::to_string(k) +
                                  " needs buffers larger than the device's storage-buffer range for one realization");
 
-  Stage st{createSamplerStage(ctx), vk::createProgram(ctx, "phasors", 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
+  Stage st{vk::createProgram(ctx, "phasors", 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
            vk::createProgram(ctx, "outer_product", 3, sizeof(gpu::OuterProductPush), {gpu::kOpLanes}),
            vk::createProgram(ctx, "accumulate", 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
   Buffer points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
@@ -72,19 +74,18 @@ SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const Sp
 
   SpectrumResult result;
   result.batch = int(batch);
-  result.points.n = run.n;
+  result.points.n = pointCount;
   const int total = options.realizations;
   ScopeExit release([&] {
     for (Region& g : regions) vk::destroyBuffer(ctx, g.spectrum), vk::destroyBuffer(ctx, g.state);
     vk::destroyBuffer(ctx, points), vk::destroyBuffer(ctx, tableX), vk::destroyBuffer(ctx, tableY);
-    destroySamplerStage(ctx, st.samplers);
     vk::destroyProgram(ctx, st.phasors), vk::destroyProgram(ctx, st.outerProduct),
         vk::destroyProgram(ctx, st.accumulate);
   });
   {
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
       for (Region& g : regions) vkCmdFillBuffer(cmd, g.state.buffer, 0, VK_WHOLE_SIZE, 0);
-      warmUpSamplerStage(ctx, st.samplers, cmd, points);
+      warmUp(cmd, points);
       gpu::PhasorPush phasorPush{};
       gpu::OuterProductPush opPush{};
       gpu::AccumulatePush accPush{};
@@ -97,7 +98,7 @@ SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const Sp
       const std::uint32_t count = std::min<std::uint32_t>(batch, std::uint32_t(total - done));
       vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
         timer.reset(cmd);
-        recordSampler(ctx, st.samplers, cmd, run, std::uint32_t(done), int(count), points);
+        fill(cmd, std::uint32_t(done), count, points);
         vk::computeBarrier(cmd);
         timer.mark(cmd, "sampler");
 
@@ -163,11 +164,36 @@ SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const Sp
         }
       vk::destroyBuffer(ctx, readback);
     }
-    result.stats = finalize(options.k, run.n, grid);
+    result.stats = finalize(options.k, pointCount, grid);
   }
   result.gpuMs = timer.totalsMs();
   result.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+}  // namespace
+
+SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const SpectrumOptions& options) {
+  SamplerStage samplers = createSamplerStage(ctx);
+  ScopeExit release([&] { destroySamplerStage(ctx, samplers); });
+  return compute(
+      ctx, run.n, options,
+      [&](VkCommandBuffer cmd, std::uint32_t first, std::uint32_t count, const Buffer& points) {
+        recordSampler(ctx, samplers, cmd, run, first, int(count), points);
+      },
+      [&](VkCommandBuffer cmd, const Buffer& points) { warmUpSamplerStage(ctx, samplers, cmd, points); });
+}
+
+SpectrumResult computeSpectrumOfPoints(vk::Context& ctx, const PointSet& given, const SpectrumOptions& options) {
+  if (given.realizations != options.realizations)
+    throw Error(Exit::internal, "computeSpectrumOfPoints: realizations do not match the options");
+  return compute(
+      ctx, given.n, options,
+      [&](VkCommandBuffer, std::uint32_t first, std::uint32_t count, const Buffer& points) {
+        const std::size_t words = 2 * std::size_t(given.n);
+        std::memcpy(points.mapped, given.xy.data() + first * words, count * words * sizeof(std::uint32_t));
+      },
+      [](VkCommandBuffer, const Buffer&) {});
 }
 
 }  // namespace stochspec

@@ -32,6 +32,9 @@ struct SpectrumResult {
 // Throws Error(Exit::usage) if the workload cannot be batched within the device limits.
 SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const SpectrumOptions& options);
 
+// The same pipeline on the user's own points (all realizations of `points`, uploaded batch by batch).
+SpectrumResult computeSpectrumOfPoints(vk::Context& ctx, const PointSet& points, const SpectrumOptions& options);
+
 // Stages that make up the spectrum computation proper (the per-realization time reported everywhere).
 inline const char* const kSpectrumStages[] = {"phasors", "outer_product", "accumulate"};
 
