@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # unit: CPU only. gpu: needs a Vulkan device (lavapipe in CI). cli: runs the stochspec binary.
-add_executable(stochspec_unit_tests test_stats.cpp test_io.cpp test_samplers.cpp test_reference.cpp test_experiment.cpp)
+add_executable(stochspec_unit_tests test_stats.cpp test_io.cpp test_samplers.cpp test_reference.cpp test_experiment.cpp
+                                    test_sampler_properties.cpp)
 target_link_libraries(stochspec_unit_tests PRIVATE stochspec_core GTest::gtest_main)
 stochspec_warnings(stochspec_unit_tests)
 gtest_discover_tests(stochspec_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -143,9 +143,18 @@ double maxPointDistance(const PointSet& a, const PointSet& b) {
   return worst;
 }
 
-// The tolerance host/spectrum/check.cpp allows gjitter (fp32 Gaussian on the device, fp64 on the host).
-double gjitterTolerance(const SamplerRun& run) {
-  return 1e-5 * run.spec.sigma / std::max(1, gridSide(run.n)) + 0x1p-31;
+// The tolerances host/spectrum/check.cpp allows samplers that use fp32 transcendentals on the device (Box–Muller,
+// the rotation of rotgrid); every other twin must agree bit for bit.
+double pointTolerance(const SamplerRun& run) {
+  switch (run.spec.family) {
+    case Family::gjitter:
+    case Family::ugjitter:
+      return 1e-5 * run.spec.sigma / std::max(1, gridSide(run.n)) + 0x1p-31;
+    case Family::rotgrid:
+      return 1e-6;
+    default:
+      return 0;
+  }
 }
 
 bool isAlias(int wx, int wy, int side) { return wx % side == 0 && wy % side == 0; }
@@ -172,8 +181,8 @@ TEST_P(GpuVsReference, PointsAndEveryFrequencyOfA512GridMatchTheFp64Reference) {
   ASSERT_EQ(res.points.realizations, m);
   const PointSet twin = generatePoints(run, 0, m);
   ASSERT_EQ(res.points.xy.size(), twin.xy.size());
-  if (run.spec.family == Family::gjitter)
-    EXPECT_LE(maxPointDistance(res.points, twin), gjitterTolerance(run));
+  if (pointTolerance(run) > 0)
+    EXPECT_LE(maxPointDistance(res.points, twin), pointTolerance(run));
   else
     EXPECT_TRUE(res.points.xy == twin.xy)
         << "device points differ from the CPU twin (max distance " << maxPointDistance(res.points, twin) << ")";
@@ -190,7 +199,9 @@ TEST_P(GpuVsReference, PointsAndEveryFrequencyOfA512GridMatchTheFp64Reference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Samplers, GpuVsReference,
-                         ::testing::Values("random", "grid", "ujitter", "jitter", "gjitter:0.1", "poisson"),
+                         ::testing::Values("random", "grid", "ujitter", "jitter", "gjitter:0.1", "poisson",
+                                           "bjitter:0.3", "ugjitter:1,0.25", "ugjitter:0.5,0", "rotgrid", "sobol.owen",
+                                           "halton", "hammersley", "lhs"),
                          testNameOf);
 
 // Grid sizes around the tiling (128 columns per workgroup) and the Hermitian mirror (K = 2 has no edge

@@ -26,65 +26,109 @@ std::string shortest(double value) {
 
 }  // namespace
 
+namespace {
+
+// Families by name; `params` is how many numbers follow the colon (poisson's one is optional).
+struct FamilyName {
+  const char* name;
+  Family family;
+  int params;
+  const char* usage;
+};
+constexpr FamilyName kFamilies[] = {
+    {"random", Family::random, 0, "random"},
+    {"grid", Family::grid, 0, "grid"},
+    {"ujitter", Family::ujitter, 0, "ujitter"},
+    {"jitter", Family::jitter, 0, "jitter"},
+    {"gjitter", Family::gjitter, 1, "gjitter:σ"},
+    {"bjitter", Family::bjitter, 1, "bjitter:σ"},
+    {"ugjitter", Family::ugjitter, 2, "ugjitter:β,σ"},
+    {"rotgrid", Family::rotgrid, 0, "rotgrid"},
+    {"sobol.owen", Family::sobolOwen, 0, "sobol.owen"},
+    {"halton", Family::halton, 0, "halton"},
+    {"hammersley", Family::hammersley, 0, "hammersley"},
+    {"lhs", Family::lhs, 0, "lhs"},
+    {"poisson", Family::poisson, 1, "poisson[:ρ]"},
+};
+
+// Spellings that name the same sampler (the randomization is always Owen scrambling).
+std::string unalias(const std::string& family) {
+  if (family == "halton.owen") return "halton";
+  if (family == "hammersley.owen") return "hammersley";
+  return family;
+}
+
+}  // namespace
+
 std::string canonicalKey(const SamplerSpec& spec) {
-  switch (spec.family) {
-    case Family::random:
-      return "random";
-    case Family::grid:
-      return "grid";
-    case Family::ujitter:
-      return "ujitter";
-    case Family::jitter:
-      return "jitter";
-    case Family::gjitter:
-      return "gjitter:" + shortest(spec.sigma);
-    case Family::poisson:
-      return spec.poissonRadius == kDefaultPoissonRadius ? "poisson" : "poisson:" + shortest(spec.poissonRadius);
+  for (const FamilyName& f : kFamilies) {
+    if (f.family != spec.family) continue;
+    switch (spec.family) {
+      case Family::gjitter:
+      case Family::bjitter:
+        return std::string(f.name) + ":" + shortest(spec.sigma);
+      case Family::ugjitter:
+        return "ugjitter:" + shortest(spec.beta) + "," + shortest(spec.sigma);
+      case Family::poisson:
+        return spec.poissonRadius == kDefaultPoissonRadius ? "poisson" : "poisson:" + shortest(spec.poissonRadius);
+      default:
+        return f.name;
+    }
   }
   return "";
 }
 
 std::vector<std::string> knownFamilies() {
-  return {"random", "grid", "ujitter", "jitter", "gjitter:SIGMA", "poisson[:RHO]"};
+  std::vector<std::string> names;
+  for (const FamilyName& f : kFamilies) names.push_back(f.usage);
+  return names;
 }
 
 SamplerSpec parseSamplerKey(const std::string& key) {
-  size_t colon = key.find(':');
-  std::string family = key.substr(0, colon);
-  bool hasParam = colon != std::string::npos;
-  std::string param = hasParam ? key.substr(colon + 1) : "";
-  SamplerSpec spec;
-  auto noParam = [&] {
-    if (hasParam) throw Error(Exit::usage, "sampler '" + key + "' takes no parameter");
-  };
-  if (family == "random") {
-    noParam();
-    spec.family = Family::random;
-  } else if (family == "grid") {
-    noParam();
-    spec.family = Family::grid;
-  } else if (family == "ujitter") {
-    noParam();
-    spec.family = Family::ujitter;
-  } else if (family == "jitter") {
-    noParam();
-    spec.family = Family::jitter;
-  } else if (family == "gjitter") {
-    if (!hasParam) throw Error(Exit::usage, "sampler 'gjitter' needs σ, e.g. gjitter:0.1");
-    spec.family = Family::gjitter;
-    spec.sigma = parseNumber(key, param);
-    if (spec.sigma < 0) throw Error(Exit::usage, "sampler '" + key + "': σ must be ≥ 0");
-  } else if (family == "poisson") {
-    spec.family = Family::poisson;
-    spec.poissonRadius = hasParam ? parseNumber(key, param) : kDefaultPoissonRadius;
-    if (spec.poissonRadius <= 0 || spec.poissonRadius > 0.75)
-      throw Error(Exit::usage, "sampler '" + key +
-                                   "': relative radius must be in (0, 0.75] (dart throwing "
-                                   "jams near 0.78)");
-  } else {
+  const size_t colon = key.find(':');
+  const std::string name = unalias(key.substr(0, colon));
+  std::vector<double> values;
+  if (colon != std::string::npos) {
+    for (size_t start = colon + 1;;) {
+      const size_t comma = key.find(',', start);
+      values.push_back(parseNumber(key, key.substr(start, comma == std::string::npos ? comma : comma - start)));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  const FamilyName* found = nullptr;
+  for (const FamilyName& f : kFamilies)
+    if (name == f.name) found = &f;
+  if (!found) {
     std::string known;
     for (const auto& f : knownFamilies()) known += (known.empty() ? "" : ", ") + f;
     throw Error(Exit::usage, "unknown sampler '" + key + "' (known: " + known + ")");
+  }
+  const bool optional = found->family == Family::poisson;
+  if (int(values.size()) != found->params && !(optional && values.empty()))
+    throw Error(Exit::usage, "sampler '" + key + "': expected " + found->usage);
+  SamplerSpec spec;
+  spec.family = found->family;
+  switch (spec.family) {
+    case Family::gjitter:
+    case Family::bjitter:
+      spec.sigma = values[0];
+      if (spec.sigma < 0) throw Error(Exit::usage, "sampler '" + key + "': σ must be ≥ 0");
+      break;
+    case Family::ugjitter:
+      spec.beta = values[0], spec.sigma = values[1];
+      if (spec.beta < 0 || spec.beta > 1) throw Error(Exit::usage, "sampler '" + key + "': β must be in [0, 1]");
+      if (spec.sigma < 0) throw Error(Exit::usage, "sampler '" + key + "': σ must be ≥ 0");
+      break;
+    case Family::poisson:
+      spec.poissonRadius = values.empty() ? kDefaultPoissonRadius : values[0];
+      if (spec.poissonRadius <= 0 || spec.poissonRadius > 0.75)
+        throw Error(Exit::usage, "sampler '" + key +
+                                     "': relative radius must be in (0, 0.75] (dart throwing jams "
+                                     "near 0.78)");
+      break;
+    default:
+      break;
   }
   spec.key = canonicalKey(spec);
   return spec;

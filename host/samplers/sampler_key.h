@@ -1,4 +1,5 @@
-// Sampler keys: family[:params], e.g. `random`, `grid`, `ujitter`, `jitter`, `gjitter:0.1`, `poisson:0.75`.
+// Sampler keys: family[:params], e.g. `random`, `jitter`, `gjitter:0.1`, `ugjitter:1,0.25`, `sobol.owen`,
+// `poisson:0.7`. Numbers are written back in their shortest round-trip form (canonicalKey).
 #pragma once
 
 #include <cstdint>
@@ -7,18 +8,39 @@
 
 namespace stochspec {
 
-enum class Family { random, grid, ujitter, jitter, gjitter, poisson };
+enum class Family {
+  random,
+  grid,
+  ujitter,
+  jitter,
+  gjitter,
+  bjitter,
+  ugjitter,
+  rotgrid,
+  sobolOwen,
+  halton,
+  hammersley,
+  lhs,
+  poisson
+};
 
 inline constexpr double kDefaultPoissonRadius = 0.75;
 
 struct SamplerSpec {
   Family family = Family::random;
-  double sigma = 0;          // gjitter: σ as a fraction of the grid spacing 1/√N
+  double sigma = 0;          // gjitter, bjitter, ugjitter: σ as a fraction of the grid spacing 1/√N
+  double beta = 0;           // ugjitter: the fraction of one uniform grid shift applied per realization
   double poissonRadius = 0;  // poisson: minimum distance as a fraction of the densest (hexagonal) packing's
   std::string key;           // canonical key, as written to outputs
 
   bool gridBased() const {
-    return family == Family::grid || family == Family::ujitter || family == Family::jitter || family == Family::gjitter;
+    return family == Family::grid || family == Family::ujitter || family == Family::jitter ||
+           family == Family::gjitter || family == Family::bjitter || family == Family::ugjitter ||
+           family == Family::rotgrid;
+  }
+  bool sequence() const {
+    return family == Family::sobolOwen || family == Family::halton || family == Family::hammersley ||
+           family == Family::lhs;
   }
   bool onGpu() const { return family != Family::poisson; }
 };

@@ -13,10 +13,19 @@ using uint = std::uint32_t;
 #endif
 
 // Sampler families of the stratified shader (samplers/stratified.comp).
-SS_CONST uint kStratGrid = 0u;     // cell centres
-SS_CONST uint kStratUJitter = 1u;  // the whole grid shifted by one uniform toroidal offset per realization
-SS_CONST uint kStratJitter = 2u;   // one uniform point per stratum
-SS_CONST uint kStratGJitter = 3u;  // cell centres + Gaussian offsets (σ × spacing), wrapped
+SS_CONST uint kStratGrid = 0u;      // cell centres
+SS_CONST uint kStratUJitter = 1u;   // the whole grid shifted by one uniform toroidal offset per realization
+SS_CONST uint kStratJitter = 2u;    // one uniform point per stratum
+SS_CONST uint kStratGJitter = 3u;   // cell centres + Gaussian offsets (σ × spacing), wrapped
+SS_CONST uint kStratBJitter = 4u;   // cell centres + uniform offsets in [−σ, σ) × spacing per axis, wrapped
+SS_CONST uint kStratUGJitter = 5u;  // grid shifted by β × one uniform offset per realization, then Gaussian σ
+SS_CONST uint kStratRotGrid = 6u;   // the grid rotated by one random angle and shifted, per realization
+
+// Index-based families of samplers/sequences.comp.
+SS_CONST uint kSeqSobolOwen = 0u;   // Sobol (0, 2)-sequence, Owen scrambled per realization
+SS_CONST uint kSeqHalton = 1u;      // Halton bases 2, 3, Owen scrambled per realization
+SS_CONST uint kSeqHammersley = 2u;  // (i/N, radical inverse of i), Owen scrambled per realization
+SS_CONST uint kSeqLhs = 3u;         // Latin hypercube: x in stratum j, y in stratum π(j), jittered
 
 // Counter-based random numbers: value = hash(seed, realization, sample, dimension). A draw made once per
 // realization (e.g. the shift of uniform jitter) uses this sample index.
@@ -39,13 +48,18 @@ SS_CONST uint kOpLanes = 64u;
 SS_CONST uint kOpCols = 8u;
 SS_CONST uint kOpRows = 4u;
 
+// Scales are doubles computed once on the host (passed as two 32-bit halves), so that the device and its CPU
+// twin multiply by the same value: offsets that need no transcendental function then agree bit for bit.
 struct SamplerPush {
   uint seed;
   uint realization0;  // global index of the first realization in this batch
   uint n;             // points per realization
   uint k;             // strata per axis (n = k²) for stratified families
   uint family;
-  float sigma;  // Gaussian σ as a fraction of the spacing 1/k
+  uint jitterLo;  // σ/k: per-sample offset scale (gjitter, bjitter, ugjitter)
+  uint jitterHi;
+  uint shiftLo;  // β/k: shift scale of ugjitter
+  uint shiftHi;
 };
 
 // Phasor tables of one sample chunk: table[(r·samples + i)·width + f] = exp(−2πi (f + freq0)·u·2⁻³²) for the
