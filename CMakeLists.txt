@@ -34,9 +34,16 @@ add_custom_target(stochspec_git_commit
 stochspec_add_shaders(stochspec_shaders
   shaders/samplers/stratified.comp
   shaders/samplers/random.comp
-  shaders/spectrum/phasors.comp
-  shaders/spectrum/outer_product.comp
-  shaders/spectrum/accumulate.comp
+  shaders/samplers/sequences.comp
+  # Precision variants (shaders/common/precision.glsl; README, "Precision modes").
+  "shaders/spectrum/phasors.comp|phasors_exact32"
+  "shaders/spectrum/phasors.comp|phasors_naive32|SS_NAIVE"
+  "shaders/spectrum/phasors.comp|phasors_fp64|SS_TABLE64"
+  "shaders/spectrum/outer_product.comp|outer_product_s32"
+  "shaders/spectrum/outer_product.comp|outer_product_s64|SS_SPECTRUM64"
+  "shaders/spectrum/outer_product.comp|outer_product_fp64|SS_TABLE64+SS_SPECTRUM64"
+  "shaders/spectrum/accumulate.comp|accumulate_s32"
+  "shaders/spectrum/accumulate.comp|accumulate_s64|SS_SPECTRUM64"
 )
 
 add_library(stochspec_core STATIC
@@ -58,6 +65,8 @@ add_library(stochspec_core STATIC
   host/io/points_file.cpp
   host/io/manifest.cpp
   host/io/experiment.cpp
+  host/theory/jitter_theory.cpp
+  host/theory/theory_experiment.cpp
   ${git_commit_cpp}
 )
 add_dependencies(stochspec_core stochspec_git_commit)
@@ -73,6 +82,9 @@ add_executable(stochspec
   host/app/cmd_devices.cpp
   host/app/cmd_spectrum.cpp
   host/app/cmd_run.cpp
+  host/app/cmd_analyze.cpp
+  host/app/cmd_points.cpp
+  host/app/cmd_theory.cpp
 )
 target_link_libraries(stochspec PRIVATE stochspec_core)
 stochspec_warnings(stochspec)

@@ -1,20 +1,35 @@
 # Compiles GLSL compute shaders to SPIR-V at build time (includes tracked through glslang's depfile) and
 # embeds every module into a static library, so the binary runs from anywhere.
-#   stochspec_add_shaders(<target> <file.comp>...)
-# Generated: embedded_shaders.cpp with a table {name, words, count}; name is the file stem ("outer_product").
+#   stochspec_add_shaders(<target> <item>...)   item: file.comp, or "file.comp|name|DEF1+DEF2" for a variant
+# Generated: embedded_shaders.cpp with a table {name, words, count}; name is the file stem ("outer_product")
+# or the variant's name.
 function(stochspec_add_shaders target)
   set(spv_files)
   set(names)
-  foreach(src IN LISTS ARGN)
+  foreach(item IN LISTS ARGN)
+    string(REPLACE "|" ";" parts "${item}")
+    list(GET parts 0 src)
     get_filename_component(name ${src} NAME_WE)
+    set(defines)
+    list(LENGTH parts count)
+    if(count GREATER 1)
+      list(GET parts 1 name)
+    endif()
+    if(count GREATER 2)
+      list(GET parts 2 defs)
+      string(REPLACE "+" ";" defs "${defs}")
+      foreach(d IN LISTS defs)
+        list(APPEND defines -D${d})
+      endforeach()
+    endif()
     set(spv ${CMAKE_CURRENT_BINARY_DIR}/shaders/${name}.spv)
     set(dep ${CMAKE_CURRENT_BINARY_DIR}/shaders/${name}.d)
     add_custom_command(
       OUTPUT ${spv}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders
-      COMMAND ${GLSLANG_VALIDATOR} --quiet -V --target-env vulkan1.2
+      COMMAND ${GLSLANG_VALIDATOR} --quiet -V --target-env vulkan1.2 ${defines}
               -I${CMAKE_SOURCE_DIR}/shaders/common --depfile ${dep} -o ${spv} ${CMAKE_SOURCE_DIR}/${src}
-      MAIN_DEPENDENCY ${CMAKE_SOURCE_DIR}/${src}
+      DEPENDS ${CMAKE_SOURCE_DIR}/${src}
       DEPFILE ${dep}
       COMMENT "glslang ${src}"
       VERBATIM)

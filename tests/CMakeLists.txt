@@ -3,17 +3,17 @@ include(GoogleTest)
 
 # unit: CPU only. gpu: needs a Vulkan device (lavapipe in CI). cli: runs the stochspec binary.
 add_executable(stochspec_unit_tests test_stats.cpp test_io.cpp test_samplers.cpp test_reference.cpp test_experiment.cpp
-                                    test_sampler_properties.cpp)
+                                    test_sampler_properties.cpp test_points_file.cpp test_theory.cpp)
 target_link_libraries(stochspec_unit_tests PRIVATE stochspec_core GTest::gtest_main)
 stochspec_warnings(stochspec_unit_tests)
 gtest_discover_tests(stochspec_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(stochspec_gpu_tests test_gpu_spectrum.cpp)
+add_executable(stochspec_gpu_tests test_gpu_spectrum.cpp test_theory_gpu.cpp)
 target_link_libraries(stochspec_gpu_tests PRIVATE stochspec_core GTest::gtest_main)
 stochspec_warnings(stochspec_gpu_tests)
 gtest_discover_tests(stochspec_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT STOCHSPEC_VALIDATION=1 DISCOVERY_TIMEOUT 60)
 
-add_executable(stochspec_cli_tests test_cli.cpp)
+add_executable(stochspec_cli_tests test_cli.cpp test_cli_points.cpp test_theory_cli.cpp)
 target_link_libraries(stochspec_cli_tests PRIVATE stochspec_core GTest::gtest_main)
 target_compile_definitions(stochspec_cli_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>"
                            STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -10,6 +10,7 @@
 #include "io/spectrum_files.h"
 #include "samplers/poisson.h"
 #include "spectrum/check.h"
+#include "theory/jitter_theory.h"
 
 namespace stochspec {
 namespace {
@@ -32,14 +33,8 @@ nlohmann::json samplerJson(const SamplerRun& run) {
 
 }  // namespace
 
-nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
-  SpectrumOptions options = job.options;
-  options.keepAllPoints = !job.dumpPoints.empty();
-  Progress progress(job.stem);
-  options.progress = [&progress](int done, int total) { progress.update(done, total); };
-  SpectrumResult result = computeSpectrum(ctx, job.run, options);
-  CheckResult check = checkAgainstCpu(job.run, options, result);
-
+nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out, const SpectrumOptions& options,
+                                    const SpectrumResult& result, const CheckResult& check) {
   double spectrumMs = 0;
   for (const char* stage : kSpectrumStages) spectrumMs += result.gpuMs.count(stage) ? result.gpuMs.at(stage) : 0;
   const int m = options.realizations;
@@ -48,9 +43,9 @@ nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
       {"command", commandLine()},
       {"device", deviceJson(ctx.info)},
       {"host", hostJson()},
-      {"label", job.label},
-      {"sampler", samplerJson(job.run)},
-      {"config", {{"k", options.k}, {"realizations", m}, {"batch", result.batch}, {"precision", "exact32"}}},
+      {"label", out.label},
+      {out.originKey, out.origin},
+      {"config", {{"k", options.k}, {"realizations", m}, {"batch", result.batch}, {"precision", precisionName(options.precision)}}},
       {"normalization", kNormalization},
       {"timings",
        {{"gpu_ms", result.gpuMs},
@@ -71,24 +66,44 @@ nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
         {"worst_frequency", check.worstFrequency},
         {"failures", check.failures},
         {"skipped", check.skipped}}},
-      {"outputs", {{"exr", job.stem + ".exr"}, {"radial_csv", job.stem + ".radial.csv"}}},
+      {"outputs", {{"exr", out.stem + ".exr"}, {"radial_csv", out.stem + ".radial.csv"}}},
   };
   const std::vector<std::string> comments = {
       "stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")",
-      "label: " + job.label,
-      "sampler: " + job.run.spec.key + "  n: " + std::to_string(job.run.n) + "  realizations: " + std::to_string(m) +
-          "  k: " + std::to_string(options.k) + "  seed: " + std::to_string(job.run.seed),
+      "label: " + out.label,
+      out.originComment,
       "device: " + ctx.info.name + " (" + ctx.info.driver + " " + ctx.info.driverInfo + ")",
       "command: " + commandLine(),
       "normalization: " + std::string(kNormalization),
       "rings: radius r holds |w| in [r - 1/2, r + 1/2); anisotropy_db = 10 log10(var/mean^2) of the periodogram"};
-  writeSpectrumExr(job.outDir / (job.stem + ".exr"), result.stats);
-  writeRadialCsv(job.outDir / (job.stem + ".radial.csv"), radialAverage(result.stats), comments);
-  if (!job.dumpPoints.empty()) writeUtkText(job.dumpPoints, result.points);
-  writeJsonFile(job.outDir / (job.stem + ".json"), manifest);
-  std::fprintf(stderr, "stochspec: %s: %.2f ms per realization on %s; check %s\n", job.stem.c_str(), spectrumMs / m,
+  writeSpectrumExr(out.outDir / (out.stem + ".exr"), result.stats);
+  writeRadialCsv(out.outDir / (out.stem + ".radial.csv"), radialAverage(result.stats), comments, out.extraColumns);
+  if (!out.dumpPoints.empty()) writeUtkText(out.dumpPoints, result.points);
+  writeJsonFile(out.outDir / (out.stem + ".json"), manifest);
+  std::fprintf(stderr, "stochspec: %s: %.2f ms per realization on %s; check %s\n", out.stem.c_str(), spectrumMs / m,
                ctx.info.name.c_str(), check.passed ? "passed" : "FAILED");
   return manifest;
+}
+
+nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
+  SpectrumOptions options = job.options;
+  options.keepAllPoints = !job.dumpPoints.empty();
+  Progress progress(job.stem);
+  options.progress = [&progress](int done, int total) { progress.update(done, total); };
+  SpectrumResult result = computeSpectrum(ctx, job.run, options);
+  CheckResult check = checkAgainstCpu(job.run, options, result);
+  SpectrumOutputs out;
+  out.outDir = job.outDir;
+  out.dumpPoints = job.dumpPoints;
+  out.stem = job.stem;
+  out.label = job.label;
+  out.originKey = "sampler";
+  out.origin = samplerJson(job.run);
+  out.originComment = "sampler: " + job.run.spec.key + "  n: " + std::to_string(job.run.n) +
+                      "  realizations: " + std::to_string(options.realizations) + "  k: " + std::to_string(options.k) +
+                      "  seed: " + std::to_string(job.run.seed);
+  out.extraColumns = radialTheoryColumns(job.run.spec, job.run.n, options.k);
+  return writeSpectrumOutputs(ctx, out, options, result, check);
 }
 
 Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
@@ -97,14 +112,14 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
   auto n = std::make_shared<long long>(256), m = std::make_shared<long long>(20), k = std::make_shared<long long>(512);
   auto seed = std::make_shared<std::uint32_t>(1);
   auto batch = std::make_shared<int>(0);
-  auto precision = std::make_shared<std::string>("exact32");
+  auto precision = std::make_shared<std::string>(precisionName(Precision::exact32acc64));
   auto dump = std::make_shared<std::string>(), out = std::make_shared<std::string>("results/spectrum");
   cmd->add_option("-s,--sampler", *key, "Sampler key, e.g. jitter, gjitter:0.1, poisson")->required();
   cmd->add_option("-n,--points", *n, "Points per realization")->capture_default_str();
   cmd->add_option("-m,--realizations", *m, "Realizations M")->capture_default_str();
   cmd->add_option("-r,--resolution", *k, "Frequency grid K×K (even)")->capture_default_str();
   cmd->add_option("--seed", *seed, "Seed of the counter-based random numbers")->capture_default_str();
-  cmd->add_option("--precision", *precision, "Precision mode (exact32)")->capture_default_str();
+  cmd->add_option("--precision", *precision, "Precision mode: naive32, exact32, exact32-acc64, fp64")->capture_default_str();
   cmd->add_option("--batch", *batch, "Realizations per submission (0 = automatic)")->capture_default_str();
   cmd->add_option("--dump-points", *dump, "Write the points used to FILE (UTK text)");
   cmd->add_option("--out", *out, "Output folder")->capture_default_str();
@@ -113,8 +128,7 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
     job.run.spec = parseSamplerKey(*key);
     validatePointCount(job.run.spec, *n);
     validateGrid(*k, *m);
-    if (*precision != kPrecisionModes[0])
-      throw Error(Exit::usage, "unknown precision mode '" + *precision + "' (this build implements: exact32)");
+    job.options.precision = parsePrecision(*precision);
     if (*batch < 0) throw Error(Exit::usage, "--batch must be ≥ 0");
     job.run.n = int(*n);
     job.run.seed = *seed;

@@ -6,8 +6,11 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "io/spectrum_files.h"
 #include "samplers/sampler_key.h"
+#include "spectrum/check.h"
 #include "spectrum/gpu_spectrum.h"
 #include "vk/context.h"
 
@@ -23,6 +26,9 @@ using Command = std::function<int()>;
 Command addDevicesCommand(CLI::App& app, const GlobalOptions& global);
 Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global);
 Command addRunCommand(CLI::App& app, const GlobalOptions& global);
+Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global);
+Command addPointsCommand(CLI::App& app, const GlobalOptions& global);
+Command addTheoryCommand(CLI::App& app, const GlobalOptions& global);
 
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
 // into Error(Exit::internal): a run that the layer complains about is not a clean run.
@@ -38,7 +44,20 @@ struct SpectrumJob {
 };
 nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job);
 
-// The precision modes this build implements (see README, "Precision").
-inline const char* const kPrecisionModes[] = {"exact32"};
+// What every verb that computes a spectrum writes: <stem>.exr, <stem>.radial.csv (with `extraColumns`, e.g. theory
+// curves) and <stem>.json into `outDir`, and all the points to `dumpPoints` when not empty (the result must then
+// hold them). The manifest names where the points came from under `originKey` ("sampler" for generated points,
+// "input" for the user's files); `originComment` says the same in the CSV. Returns the manifest.
+struct SpectrumOutputs {
+  std::filesystem::path outDir, dumpPoints;
+  std::string stem, label;
+  std::string originKey;
+  nlohmann::json origin;
+  std::string originComment;
+  std::vector<CsvColumn> extraColumns;
+};
+nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out, const SpectrumOptions& options,
+                                    const SpectrumResult& result, const CheckResult& check);
+
 
 }  // namespace stochspec

@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
   add(addDevicesCommand);
   add(addSpectrumCommand);
   add(addRunCommand);
+  add(addAnalyzeCommand);
+  add(addPointsCommand);
+  add(addTheoryCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

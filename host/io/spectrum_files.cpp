@@ -114,20 +114,32 @@ SpectrumStats readSpectrumExr(const fs::path& path) {
 }
 
 void writeRadialCsv(const fs::path& path, const std::vector<RadialRow>& rows,
-                    const std::vector<std::string>& comments) {
+                    const std::vector<std::string>& comments, const std::vector<CsvColumn>& extra) {
+  for (const CsvColumn& c : extra)
+    if (c.values.size() != rows.size())
+      throw Error(Exit::internal, "writeRadialCsv: column " + c.name + " has " + std::to_string(c.values.size()) +
+                                      " values for " + std::to_string(rows.size()) + " rows");
   std::string text;
   for (std::string line : comments) {
     for (char& ch : line)
       if (ch == '\n' || ch == '\r') ch = ' ';  // one comment stays one '#' line
     text += "# " + line + "\n";
   }
-  text += "radius,count,periodogram,amplitude,variance,anisotropy_db\n";
+  text += "radius,count,periodogram,amplitude,variance,anisotropy_db";
+  for (const CsvColumn& c : extra) text += "," + c.name;
+  text += "\n";
   char buf[256];
-  for (const RadialRow& r : rows) {
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const RadialRow& r = rows[i];
     // %.9g round-trips float, the precision of the device's data.
-    std::snprintf(buf, sizeof buf, "%d,%" PRId64 ",%.9g,%.9g,%.9g,%.9g\n", r.radius, r.count, r.periodogram,
+    std::snprintf(buf, sizeof buf, "%d,%" PRId64 ",%.9g,%.9g,%.9g,%.9g", r.radius, r.count, r.periodogram,
                   r.amplitude, r.variance, r.anisotropyDb);
     text += buf;
+    for (const CsvColumn& c : extra) {
+      std::snprintf(buf, sizeof buf, ",%.9g", c.values[i]);
+      text += buf;
+    }
+    text += "\n";
   }
   writeTextFile(path, text);
 }

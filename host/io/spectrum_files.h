@@ -15,9 +15,15 @@ void writeSpectrumExr(const std::filesystem::path& path, const SpectrumStats& st
 // Reads back the channels written by writeSpectrumExr (used by tests and `analyze` round trips).
 SpectrumStats readSpectrumExr(const std::filesystem::path& path);
 
+// A column appended to a radial CSV after the standard ones, one value per row (e.g. a theory curve).
+struct CsvColumn {
+  std::string name;
+  std::vector<double> values;
+};
+
 // '#'-prefixed comment lines (one per element of `comments`), then
-// radius,count,periodogram,amplitude,variance,anisotropy_db — full precision.
+// radius,count,periodogram,amplitude,variance,anisotropy_db[,extra…] — full precision.
 void writeRadialCsv(const std::filesystem::path& path, const std::vector<RadialRow>& rows,
-                    const std::vector<std::string>& comments);
+                    const std::vector<std::string>& comments, const std::vector<CsvColumn>& extra = {});
 
 }  // namespace stochspec

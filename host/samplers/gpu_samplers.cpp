@@ -102,10 +102,11 @@ PointSet samplePoints(vk::Context& ctx, const SamplerRun& run, int realizations)
   // Batches as large as the buffer range allows (capped like the spectrum's), and within the dispatch's y count.
   const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
   const std::uint64_t bytes = 8 * std::uint64_t(run.n);
-  const auto batch = int(std::min<std::uint64_t>({limit / bytes, ctx.properties.limits.maxComputeWorkGroupCount[1],
-                                                   std::uint64_t(realizations)}));
+  const auto batch = int(std::min<std::uint64_t>(
+      {limit / bytes, ctx.properties.limits.maxComputeWorkGroupCount[1], std::uint64_t(realizations)}));
   if (batch == 0)
-    throw Error(Exit::usage, "N = " + std::to_string(run.n) + " needs a larger buffer than the device's storage-buffer range");
+    throw Error(Exit::usage,
+                "N = " + std::to_string(run.n) + " needs a larger buffer than the device's storage-buffer range");
   SamplerStage stage = createSamplerStage(ctx);
   vk::Buffer points = vk::createBuffer(ctx, std::uint64_t(batch) * bytes, vk::Memory::host);
   ScopeExit release([&] {

@@ -35,6 +35,21 @@ struct Stage {
 // the commands that do.
 using FillPoints = std::function<void(VkCommandBuffer, std::uint32_t first, std::uint32_t count, const Buffer&)>;
 
+// What a precision mode compiles to: shader variants and element sizes.
+struct ModeShaders {
+  const char *phasors, *outerProduct, *accumulate;
+  std::uint64_t tableElement, spectrumElement, stateElement;  // bytes
+};
+
+ModeShaders shadersFor(Precision p) {
+  switch (p) {
+    case Precision::naive32: return {"phasors_naive32", "outer_product_s32", "accumulate_s32", 8, 8, 16};
+    case Precision::exact32: return {"phasors_exact32", "outer_product_s32", "accumulate_s32", 8, 8, 16};
+    case Precision::exact32acc64: return {"phasors_exact32", "outer_product_s64", "accumulate_s64", 8, 16, 32};
+    default: return {"phasors_fp64", "outer_product_fp64", "accumulate_s64", 16, 16, 32};
+  }
+}
+
 std::uint32_t ceilDiv(std::uint32_t a, std::uint32_t b) { return (a + b - 1) / b; }
 
 constexpr std::uint32_t kTileCols = gpu::kOpLanes * gpu::kOpCols;
@@ -42,7 +57,10 @@ constexpr std::uint32_t kTileCols = gpu::kOpLanes * gpu::kOpCols;
 SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& options, const FillPoints& fill,
                        const std::function<void(VkCommandBuffer, const Buffer&)>& warmUp) {
   auto start = std::chrono::steady_clock::now();
-  if (!ctx.info.float64) throw Error(Exit::noDevice, "device lacks shaderFloat64 (needed for fp64 accumulation)");
+  if (needsFloat64(options.precision) && !ctx.info.float64)
+    throw Error(Exit::noDevice, std::string("device lacks shaderFloat64, needed by --precision ") +
+                                    precisionName(options.precision) + " (exact32 works without it)");
+  const ModeShaders mode = shadersFor(options.precision);
   const auto k = std::uint32_t(options.k), n = std::uint32_t(pointCount);
   const std::uint32_t width = k + kTileCols;  // padding: tiles may read past the last column they write
   const std::uint32_t chunk = std::min(n, gpu::kSampleChunk);
@@ -51,8 +69,8 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
 
   // Realizations per submission: every buffer must fit the device's storage-buffer range (capped at 64 MiB).
   const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
-  const std::uint64_t tableBytes = std::uint64_t(chunk) * width * 8, pointBytes = std::uint64_t(n) * 8;
-  const std::uint64_t spectrumBytes = std::uint64_t(regions[0].elements()) * 16;
+  const std::uint64_t tableBytes = std::uint64_t(chunk) * width * mode.tableElement, pointBytes = std::uint64_t(n) * 8;
+  const std::uint64_t spectrumBytes = std::uint64_t(regions[0].elements()) * mode.spectrumElement;
   std::uint64_t fit = limit / std::max({tableBytes, pointBytes, spectrumBytes});
   std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
   if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
@@ -60,15 +78,15 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
     throw Error(Exit::usage, "N = " + std::to_string(n) + ", K = " + std::to_string(k) +
                                  " needs buffers larger than the device's storage-buffer range for one realization");
 
-  Stage st{vk::createProgram(ctx, "phasors", 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
-           vk::createProgram(ctx, "outer_product", 3, sizeof(gpu::OuterProductPush), {gpu::kOpLanes}),
-           vk::createProgram(ctx, "accumulate", 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
+  Stage st{vk::createProgram(ctx, mode.phasors, 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
+           vk::createProgram(ctx, mode.outerProduct, 3, sizeof(gpu::OuterProductPush), {gpu::kOpLanes}),
+           vk::createProgram(ctx, mode.accumulate, 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
   Buffer points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
   Buffer tableX = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
   Buffer tableY = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
   for (Region& g : regions) {
-    g.spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * g.elements() * 16, Memory::device);
-    g.state = vk::createBuffer(ctx, std::uint64_t(g.elements()) * 32, Memory::device);
+    g.spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * g.elements() * mode.spectrumElement, Memory::device);
+    g.state = vk::createBuffer(ctx, std::uint64_t(g.elements()) * mode.stateElement, Memory::device);
   }
   vk::GpuTimer timer(ctx, 4 + 2 * ceilDiv(n, chunk));
 
@@ -152,10 +170,15 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
         vkCmdCopyBuffer(cmd, g.state.buffer, readback.buffer, 1, &copy);
         vk::computeBarrier(cmd);
       });
-      const auto* s = static_cast<const double*>(readback.mapped);
+      // Welford state (mean.re, mean.im, m2.re, m2.im) per element, fp32 or fp64 by mode.
+      auto state = [&](std::size_t i, int c) {
+        return mode.stateElement == 32 ? static_cast<const double*>(readback.mapped)[4 * i + c]
+                                       : double(static_cast<const float*>(readback.mapped)[4 * i + c]);
+      };
       for (std::uint32_t row = 0; row < g.rows; ++row)
         for (std::uint32_t col = 0; col < g.cols; ++col) {
-          const double* e = s + 4 * (std::size_t(row) * g.cols + col);
+          const std::size_t i = std::size_t(row) * g.cols + col;
+          const double e[4] = {state(i, 0), state(i, 1), state(i, 2), state(i, 3)};
           int a = int(g.rowStart + row) - half, b = int(g.colStart + col) - half;  // ω along rows, columns
           int wx = g.transposed ? a : b, wy = g.transposed ? b : a;
           at(wx, wy) = {double(total), e[0], e[1], e[2], e[3]};
@@ -172,6 +195,26 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
 }
 
 }  // namespace
+
+const char* precisionName(Precision p) {
+  switch (p) {
+    case Precision::naive32: return "naive32";
+    case Precision::exact32: return "exact32";
+    case Precision::exact32acc64: return "exact32-acc64";
+    default: return "fp64";
+  }
+}
+
+Precision parsePrecision(const std::string& name) {
+  std::string known;
+  for (Precision p : kPrecisions) {
+    if (name == precisionName(p)) return p;
+    known += std::string(known.empty() ? "" : ", ") + precisionName(p);
+  }
+  throw Error(Exit::usage, "unknown precision mode '" + name + "' (known: " + known + ")");
+}
+
+bool needsFloat64(Precision p) { return p == Precision::exact32acc64 || p == Precision::fp64; }
 
 SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const SpectrumOptions& options) {
   SamplerStage samplers = createSamplerStage(ctx);

@@ -13,10 +13,23 @@
 
 namespace stochspec {
 
+// Precision modes of the spectrum stage, from cheapest to most accurate (README, "Precision modes"):
+//   naive32        phase 2π·(ω·x) rounded in fp32, driver sin/cos, fp32 sums and statistics
+//   exact32        exact phase, our fp32 polynomials, fp32 block sums, fp32 chunk sums and statistics
+//   exact32-acc64  as exact32, but chunks summed and statistics accumulated in fp64 (the default)
+//   fp64           exact phase, fp64 polynomials, fp64 outer product, fp64 statistics
+enum class Precision { naive32, exact32, exact32acc64, fp64 };
+inline constexpr Precision kPrecisions[] = {Precision::naive32, Precision::exact32, Precision::exact32acc64,
+                                            Precision::fp64};
+const char* precisionName(Precision p);
+Precision parsePrecision(const std::string& name);  // throws Error(Exit::usage)
+bool needsFloat64(Precision p);
+
 struct SpectrumOptions {
   int k = 512;                 // frequency grid K×K (even)
   int realizations = 1;        // M
   int batch = 0;               // realizations per submission; 0 = as many as the buffer limits allow (≤ 64)
+  Precision precision = Precision::exact32acc64;
   bool keepAllPoints = false;  // keep every realization's points (for --dump-points); realization 0 is always kept
   std::function<void(int done, int total)> progress;
 };

@@ -27,4 +27,42 @@ vec2 phasor(uint p) {
   return vec2(cs.x, -cs.y);
 }
 
+#ifdef SS_TABLE64  // needs fp64 (precision.glsl enables it)
+// The same in fp64: GLSL has no fp64 sin/cos, so Taylor series to a¹⁷ / a¹⁸ on [−π/4, π/4]
+// (truncation < 1e-19, below fp64 rounding).
+f64vec2 phasor64(uint p) {
+  uint q = (p + 0x20000000u) >> 30u;
+  int rem = int(p - (q << 30u));
+  double a = double(rem) * 1.4629180792671596811e-9LF;  // 2π·2⁻³²
+  double a2 = a * a;
+  double s = 1.0LF / 355687428096000.0LF;  // 1/17!
+  s = 1.0LF / 1307674368000.0LF - a2 * s;  // 1/15!
+  s = 1.0LF / 6227020800.0LF - a2 * s;
+  s = 1.0LF / 39916800.0LF - a2 * s;
+  s = 1.0LF / 362880.0LF - a2 * s;
+  s = 1.0LF / 5040.0LF - a2 * s;
+  s = 1.0LF / 120.0LF - a2 * s;
+  s = 1.0LF / 6.0LF - a2 * s;
+  s = a * (1.0LF - a2 * s);
+  double c = 1.0LF / 6402373705728000.0LF;  // 1/18!
+  c = 1.0LF / 20922789888000.0LF - a2 * c;  // 1/16!
+  c = 1.0LF / 87178291200.0LF - a2 * c;
+  c = 1.0LF / 479001600.0LF - a2 * c;
+  c = 1.0LF / 3628800.0LF - a2 * c;
+  c = 1.0LF / 40320.0LF - a2 * c;
+  c = 1.0LF / 720.0LF - a2 * c;
+  c = 1.0LF / 24.0LF - a2 * c;
+  c = 0.5LF - a2 * c;
+  c = 1.0LF - a2 * c;
+  f64vec2 cs;
+  switch (q & 3u) {
+    case 0u: cs = f64vec2(c, s); break;
+    case 1u: cs = f64vec2(-s, c); break;
+    case 2u: cs = f64vec2(-c, -s); break;
+    default: cs = f64vec2(s, -c); break;
+  }
+  return f64vec2(cs.x, -cs.y);
+}
+#endif
+
 #endif

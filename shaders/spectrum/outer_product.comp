@@ -3,15 +3,15 @@
 // S[row][col] (+)= (1/N) Σ_j R_j(row)·C_j(col) over one sample chunk: the separable DFT as a complex
 // outer-product sum. A workgroup owns kOpRows rows × (lanes·kOpCols) columns. Row phasors are the same for
 // the whole workgroup (uniform loads, broadcast on SIMD CPUs); column phasors are contiguous across lanes.
-#extension GL_EXT_shader_explicit_arithmetic_types_float64 : require
 #include "shared.h"
+#include "precision.glsl"
 
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint kLanes = kOpLanes;
 layout(push_constant) uniform Push { OuterProductPush p; };
-layout(std430, binding = 0) readonly buffer RowTable { vec2 rowTable[]; };
-layout(std430, binding = 1) readonly buffer ColTable { vec2 colTable[]; };
-layout(std430, binding = 2) buffer Spectrum { f64vec2 spectrum[]; };
+layout(std430, binding = 0) readonly buffer RowTable { table2 rowTable[]; };
+layout(std430, binding = 1) readonly buffer ColTable { table2 colTable[]; };
+layout(std430, binding = 2) buffer Spectrum { spec2 spectrum[]; };
 
 void main() {
   uint lane = gl_LocalInvocationID.x;
@@ -19,23 +19,23 @@ void main() {
   uint col0 = gl_WorkGroupID.x * kLanes * kOpCols + lane;
   uint r = gl_WorkGroupID.z;
 
-  vec2 chunk[kOpRows][kOpCols];
+  table2 chunk[kOpRows][kOpCols];
   for (uint s = 0u; s < kOpRows; ++s)
-    for (uint t = 0u; t < kOpCols; ++t) chunk[s][t] = vec2(0.0);
+    for (uint t = 0u; t < kOpCols; ++t) chunk[s][t] = table2(0.0);
 
   for (uint j0 = 0u; j0 < p.samples; j0 += kOpBlock) {
-    vec2 block[kOpRows][kOpCols];
+    table2 block[kOpRows][kOpCols];
     for (uint s = 0u; s < kOpRows; ++s)
-      for (uint t = 0u; t < kOpCols; ++t) block[s][t] = vec2(0.0);
+      for (uint t = 0u; t < kOpCols; ++t) block[s][t] = table2(0.0);
     uint j1 = min(j0 + kOpBlock, p.samples);
     for (uint j = j0; j < j1; ++j) {
       uint base = (r * p.samples + j) * p.width;
-      vec2 c[kOpCols];
+      table2 c[kOpCols];
       for (uint t = 0u; t < kOpCols; ++t) c[t] = colTable[base + p.colStart + col0 + t * kLanes];
       for (uint s = 0u; s < kOpRows; ++s) {
-        vec2 b = rowTable[base + p.rowStart + row0 + s];
+        table2 b = rowTable[base + p.rowStart + row0 + s];
         for (uint t = 0u; t < kOpCols; ++t)
-          block[s][t] += vec2(b.x * c[t].x - b.y * c[t].y, b.x * c[t].y + b.y * c[t].x);
+          block[s][t] += table2(b.x * c[t].x - b.y * c[t].y, b.x * c[t].y + b.y * c[t].x);
       }
     }
     for (uint s = 0u; s < kOpRows; ++s)
@@ -48,7 +48,7 @@ void main() {
       uint col = col0 + t * kLanes;
       if (row < p.rows && col < p.cols) {
         uint i = (r * p.rows + row) * p.cols + col;
-        f64vec2 value = f64vec2(chunk[s][t]) / double(p.n);
+        spec2 value = spec2(chunk[s][t]) / spec_t(p.n);
         spectrum[i] = p.accumulate != 0u ? spectrum[i] + value : value;
       }
     }

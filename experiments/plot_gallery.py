@@ -1,0 +1,103 @@
+#!/usr/bin/python3
+"""Gallery of a stochspec run: per strategy, one realization's points and its three spectra side by side.
+
+Usage: plot_gallery.py OUT.png RUN_DIR [--title T]
+
+RUN_DIR holds, per run, <stem>.points.txt (UTK text, realization 0) and <stem>.spectra.npy (float32, shape
+(3, K, K): periodogram, amplitude |<S>|, variance N·V(S); pixel (x, y) <-> w = (x - K/2, y - K/2)), written by
+`stochspec run` for experiments with `gallery = true`, and experiment.json for the order and labels.
+"""
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+# log10 colour ranges: white noise is 1 (0 in log10) for the periodogram and the variance; the expected
+# spectrum's amplitude of M realizations of noise sits near 1/sqrt(N M), aliases of a lattice at 1.
+PANELS = (("periodogram  N<|S|^2>", -2.0, 1.0), ("amplitude  |<S>|", -3.0, 0.0), ("variance  N V(S)", -2.0, 1.0))
+
+
+def fail(message):
+    print(f"plot_gallery.py: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def read_points(path):
+    xs, ys = [], []
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            line = line.strip()
+            if not line or line.startswith("#"):
+                if xs:
+                    break  # realization 0 only
+                continue
+            x, y = line.split()[:2]
+            xs.append(float(x))
+            ys.append(float(y))
+    return np.array(xs), np.array(ys)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out", type=Path)
+    parser.add_argument("run_dir", type=Path)
+    parser.add_argument("--title")
+    args = parser.parse_args()
+
+    manifest = args.run_dir / "experiment.json"
+    if not manifest.is_file():
+        fail(f"{manifest}: missing (run the experiment first)")
+    experiment = json.loads(manifest.read_text())
+    runs = [(r["manifest"][: -len(".json")], r["label"]) for r in experiment["runs"]]
+    runs = [(stem, label) for stem, label in runs if (args.run_dir / f"{stem}.spectra.npy").is_file()]
+    if not runs:
+        fail(f"{args.run_dir}: no <stem>.spectra.npy files (is gallery = true in the experiment?)")
+
+    fig, axes = plt.subplots(len(runs), 4, figsize=(9.6, 2.45 * len(runs) + 0.8), squeeze=False)
+    for row, (stem, label) in enumerate(runs):
+        xs, ys = read_points(args.run_dir / f"{stem}.points.txt")
+        spectra = np.load(args.run_dir / f"{stem}.spectra.npy")
+        ax = axes[row][0]
+        ax.scatter(xs, ys, s=2, c="k", linewidths=0)
+        ax.set_xlim(0, 1)
+        ax.set_ylim(0, 1)
+        ax.set_aspect("equal")
+        ax.set_ylabel(label, fontsize=8)
+        for col, (title, lo, hi) in enumerate(PANELS, start=1):
+            ax = axes[row][col]
+            k = spectra.shape[-1]
+            image = np.log10(np.maximum(spectra[col - 1], 10.0**lo))
+            ax.imshow(image, origin="lower", cmap="magma", vmin=lo, vmax=hi, extent=(-k / 2, k / 2, -k / 2, k / 2),
+                      interpolation="nearest")
+            if row == 0:
+                ax.set_title(f"{title}\nlog10 [{lo:g}, {hi:g}]", fontsize=8)
+        for ax in axes[row]:
+            ax.set_xticks([])
+            ax.set_yticks([])
+        if row == 0:
+            axes[row][0].set_title(f"points (realization 0)\nN = {len(xs)}", fontsize=8)
+    device = experiment.get("device", {})
+    footer = f"device: {device.get('name', '?')} ({device.get('driver_info', '')})\ncommand: {experiment.get('command', '')}"
+    if args.title:
+        fig.suptitle(args.title, fontsize=10)
+    fig.text(0.01, 0.003, footer, fontsize=6, family="monospace", va="bottom")
+    fig.tight_layout(rect=(0, 0.02, 1, 0.985))
+
+    tmp = args.out.with_name(f"{args.out.name}.tmp-{os.getpid()}")
+    try:
+        fig.savefig(tmp, format="png", dpi=80)
+        os.replace(tmp, args.out)
+    except (OSError, ValueError) as e:
+        tmp.unlink(missing_ok=True)
+        fail(f"cannot write {args.out}: {e}")
+
+
+if __name__ == "__main__":
+    main()

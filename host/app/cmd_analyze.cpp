@@ -1,0 +1,74 @@
+// `stochspec analyze FILE…`: the spectrum of the user's own point sets, written like `spectrum`'s.
+#include "app/commands.h"
+#include "app/progress.h"
+#include "common/error.h"
+#include "io/atomic_file.h"
+#include "io/experiment.h"
+#include "io/points_file.h"
+
+namespace stochspec {
+
+Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
+  CLI::App* cmd = app.add_subcommand("analyze", "Spectral statistics of your own point sets (UTK, PSA, pbrt files)");
+  auto files = std::make_shared<std::vector<std::string>>();
+  auto k = std::make_shared<long long>(512);
+  auto format = std::make_shared<std::string>("auto");
+  auto wrap = std::make_shared<bool>(false);
+  auto out = std::make_shared<std::string>("results/analyze"), stem = std::make_shared<std::string>();
+  cmd->add_option("files", *files, "Point files; their realizations are analyzed together (all of the same N)")
+      ->required();
+  cmd->add_option("-r,--resolution", *k, "Frequency grid K×K (even)")->capture_default_str();
+  cmd->add_option("--format", *format,
+                  "auto (from the extension), utk, utk-bin, psa, or raw (float32 pairs: PSA .rps, pbrt)")
+      ->capture_default_str();
+  cmd->add_flag("--wrap", *wrap, "Take coordinates modulo 1 (1.0 → 0) instead of rejecting those outside [0, 1)");
+  cmd->add_option("--out", *out, "Output folder")->capture_default_str();
+  cmd->add_option("--stem", *stem, "Output file name without extension (default: the first file's)");
+  return [=, &global] {
+    validateGrid(*k, 1);
+    const PointFormat requested = parsePointFormat(*format);
+    const std::vector<std::filesystem::path> paths(files->begin(), files->end());
+    SpectrumOutputs outputs;
+    outputs.outDir = *out;
+    outputs.stem = stem->empty() ? paths.front().stem().string() : *stem;
+    if (outputs.stem.empty() || outputs.stem.find('/') != std::string::npos)
+      throw Error(Exit::usage, "the output stem must be a file name without folders (got '" + outputs.stem + "')");
+    outputs.label = outputs.stem;
+
+    // Everything is read and validated before the device is touched.
+    std::vector<PointFormat> formats;
+    const PointSet points = readPoints(paths, requested, *wrap ? WrapPolicy::wrap : WrapPolicy::reject, &formats);
+    validateGrid(*k, points.realizations);
+    nlohmann::json inputs = nlohmann::json::array();
+    std::string names;
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      inputs.push_back({{"path", paths[i].string()}, {"format", pointFormatName(formats[i])}});
+      names += (i ? ", " : "") + paths[i].string() + " (" + pointFormatName(formats[i]) + ")";
+    }
+    outputs.originKey = "input";
+    outputs.origin = {{"files", inputs},
+                      {"n", points.n},
+                      {"realizations", points.realizations},
+                      {"wrap", *wrap},
+                      {"fixed_point", "u = floor(x 2^32); coordinates outside [0, 1) " +
+                                          std::string(*wrap ? "taken modulo 1" : "rejected")}};
+    outputs.originComment = "input: " + names + "  n: " + std::to_string(points.n) +
+                            "  realizations: " + std::to_string(points.realizations) + "  k: " + std::to_string(*k) +
+                            "  wrap: " + (*wrap ? "yes" : "no");
+    ensureWritableDir(outputs.outDir);
+    return withContext(global, [&](vk::Context& ctx) {
+      SpectrumOptions options;
+      options.k = int(*k);
+      options.realizations = points.realizations;
+      Progress progress(outputs.stem);
+      options.progress = [&progress](int done, int total) { progress.update(done, total); };
+      const SpectrumResult result = computeSpectrumOfPoints(ctx, points, options);
+      // A fixed seed: every analysis of the same points checks the same frequencies.
+      const CheckResult check = checkStatistics(points, 1, options.k, result.stats);
+      const nlohmann::json manifest = writeSpectrumOutputs(ctx, outputs, options, result, check);
+      return manifest["check"]["passed"].get<bool>() ? 0 : int(Exit::checkFailed);
+    });
+  };
+}
+
+}  // namespace stochspec
