@@ -35,6 +35,8 @@ stochspec_add_shaders(stochspec_shaders
   shaders/samplers/stratified.comp
   shaders/samplers/random.comp
   shaders/samplers/sequences.comp
+  shaders/integrate/evaluate.comp
+  shaders/bench/fma_peak.comp
   # Precision variants (shaders/common/precision.glsl; README, "Precision modes").
   "shaders/spectrum/phasors.comp|phasors_exact32"
   "shaders/spectrum/phasors.comp|phasors_naive32|SS_NAIVE"
@@ -65,8 +67,14 @@ add_library(stochspec_core STATIC
   host/io/points_file.cpp
   host/io/manifest.cpp
   host/io/experiment.cpp
+  host/io/npy.cpp
+  host/bench/bench.cpp
   host/theory/jitter_theory.cpp
   host/theory/theory_experiment.cpp
+  host/integrate/integrands.cpp
+  host/integrate/gpu_integrate.cpp
+  host/integrate/convergence.cpp
+  host/integrate/predict.cpp
   ${git_commit_cpp}
 )
 add_dependencies(stochspec_core stochspec_git_commit)
@@ -82,11 +90,16 @@ add_executable(stochspec
   host/app/cmd_devices.cpp
   host/app/cmd_spectrum.cpp
   host/app/cmd_run.cpp
+  host/app/cmd_bench.cpp
+  host/app/plot_script.cpp
   host/app/cmd_analyze.cpp
   host/app/cmd_points.cpp
   host/app/cmd_theory.cpp
+  host/app/cmd_integrate.cpp
 )
 target_link_libraries(stochspec PRIVATE stochspec_core)
+# bench finds its plot script in the source tree (bench/plot_pareto.py).
+target_compile_definitions(stochspec PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 stochspec_warnings(stochspec)
 
 include(CTest)

@@ -6,6 +6,8 @@ Usage: plot_radial.py OUT.png RUN_DIR [--title T]
 Reads every RUN_DIR/*.radial.csv written by stochspec ('# key: value' comment lines, then
 radius,count,periodogram,amplitude,variance,anisotropy_db) and draws three panels against radial frequency:
 (a) the periodogram N<|S|^2>, (b) the amplitude of the expected spectrum |<S>|, (c) the variance N V(S).
+Where a CSV also has theory_amplitude and theory_variance (the exact closed forms of jittered grids), they are
+drawn dashed in the run's colour over panels (b) and (c).
 """
 
 import argparse
@@ -21,6 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 COLUMNS = ("radius", "count", "periodogram", "amplitude", "variance", "anisotropy_db")
+THEORY = ("theory_amplitude", "theory_variance")  # optional
 AMPLITUDE_FLOOR = 1e-4  # grid aliases sit at 1 and everything else near 0: a log axis needs a floor
 
 
@@ -56,7 +59,7 @@ def read_radial(path):
     if header is None or not rows:
         fail(f"{path}: no data rows")
     data = np.array(rows)
-    return meta, {name: data[:, header.index(name)] for name in COLUMNS}
+    return meta, {name: data[:, header.index(name)] for name in COLUMNS + THEORY if name in header}
 
 
 def main():
@@ -80,6 +83,7 @@ def main():
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
     devices, commands = [], []
+    with_theory = False
     for path in paths:
         meta, col = read_radial(path)
         label = meta.get("label") or path.name[: -len(".radial.csv")]
@@ -92,8 +96,13 @@ def main():
         lattice = meta.get("sampler", "").split()[0:1] in (["grid"], ["ujitter"])
         style = dict(lw=0.7, ls="--", zorder=1) if lattice else dict(lw=1.1, zorder=2)
         axes[0].plot(r, col["periodogram"][keep], label=label, **style)
-        axes[1].plot(r, np.maximum(col["amplitude"][keep], AMPLITUDE_FLOOR), label=label, **style)
+        (line,) = axes[1].plot(r, np.maximum(col["amplitude"][keep], AMPLITUDE_FLOOR), label=label, **style)
         axes[2].plot(r, col["variance"][keep], label=label, **style)
+        if all(name in col for name in THEORY):
+            theory = dict(color=line.get_color(), lw=0.9, ls=(0, (4, 2)), zorder=3)
+            axes[1].plot(r, np.maximum(col["theory_amplitude"][keep], AMPLITUDE_FLOOR), **theory)
+            axes[2].plot(r, col["theory_variance"][keep], **theory)
+            with_theory = True
 
     panels = (
         ("(a) periodogram  N⟨|S|²⟩", "linear"),
@@ -111,6 +120,9 @@ def main():
         else:
             ax.set_ylim(0, 2.5)  # white noise is 1; peaks above 2.5 (grid aliases reach N) are clipped
     axes[0].legend(fontsize=8, loc="best")
+    if with_theory:
+        (proxy,) = axes[2].plot([], [], color="0.3", lw=0.9, ls=(0, (4, 2)), label="exact theory (dashed)")
+        axes[2].legend(handles=[proxy], fontsize=8, loc="lower right")
     if args.title:
         fig.suptitle(args.title)
 

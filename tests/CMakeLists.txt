@@ -29,3 +29,22 @@ if(CLANG_FORMAT)
   add_test(NAME clang-format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted})
   set_tests_properties(clang-format PROPERTIES LABELS lint)
 endif()
+
+# Integration experiments (host/integrate): CPU twins and statistics, then the device stage.
+add_executable(stochspec_integrate_tests test_integrate.cpp)
+target_link_libraries(stochspec_integrate_tests PRIVATE stochspec_core GTest::gtest_main)
+stochspec_warnings(stochspec_integrate_tests)
+gtest_discover_tests(stochspec_integrate_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(stochspec_integrate_gpu_tests test_integrate_gpu.cpp)
+target_link_libraries(stochspec_integrate_gpu_tests PRIVATE stochspec_core GTest::gtest_main)
+stochspec_warnings(stochspec_integrate_gpu_tests)
+gtest_discover_tests(stochspec_integrate_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT STOCHSPEC_VALIDATION=1
+                     DISCOVERY_TIMEOUT 60)
+
+# NUMERICS.md's hard cases for every accurate precision mode.
+add_executable(stochspec_hard_tests test_hard_cases.cpp)
+target_link_libraries(stochspec_hard_tests PRIVATE stochspec_core GTest::gtest_main)
+stochspec_warnings(stochspec_hard_tests)
+gtest_discover_tests(stochspec_hard_tests PROPERTIES LABELS "hard;gpu" ENVIRONMENT STOCHSPEC_VALIDATION=1
+                     DISCOVERY_TIMEOUT 60)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "gpu_fixture.h"
 #include "samplers/cpu_samplers.h"
 #include "spectrum/check.h"
 #include "spectrum/gpu_spectrum.h"
@@ -24,44 +25,8 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
-  SamplerRun run;
-  run.spec = parseSamplerKey(key);
-  validatePointCount(run.spec, n);
-  run.n = n;
-  run.seed = seed;
-  return run;
-}
-
-// One Vulkan context per test suite (creating one costs far more than most tests here).
-class Gpu : public ::testing::Test {
+class Gpu : public GpuTest {
  protected:
-  static void SetUpTestSuite() {
-    ctx_ = new vk::Context;
-    try {
-      vk::createContext(*ctx_, {"", true});  // validation on even outside ctest
-    } catch (const std::exception& e) {
-      error_ = e.what();
-      delete ctx_;
-      ctx_ = nullptr;
-    }
-  }
-  static void TearDownTestSuite() {
-    if (!ctx_) return;
-    const int messages = ctx_->validationMessages.load();
-    vk::destroyContext(*ctx_);
-    delete ctx_;
-    ctx_ = nullptr;
-    EXPECT_EQ(messages, 0) << "Vulkan validation messages in this suite";
-  }
-  // A missing device fails the test (never skips): the gpu label promises a device.
-  void SetUp() override { ASSERT_NE(ctx_, nullptr) << "cannot create a Vulkan context: " << error_; }
-  void TearDown() override {
-    if (ctx_) {
-      EXPECT_EQ(ctx_->validationMessages.load(), 0) << "Vulkan validation messages (see stderr)";
-    }
-  }
-
   static SpectrumResult compute(const SamplerRun& run, int k, int m, int batch = 0, bool keepAll = false) {
     SpectrumOptions o;
     o.k = k;
@@ -70,9 +35,6 @@ class Gpu : public ::testing::Test {
     o.keepAllPoints = keepAll;
     return computeSpectrum(*ctx_, run, o);
   }
-
-  static inline vk::Context* ctx_ = nullptr;
-  static inline std::string error_;
 };
 
 // Shape and basic sanity of a result: sizes, finite values, non-negative moments.

@@ -1,31 +1,13 @@
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
-#include <cstdlib>
 
 #include "app/commands.h"
+#include "app/plot_script.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
 #include "io/experiment.h"
 #include "io/manifest.h"
 
 namespace stochspec {
-namespace {
-
-// Debian's interpreter carries python3-matplotlib; a python3 earlier on PATH (pyenv, conda) may not.
-std::string pythonInterpreter() {
-  if (const char* p = std::getenv("STOCHSPEC_PYTHON"); p && *p) return p;
-  return access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-}  // namespace
 
 Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand("run", "Run an experiment file (the paper's figures live in experiments/)");
@@ -70,11 +52,7 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
     });
     if (code != 0 || ex.plotScript.empty() || *noPlot) return code;
     const std::string png = (outDir / (ex.name + ".png")).string();
-    const std::string command = quoted(pythonInterpreter()) + " " + quoted(ex.plotScript.string()) + " " + quoted(png) +
-                                " " + quoted(outDir.string()) + " --title " + quoted(ex.plotTitle);
-    const int status = std::system(command.c_str());
-    if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      throw Error(Exit::plot, "plot script failed (" + command + "); the data files are written");
+    runPlotScript(ex.plotScript, {png, outDir.string(), "--title", ex.plotTitle});
     std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
     return 0;
   };

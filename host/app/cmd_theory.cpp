@@ -6,14 +6,12 @@
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 
 #include "app/commands.h"
+#include "app/plot_script.h"
 #include "app/progress.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
@@ -31,18 +29,6 @@ const char* kConventions =
     "deviation per axis; box: half-width per axis); x = 2 pi s |w|; S(w) = (1/N) sum_j exp(-2 pi i w.x_j); "
     "ratio = |<S'>| / |S_grid| on the aliases w = 0 mod sqrt(N); variance = N V(S), ring means over |w| in "
     "[r - 1/2, r + 1/2)";
-
-// Debian's interpreter carries python3-matplotlib; a python3 earlier on PATH (pyenv, conda) may not.
-std::string pythonInterpreter() {
-  if (const char* p = std::getenv("STOCHSPEC_PYTHON"); p && *p) return p;
-  return access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 std::vector<std::string> csvComments(const TheoryExperiment& ex, const std::string& device) {
   return {"stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")",
@@ -129,9 +115,13 @@ int runFig4(vk::Context& ctx, const TheoryExperiment& ex, const fs::path& outDir
 
   nlohmann::json manifest = baseManifest(ex);
   manifest["device"] = deviceJson(ctx.info);
-  manifest["config"] = {
-      {"n", ex.n},          {"k", ex.k}, {"realizations", ex.realizations}, {"seed", ex.seed}, {"sampler", ex.sampler},
-      {"sigmas", ex.sigmas}};
+  manifest["config"] = {{"n", ex.n},
+                        {"k", ex.k},
+                        {"realizations", ex.realizations},
+                        {"seed", ex.seed},
+                        {"sampler", ex.sampler},
+                        {"sigmas", ex.sigmas},
+                        {"precision", precisionName(SpectrumOptions{}.precision)}};
   manifest["paper_equations"] = {{"ratio", box ? 10 : 8}, {"variance", box ? 11 : 9}};
   manifest["runs"] = runs;
   manifest["check"] = {{"passed", passed}};
@@ -201,12 +191,7 @@ Command addTheoryCommand(CLI::App& app, const GlobalOptions& global) {
       code = runDepartures(ex, outDir);
     if (code != 0 || ex.plotScript.empty() || *noPlot) return code;
     const std::string png = (outDir / (ex.name + ".png")).string();
-    const std::string command = quoted(pythonInterpreter()) + " " + quoted(ex.plotScript.string()) + " " +
-                                quoted(ex.kind) + " " + quoted(png) + " " + quoted(outDir.string()) + " --title " +
-                                quoted(ex.plotTitle);
-    const int status = std::system(command.c_str());
-    if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      throw Error(Exit::plot, "plot script failed (" + command + "); the data files are written");
+    runPlotScript(ex.plotScript, {ex.kind, png, outDir.string(), "--title", ex.plotTitle});
     std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
     return 0;
   };

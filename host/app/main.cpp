@@ -22,9 +22,11 @@ int main(int argc, char** argv) {
   add(addDevicesCommand);
   add(addSpectrumCommand);
   add(addRunCommand);
+  add(addBenchCommand);
   add(addAnalyzeCommand);
   add(addPointsCommand);
   add(addTheoryCommand);
+  add(addIntegrateCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -43,16 +43,18 @@ struct ModeShaders {
 
 ModeShaders shadersFor(Precision p) {
   switch (p) {
-    case Precision::naive32: return {"phasors_naive32", "outer_product_s32", "accumulate_s32", 8, 8, 16};
-    case Precision::exact32: return {"phasors_exact32", "outer_product_s32", "accumulate_s32", 8, 8, 16};
-    case Precision::exact32acc64: return {"phasors_exact32", "outer_product_s64", "accumulate_s64", 8, 16, 32};
-    default: return {"phasors_fp64", "outer_product_fp64", "accumulate_s64", 16, 16, 32};
+    case Precision::naive32:
+      return {"phasors_naive32", "outer_product_s32", "accumulate_s32", 8, 8, 16};
+    case Precision::exact32:
+      return {"phasors_exact32", "outer_product_s32", "accumulate_s32", 8, 8, 16};
+    case Precision::exact32acc64:
+      return {"phasors_exact32", "outer_product_s64", "accumulate_s64", 8, 16, 32};
+    default:
+      return {"phasors_fp64", "outer_product_fp64", "accumulate_s64", 16, 16, 32};
   }
 }
 
 std::uint32_t ceilDiv(std::uint32_t a, std::uint32_t b) { return (a + b - 1) / b; }
-
-constexpr std::uint32_t kTileCols = gpu::kOpLanes * gpu::kOpCols;
 
 SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& options, const FillPoints& fill,
                        const std::function<void(VkCommandBuffer, const Buffer&)>& warmUp) {
@@ -62,7 +64,11 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
                                     precisionName(options.precision) + " (exact32 works without it)");
   const ModeShaders mode = shadersFor(options.precision);
   const auto k = std::uint32_t(options.k), n = std::uint32_t(pointCount);
-  const std::uint32_t width = k + kTileCols;  // padding: tiles may read past the last column they write
+  const std::uint32_t width = k;  // the outer product clamps its reads, so tiles may overhang the table
+  // Lanes per workgroup: kOpLanes, fewer for small grids so that a tile does not dwarf the grid.
+  std::uint32_t lanes = gpu::kOpLanes;
+  while (lanes > 1 && lanes * gpu::kOpCols / 2 >= k) lanes /= 2;
+  const std::uint32_t tileCols = lanes * gpu::kOpCols;
   const std::uint32_t chunk = std::min(n, gpu::kSampleChunk);
   std::vector<Region> regions = {{false, 0, k / 2 + 1, 0, k, {}, {}}};
   if (k > 2) regions.push_back({true, 0, 1, k / 2 + 1, k / 2 - 1, {}, {}});
@@ -79,7 +85,7 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
                                  " needs buffers larger than the device's storage-buffer range for one realization");
 
   Stage st{vk::createProgram(ctx, mode.phasors, 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
-           vk::createProgram(ctx, mode.outerProduct, 3, sizeof(gpu::OuterProductPush), {gpu::kOpLanes}),
+           vk::createProgram(ctx, mode.outerProduct, 3, sizeof(gpu::OuterProductPush), {lanes}),
            vk::createProgram(ctx, mode.accumulate, 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
   Buffer points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
   Buffer tableX = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
@@ -136,7 +142,7 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
             const Buffer& rowTable = g.transposed ? tableX : tableY;
             const Buffer& colTable = g.transposed ? tableY : tableX;
             vk::dispatch(ctx, cmd, st.outerProduct, {&rowTable, &colTable, &g.spectrum}, &push,
-                         ceilDiv(g.cols, kTileCols), ceilDiv(g.rows, gpu::kOpRows), count);
+                         ceilDiv(g.cols, tileCols), ceilDiv(g.rows, gpu::kOpRows), count);
           }
           vk::computeBarrier(cmd);
           timer.mark(cmd, "outer_product");
@@ -198,10 +204,14 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
 
 const char* precisionName(Precision p) {
   switch (p) {
-    case Precision::naive32: return "naive32";
-    case Precision::exact32: return "exact32";
-    case Precision::exact32acc64: return "exact32-acc64";
-    default: return "fp64";
+    case Precision::naive32:
+      return "naive32";
+    case Precision::exact32:
+      return "exact32";
+    case Precision::exact32acc64:
+      return "exact32-acc64";
+    default:
+      return "fp64";
   }
 }
 

@@ -26,9 +26,9 @@ Precision parsePrecision(const std::string& name);  // throws Error(Exit::usage)
 bool needsFloat64(Precision p);
 
 struct SpectrumOptions {
-  int k = 512;                 // frequency grid K×K (even)
-  int realizations = 1;        // M
-  int batch = 0;               // realizations per submission; 0 = as many as the buffer limits allow (≤ 64)
+  int k = 512;           // frequency grid K×K (even)
+  int realizations = 1;  // M
+  int batch = 0;         // realizations per submission; 0 = as many as the buffer limits allow (≤ 64)
   Precision precision = Precision::exact32acc64;
   bool keepAllPoints = false;  // keep every realization's points (for --dump-points); realization 0 is always kept
   std::function<void(int done, int total)> progress;

@@ -94,6 +94,11 @@ struct AccumulatePush {
   uint realizations;  // spectra in this batch
 };
 
+// bench/fma_peak.comp: flops per invocation = 64 · iterations.
+struct PeakPush {
+  uint iterations;
+};
+
 #ifdef __cplusplus
 }  // namespace stochspec::gpu
 #endif

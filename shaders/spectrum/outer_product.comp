@@ -31,9 +31,10 @@ void main() {
     for (uint j = j0; j < j1; ++j) {
       uint base = (r * p.samples + j) * p.width;
       table2 c[kOpCols];
-      for (uint t = 0u; t < kOpCols; ++t) c[t] = colTable[base + p.colStart + col0 + t * kLanes];
+      // Tiles may overhang the grid: clamped reads stay inside the table, and their results are not stored.
+      for (uint t = 0u; t < kOpCols; ++t) c[t] = colTable[base + min(p.colStart + col0 + t * kLanes, p.width - 1u)];
       for (uint s = 0u; s < kOpRows; ++s) {
-        table2 b = rowTable[base + p.rowStart + row0 + s];
+        table2 b = rowTable[base + min(p.rowStart + row0 + s, p.width - 1u)];
         for (uint t = 0u; t < kOpCols; ++t)
           block[s][t] += table2(b.x * c[t].x - b.y * c[t].y, b.x * c[t].y + b.y * c[t].x);
       }

@@ -1,0 +1,64 @@
+#include <cstdio>
+
+#include "app/commands.h"
+#include "app/plot_script.h"
+#include "bench/bench.h"
+#include "common/error.h"
+#include "io/atomic_file.h"
+#include "io/manifest.h"
+
+namespace stochspec {
+namespace {
+
+// "llvmpipe (LLVM 15.0.6, 256 bits)" → "llvmpipe-llvm-15.0.6-256-bits": a folder name per device.
+std::string deviceSlug(const std::string& name) {
+  std::string slug;
+  for (char c : name) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) || c == '.';
+    if (keep)
+      slug += char(std::tolower(static_cast<unsigned char>(c)));
+    else if (!slug.empty() && slug.back() != '-')
+      slug += '-';
+  }
+  while (!slug.empty() && slug.back() == '-') slug.pop_back();
+  return slug;
+}
+
+}  // namespace
+
+Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
+  CLI::App* cmd = app.add_subcommand("bench", "What accuracy costs in time: every precision mode on this device");
+  auto quick = std::make_shared<bool>(false);
+  auto out = std::make_shared<std::string>();
+  auto json = std::make_shared<std::string>();
+  auto reps = std::make_shared<int>(3);
+  cmd->add_flag("--quick", *quick, "Reduced workloads (under a minute on lavapipe)");
+  cmd->add_option("--out", *out, "Output folder (default results/bench/<device>)");
+  cmd->add_option("--json", *json, "Also write the JSON to FILE");
+  cmd->add_option("--repetitions", *reps, "Timed repetitions per row (median)")->capture_default_str();
+  return [=, &global] {
+    if (*reps < 1) throw Error(Exit::usage, "--repetitions must be ≥ 1");
+    return withContext(global, [&](vk::Context& ctx) {
+      const std::filesystem::path dir = out->empty()
+                                            ? std::filesystem::path("results/bench") / deviceSlug(ctx.info.name)
+                                            : std::filesystem::path(*out);
+      ensureWritableDir(dir);
+      if (!json->empty())
+        ensureWritableDir(
+            std::filesystem::path(*json).parent_path().empty() ? "." : std::filesystem::path(*json).parent_path());
+      BenchOptions options;
+      options.quick = *quick;
+      options.repetitions = *reps;
+      const nlohmann::json result = runBench(ctx, options);
+      writeJsonFile(dir / "bench.json", result);
+      if (!json->empty()) writeJsonFile(*json, result);
+      writeTextFile(dir / "bench.md", benchMarkdown(result));
+      runPlotScript(std::filesystem::path(STOCHSPEC_SOURCE_DIR) / "bench" / "plot_pareto.py",
+                    {(dir / "pareto.png").string(), (dir / "bench.json").string()});
+      std::fprintf(stderr, "stochspec: wrote %s/bench.{json,md}, pareto.png\n", dir.string().c_str());
+      return 0;
+    });
+  };
+}
+
+}  // namespace stochspec

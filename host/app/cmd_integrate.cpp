@@ -1,0 +1,501 @@
+// `stochspec integrate`: secondary estimators of the integrands of host/integrate on the device, either from
+// the command line (-s KEYS --integrand I -n N… [--predict]) or from an experiment file (the paper's Figures 5,
+// 6 and 10: experiments/fig5.toml, fig6.toml, fig10.toml).
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <sys/wait.h>
+#include <toml++/toml.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include "app/commands.h"
+#include "common/error.h"
+#include "integrate/convergence.h"
+#include "integrate/gpu_integrate.h"
+#include "integrate/integrands.h"
+#include "integrate/predict.h"
+#include "io/atomic_file.h"
+#include "io/manifest.h"
+#include "samplers/gpu_samplers.h"
+
+namespace stochspec {
+namespace {
+
+// Figure 6 of the paper: exponents of the variance's convergence O(N^slope), test cases I, II, III.
+const std::map<std::string, std::array<double, 3>> kPaperSlopes = {
+    {"random", {-1.0020, -0.9745, -1.0098}},      {"poisson", {-1.0605, -1.1902, -1.3629}},
+    {"jitter", {-1.4171, -1.1877, -1.5003}},      {"sobol.owen", {-1.0200, -1.0374, -1.0879}},
+    {"halton", {-1.4233, -1.2927, -1.5890}},      {"lhs", {-1.0112, -1.1255, -1.0903}},
+    {"hammersley", {-1.3813, -1.2324, -1.7772}},  {"bjitter:0.1", {-1.8969, -1.6161, -1.7370}},
+    {"gjitter:0.1", {-2.2478, -2.1373, -2.6781}}, {"gjitter:0.25", {-2.1368, -1.9015, -2.5759}},
+    {"gjitter:0.5", {-1.9464, -1.7070, -2.3969}}, {"gjitter:1", {-1.7542, -1.5311, -2.0955}}};
+
+struct Config {
+  std::filesystem::path file;
+  std::string name, kind = "convergence", description;
+  std::vector<std::string> strategies;
+  std::vector<IntegrandFamily> integrands;
+  std::vector<int> ns;
+  int m = 50, instances = 10;
+  std::uint32_t seed = 1;
+  IntegrandParams params;
+  bool slopes = false, predict = false;
+  std::vector<double> betas, sigmas;  // fig10
+  std::string referenceStrategy = "poisson";
+  std::filesystem::path plotScript;
+  std::string plotTitle;
+};
+
+SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
+  SamplerRun run;
+  run.spec = parseSamplerKey(key);
+  validatePointCount(run.spec, n);
+  run.n = n;
+  run.seed = seed;
+  return run;
+}
+
+// Everything that can be checked before the device starts.
+void validate(const Config& c) {
+  if (c.m < 2) throw Error(Exit::usage, "-m must be ≥ 2 (a variance needs two realizations)");
+  if (c.instances < 1) throw Error(Exit::usage, "--instances must be ≥ 1");
+  if (c.kind == "fig10") {
+    if (c.betas.empty() || c.sigmas.empty()) throw Error(Exit::usage, "fig10 needs 'betas' and 'sigmas'");
+    for (double b : c.betas)
+      for (double s : c.sigmas) makeRun("ugjitter:" + std::to_string(b) + "," + std::to_string(s), c.ns.at(0), 1);
+    makeRun(c.referenceStrategy, c.ns.at(0), 1);
+    return;
+  }
+  if (c.strategies.empty() || c.ns.empty() || c.integrands.empty())
+    throw Error(Exit::usage, "need at least one strategy, one N and one integrand");
+  for (const std::string& s : c.strategies)
+    for (int n : c.ns) makeRun(s, n, 1);
+  if (c.slopes && c.ns.size() < 3) throw Error(Exit::usage, "a slope needs at least three values of N");
+  if (c.predict)
+    for (IntegrandFamily f : c.integrands)
+      if (f != IntegrandFamily::trig) throw Error(Exit::usage, "--predict needs --integrand trig (band-limited)");
+}
+
+template <class T>
+std::vector<T> array(const toml::table& t, const std::string& key, const std::string& file) {
+  std::vector<T> out;
+  const toml::node* node = t.get(key);
+  if (!node) return out;
+  const toml::array* a = node->as_array();
+  if (!a) throw Error(Exit::usage, file, long(node->source().begin.line), "'" + key + "' must be an array");
+  for (const toml::node& v : *a) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (auto s = v.value<std::string>())
+        out.push_back(*s);
+      else
+        throw Error(Exit::usage, file, long(v.source().begin.line), "'" + key + "' must hold strings");
+    } else {
+      if (auto x = v.value<T>())
+        out.push_back(*x);
+      else
+        throw Error(Exit::usage, file, long(v.source().begin.line), "'" + key + "' must hold numbers");
+    }
+  }
+  return out;
+}
+
+Config loadConfig(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  toml::table root;
+  try {
+    root = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw Error(Exit::input, file, long(e.source().begin.line), std::string(e.description()));
+  } catch (const std::exception& e) {
+    throw Error(Exit::input, file + ": " + e.what());
+  }
+  Config c;
+  c.file = path;
+  c.name = root["name"].value_or(path.stem().string());
+  c.kind = root["kind"].value_or(std::string("convergence"));
+  if (c.kind != "convergence" && c.kind != "fig10")
+    throw Error(Exit::usage, file, 1, "kind must be 'convergence' or 'fig10' (got '" + c.kind + "')");
+  c.description = root["description"].value_or(std::string());
+  c.strategies = array<std::string>(root, "strategies", file);
+  for (const std::string& s : array<std::string>(root, "integrands", file))
+    c.integrands.push_back(parseIntegrandFamily(s));
+  for (std::int64_t n : array<std::int64_t>(root, "n", file)) c.ns.push_back(int(n));
+  c.m = int(root["realizations"].value_or(std::int64_t(50)));
+  c.instances = int(root["instances"].value_or(std::int64_t(10)));
+  c.seed = std::uint32_t(root["seed"].value_or(std::int64_t(1)));
+  c.slopes = root["slopes"].value_or(false);
+  c.params.zoneK = root["zone_k"].value_or(c.params.zoneK);
+  c.betas = array<double>(root, "betas", file);
+  c.sigmas = array<double>(root, "sigmas", file);
+  c.referenceStrategy = root["reference"].value_or(c.referenceStrategy);
+  if (c.kind == "fig10") c.integrands = {IntegrandFamily::zonePlate};
+  if (const toml::table* plot = root["plot"].as_table()) {
+    c.plotScript = path.parent_path() / (*plot)["script"].value_or(std::string());
+    c.plotTitle = (*plot)["title"].value_or(std::string());
+  }
+  validate(c);
+  return c;
+}
+
+std::vector<Integrand> instancesOf(IntegrandFamily family, const Config& c) {
+  std::vector<Integrand> out;
+  for (int i = 0; i < c.instances; ++i) out.push_back(makeIntegrand(family, c.seed, std::uint32_t(i), c.params));
+  return out;
+}
+
+std::vector<double> references(const std::vector<Integrand>& instances) {
+  std::vector<double> r;
+  for (const Integrand& f : instances) r.push_back(f.reference);
+  return r;
+}
+
+std::string g(double v, int digits = 17) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+// Keys with parameter lists (ugjitter:1,0.25) are written with ';' in CSV cells.
+std::string csvKey(std::string key) {
+  std::replace(key.begin(), key.end(), ',', ';');
+  return key;
+}
+
+std::string csvHeader(vk::Context& ctx, const Config& c) {
+  return "# stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")\n# device: " + ctx.info.name + " (" +
+         ctx.info.driver + " " + ctx.info.driverInfo + ")\n# command: " + commandLine() +
+         "\n# realizations per instance: " + std::to_string(c.m) + "  instances: " + std::to_string(c.instances) +
+         "  seed: " + std::to_string(c.seed) +
+         "\n# rel_error = mean over instances of (mean estimate / analytic - 1); rel_variance = mean over instances "
+         "of (unbiased variance / mean^2)\n";
+}
+
+nlohmann::json manifestJson(vk::Context& ctx, const Config& c, double wallMs, double gpuMs, nlohmann::json outputs) {
+  std::vector<std::string> integrands;
+  for (IntegrandFamily f : c.integrands) integrands.push_back(integrandName(f));
+  return {{"tool", toolJson()},
+          {"command", commandLine()},
+          {"device", deviceJson(ctx.info)},
+          {"host", hostJson()},
+          {"experiment", c.name},
+          {"description", c.description},
+          {"config",
+           {{"kind", c.kind},
+            {"strategies", c.strategies},
+            {"integrands", integrands},
+            {"n", c.ns},
+            {"realizations_per_instance", c.m},
+            {"instances", c.instances},
+            {"seed", c.seed},
+            {"zone_k", c.params.zoneK},
+            {"betas", c.betas},
+            {"sigmas", c.sigmas}}},
+          {"timings", {{"wall_ms", wallMs}, {"device_submissions_ms", gpuMs}}},
+          {"outputs", outputs}};
+}
+
+void runPlot(const Config& c, const std::filesystem::path& outDir, const std::string& what) {
+  if (c.plotScript.empty()) return;
+  const char* env = std::getenv("STOCHSPEC_PYTHON");
+  const std::string python = env && *env ? env : access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  auto quoted = [](const std::string& s) {
+    std::string q = "'";
+    for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return q + "'";
+  };
+  const std::string png = (outDir / (c.name + ".png")).string();
+  const std::string command = quoted(python) + " " + quoted(c.plotScript.string()) + " " + what + " " + quoted(png) +
+                              " " + quoted((outDir / (c.name + ".csv")).string()) + " --title " + quoted(c.plotTitle);
+  const int status = std::system(command.c_str());
+  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw Error(Exit::plot, "plot script failed (" + command + "); the data files are written");
+  std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
+}
+
+// Why a slope may differ from the paper's, by strategy family (the suite's reading, see README).
+std::string reason(const std::string& key, double ours, double paper) {
+  const bool steeper = ours < paper;
+  if (key.rfind("gjitter", 0) == 0 || key.rfind("bjitter", 0) == 0)
+    return steeper ? "the jitter's grid bias is not part of the variance; over this N range the variance falls "
+                     "faster than the paper measured"
+                   : "every stratum that an edge of f crosses adds independent variance of order 1/N² and there "
+                     "are O(√N) of them, so with edges (I, II) no per-stratum jitter can beat N^-1.5 at any N, and a "
+                     "piecewise linear f (III) gives N^-2; the paper's steeper values exceed those bounds, which "
+                     "points at its fit (few N, no error bars) rather than at the strategy";
+  if (key == "halton" || key == "hammersley" || key == "sobol.owen")
+    return steeper ? "Owen scrambling here is nested uniform (variance N^-1.5 for discontinuous, up to N^-3 for "
+                     "smooth integrands); the paper's Matlab scrambling was a cheaper random-linear one"
+                   : "our N are squares, not powers of the base: the low-discrepancy sequences are full nets only at "
+                     "some N, which flattens the fit";
+  if (key == "poisson")
+    return "our Poisson disk is dart throwing with relative radius 0.75 on the torus; the paper used Gamito and "
+           "Maddock's method, whose density of the packing differs, and Poisson disk has no single asymptotic rate";
+  if (key == "lhs") return "Latin hypercube stratifies only the marginals: its rate depends on how separable f is";
+  if (key == "jitter")
+    return "jittered sampling's variance is N^-1.5 for integrands with edges and N^-1.5…-2 for piecewise linear "
+           "ones (NUMERICS hard case 17); the paper's fit over fewer N lies between";
+  return "statistical: the paper's fit had no error bars, and its own values scatter by about this much";
+}
+
+int runConvergence(vk::Context& ctx, const Config& c, const std::filesystem::path& outDir) {
+  const auto start = std::chrono::steady_clock::now();
+  Integrator integrator(ctx);
+  std::vector<std::vector<Integrand>> integrands;
+  for (IntegrandFamily f : c.integrands) integrands.push_back(instancesOf(f, c));
+  std::ostringstream csv;
+  csv << csvHeader(ctx, c)
+      << "strategy,testcase,n,rel_error,rel_error_se,rel_variance,rel_variance_log_se,mean_error,mean_error_se\n";
+  // summaries[strategy][integrand] over ns
+  std::vector<std::vector<std::vector<EstimateSummary>>> summaries(c.strategies.size());
+  for (std::size_t s = 0; s < c.strategies.size(); ++s) {
+    summaries[s].resize(integrands.size());
+    for (int n : c.ns) {
+      const auto est = integrator.estimate(makeRun(c.strategies[s], n, c.seed), c.m, integrands);
+      for (std::size_t k = 0; k < integrands.size(); ++k) {
+        const EstimateSummary e = summarizeEstimates(est[k], c.m, references(integrands[k]));
+        summaries[s][k].push_back(e);
+        csv << csvKey(c.strategies[s]) << "," << integrandName(c.integrands[k]) << "," << n << "," << g(e.relError)
+            << "," << g(e.relErrorSe) << "," << g(e.relVariance) << "," << g(e.relVarianceLogSe) << ","
+            << g(e.meanError) << "," << g(e.meanErrorSe) << "\n";
+      }
+    }
+    std::fprintf(stderr, "stochspec: %s: %zu values of N done\n", c.strategies[s].c_str(), c.ns.size());
+  }
+  writeTextFile(outDir / (c.name + ".csv"), csv.str());
+  nlohmann::json outputs = {{"estimates_csv", c.name + ".csv"}};
+  if (c.slopes) {
+    std::ostringstream conv, md;
+    conv << csvHeader(ctx, c)
+         << "# slope: weighted least squares of log rel_variance on log N; slope_se scaled by sqrt(chi2/dof) when > 1\n"
+         << "strategy,testcase,slope,slope_se,n_min,n_max,paper_slope\n";
+    md << "# Convergence of the variance, O(N^slope): this suite beside the paper's Figure 6\n\n"
+       << "Device: " << ctx.info.name << " (" << ctx.info.driver << " " << ctx.info.driverInfo << "). " << c.m
+       << " realizations × " << c.instances << " instances per test case, N ∈ {";
+    for (std::size_t i = 0; i < c.ns.size(); ++i) md << (i ? ", " : "") << c.ns[i];
+    md << "}, seed " << c.seed << ". Ours: slope ± standard error (weighted least squares on log–log axes).\n\n"
+       << "| strategy |";
+    for (IntegrandFamily f : c.integrands)
+      md << " " << integrandName(f) << " ours | " << integrandName(f) << " paper |";
+    md << "\n|---|";
+    for (std::size_t k = 0; k < c.integrands.size(); ++k) md << "---|---|";
+    md << "\n";
+    std::vector<std::string> notes;
+    for (std::size_t s = 0; s < c.strategies.size(); ++s) {
+      const std::string& key = c.strategies[s];
+      const auto paper = kPaperSlopes.find(key);
+      md << "| " << key << " |";
+      for (std::size_t k = 0; k < integrands.size(); ++k) {
+        std::vector<double> ns(c.ns.begin(), c.ns.end()), v, se;
+        for (const EstimateSummary& e : summaries[s][k]) v.push_back(e.relVariance), se.push_back(e.relVarianceLogSe);
+        const SlopeFit fit = fitLogLog(ns, v, se);
+        const int caseIndex = int(c.integrands[k]);  // occlusion, constant, linear = I, II, III
+        const double p = paper != kPaperSlopes.end() && caseIndex < 3 ? paper->second[std::size_t(caseIndex)] : NAN;
+        conv << csvKey(key) << "," << integrandName(c.integrands[k]) << "," << g(fit.slope) << "," << g(fit.slopeSe)
+             << "," << c.ns.front() << "," << c.ns.back() << "," << (std::isnan(p) ? std::string() : g(p)) << "\n";
+        md << " " << g(fit.slope, 3) << " ± " << g(fit.slopeSe, 2) << " | " << (std::isnan(p) ? "–" : g(p, 5)) << " |";
+        if (!std::isnan(p) && std::abs(fit.slope - p) > 2 * fit.slopeSe)
+          notes.push_back("- **" + key + ", " + integrandName(c.integrands[k]) + "**: ours " + g(fit.slope, 3) + " ± " +
+                          g(fit.slopeSe, 2) + ", paper " + g(p, 5) + " (" +
+                          g(std::abs(fit.slope - p) / fit.slopeSe, 2) +
+                          " SE). Likely reason: " + reason(key, fit.slope, p) + ".");
+      }
+      md << "\n";
+    }
+    md << "\n## Disagreements by more than 2 standard errors\n\n";
+    if (notes.empty()) md << "None.\n";
+    for (const std::string& n : notes) md << n << "\n";
+    writeTextFile(outDir / "convergence.csv", conv.str());
+    writeTextFile(outDir / "convergence.md", md.str());
+    outputs["convergence_csv"] = "convergence.csv";
+    outputs["convergence_md"] = "convergence.md";
+  }
+  const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!c.plotScript.empty()) outputs["png"] = c.name + ".png";
+  writeJsonFile(outDir / (c.name + ".json"), manifestJson(ctx, c, wallMs, integrator.gpuMs(), outputs));
+  std::fprintf(stderr, "stochspec: %s: %.1f s on %s\n", c.name.c_str(), wallMs / 1000, ctx.info.name.c_str());
+  return 0;
+}
+
+// Eq 3–5 for a trig integrand (instance 0): measured on the device with `seed`, predicted from the spectra of
+// M independent realizations (seed + 1) at the integrand's frequencies.
+void runPrediction(vk::Context& ctx, const Config& c, const std::filesystem::path& outDir, Integrator& integrator) {
+  const Integrand f = makeIntegrand(IntegrandFamily::trig, c.seed, 0, c.params);
+  const auto terms = trigSpectrum(f);
+  std::ostringstream csv, md;
+  csv << csvHeader(ctx, c) << "# error = F - I = sum over w of fhat(-w) S(w) (eq 3); the paper's Delta = I - F\n"
+      << "strategy,n,bias,bias_se,bias_eq4,bias_eq4_se,variance,variance_eq5,variance_exact\n";
+  md << "# Bias and variance predicted from sampling spectra (eq 4, 5)\n\n"
+     << "Integrand: trig instance 0 (seed " << c.seed << "), " << f.terms.size() << " cosine/sine pairs with "
+     << "|ω|∞ ≤ " << c.params.trigBand << ", the first three on the aliases (B,0), (0,B), (B,B). Measured: " << c.m
+     << " device estimates; predicted: spectra of " << c.m << " independent realizations (seed " << c.seed + 1
+     << "). Exact variance = Σ_ω Σ_ω' f̂(−ω) f̂(−ω')* Cov(S(ω), S(ω')), i.e. eq 5 plus every cross-covariance.\n\n"
+     << "| strategy | N | bias (measured) | bias eq 4 | variance (measured) | eq 5 | exact | eq 5 / exact |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& key : c.strategies)
+    for (int n : c.ns) {
+      const auto est = integrator.estimate(makeRun(key, n, c.seed), c.m, {{f}});
+      const EstimateSummary s = summarizeEstimates(est[0], c.m, {f.reference});
+      double variance = 0;
+      for (double e : est[0]) variance += std::pow(e - f.reference - s.meanError, 2) / (c.m - 1);
+      const SpectralPrediction p = predictFromSpectra(terms, samplePoints(ctx, makeRun(key, n, c.seed + 1), c.m));
+      csv << csvKey(key) << "," << n << "," << g(s.meanError) << "," << g(s.meanErrorSe) << "," << g(p.bias) << ","
+          << g(p.biasSe) << "," << g(variance) << "," << g(p.varianceEq5) << "," << g(p.varianceExact) << "\n";
+      md << "| " << key << " | " << n << " | " << g(s.meanError, 3) << " ± " << g(s.meanErrorSe, 2) << " | "
+         << g(p.bias, 3) << " ± " << g(p.biasSe, 2) << " | " << g(variance, 3) << " | " << g(p.varianceEq5, 3) << " | "
+         << g(p.varianceExact, 3) << " | "
+         << (p.varianceExact > 1e-20 ? g(p.varianceEq5 / p.varianceExact, 3) : std::string("–")) << " |\n";
+    }
+  writeTextFile(outDir / "prediction.csv", csv.str());
+  writeTextFile(outDir / "prediction.md", md.str());
+}
+
+void writeExr(const std::filesystem::path& path, int width, int height, const std::vector<float>& bias,
+              const std::vector<float>& variance, const std::string& comment) {
+  AtomicFile file(path);
+  {
+    Imf::Header header(width, height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    header.insert("comments", Imf::StringAttribute(comment));
+    Imf::FrameBuffer frame;
+    header.channels().insert("bias", Imf::Channel(Imf::FLOAT));
+    header.channels().insert("variance", Imf::Channel(Imf::FLOAT));
+    frame.insert("bias", Imf::Slice::Make(Imf::FLOAT, bias.data(), header.dataWindow()));
+    frame.insert("variance", Imf::Slice::Make(Imf::FLOAT, variance.data(), header.dataWindow()));
+    Imf::OutputFile out(file.tempPath().c_str(), header);
+    out.setFrameBuffer(frame);
+    out.writePixels(height);
+  }
+  file.commit();
+}
+
+// Figure 10: zone plate bias (mean over instances of |mean estimate − analytic|) and variance over (β, σ).
+int runFig10(vk::Context& ctx, const Config& c, const std::filesystem::path& outDir) {
+  const auto start = std::chrono::steady_clock::now();
+  Integrator integrator(ctx);
+  const std::vector<Integrand> plates = instancesOf(IntegrandFamily::zonePlate, c);
+  const std::vector<double> refs = references(plates);
+  const int n = c.ns.at(0);
+  auto measure = [&](const std::string& key) {
+    const auto est = integrator.estimate(makeRun(key, n, c.seed), c.m, {plates});
+    double bias = 0, biasVar = 0, variance = 0;
+    for (int i = 0; i < c.instances; ++i) {
+      const std::vector<double> part(est[0].begin() + i * c.m, est[0].begin() + (i + 1) * c.m);
+      const EstimateSummary s = summarizeEstimates(part, c.m, {refs[std::size_t(i)]});
+      bias += std::abs(s.meanError) / c.instances;
+      biasVar += s.meanErrorSe * s.meanErrorSe / (c.instances * c.instances);
+      variance += s.meanErrorSe * s.meanErrorSe * c.m / c.instances;
+    }
+    return std::array<double, 3>{bias, std::sqrt(biasVar), variance};
+  };
+  std::ostringstream csv;
+  csv << csvHeader(ctx, c) << "# zone plate f = (1 + cos(2 pi k |x - c|^2))/2, k = " << c.params.zoneK
+      << ", centre c random per instance in [1/4, 3/4]^2; N = " << n
+      << "\n# bias = mean over instances of |mean estimate - analytic| (its noise floor is about 0.8 sqrt(variance / "
+         "M));"
+         " variance = mean over instances\n"
+      << "strategy,beta,sigma,bias,bias_se,variance\n";
+  const auto w = int(c.sigmas.size()), h = int(c.betas.size());
+  std::vector<float> biasImage, varianceImage;
+  for (double beta : c.betas)
+    for (double sigma : c.sigmas) {
+      const std::string key = canonicalKey(parseSamplerKey("ugjitter:" + g(beta) + "," + g(sigma)));
+      const auto r = measure(key);
+      csv << csvKey(key) << "," << g(beta) << "," << g(sigma) << "," << g(r[0]) << "," << g(r[1]) << "," << g(r[2])
+          << "\n";
+      biasImage.push_back(float(r[0]));
+      varianceImage.push_back(float(r[2]));
+    }
+  const auto ref = measure(c.referenceStrategy);
+  csv << c.referenceStrategy << ",,," << g(ref[0]) << "," << g(ref[1]) << "," << g(ref[2]) << "\n";
+  writeTextFile(outDir / (c.name + ".csv"), csv.str());
+  writeExr(outDir / (c.name + ".exr"), w, h, biasImage, varianceImage,
+           "pixel (x, y) = (sigma index, beta index) of " + c.name + ".csv; channels bias, variance");
+  const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json outputs = {{"csv", c.name + ".csv"}, {"exr", c.name + ".exr"}};
+  if (!c.plotScript.empty()) outputs["png"] = c.name + ".png";
+  writeJsonFile(outDir / (c.name + ".json"), manifestJson(ctx, c, wallMs, integrator.gpuMs(), outputs));
+  return 0;
+}
+
+std::vector<std::string> splitKeys(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string k; std::getline(in, k, ',');) {
+    // A comma also separates parameters (ugjitter:1,0.25): a piece that starts with a digit continues the key.
+    if (!out.empty() && !k.empty() && (std::isdigit(static_cast<unsigned char>(k[0])) || k[0] == '.'))
+      out.back() += "," + k;
+    else
+      out.push_back(k);
+  }
+  return out;
+}
+
+}  // namespace
+
+Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
+  CLI::App* cmd =
+      app.add_subcommand("integrate", "Integration experiments: bias, variance, convergence (Fig 5, 6, 10)");
+  auto experiment = std::make_shared<std::string>();
+  auto keys = std::make_shared<std::string>(), integrand = std::make_shared<std::string>("I");
+  auto ns = std::make_shared<std::vector<int>>(std::vector<int>{256});
+  auto m = std::make_shared<int>(50), instances = std::make_shared<int>(10);
+  auto seed = std::make_shared<std::uint32_t>(1);
+  auto predict = std::make_shared<bool>(false), noPlot = std::make_shared<bool>(false);
+  auto out = std::make_shared<std::string>();
+  cmd->add_option("experiment", *experiment, "Experiment TOML (experiments/fig5.toml, fig6.toml, fig10.toml)");
+  cmd->add_option("-s,--sampler", *keys, "Sampler keys, comma-separated (random,jitter,gjitter:0.25)");
+  cmd->add_option("--integrand", *integrand, "I, II, III, zoneplate, trig or gauss")->capture_default_str();
+  cmd->add_option("-n,--points", *ns, "Points per realization (several allowed)")->capture_default_str();
+  cmd->add_option("-m,--realizations", *m, "Realizations per instance")->capture_default_str();
+  cmd->add_option("--instances", *instances, "Random instances of the integrand")->capture_default_str();
+  cmd->add_option("--seed", *seed, "Seed of integrands and points")->capture_default_str();
+  cmd->add_flag("--predict", *predict, "Also predict bias and variance from spectra (eq 4, 5; trig only)");
+  cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
+  cmd->add_option("--out", *out, "Output folder (default results/integration, or results/integrate)");
+  return [=, &global] {
+    Config c;
+    if (!experiment->empty()) {
+      c = loadConfig(*experiment);
+      if (*noPlot) c.plotScript.clear();
+    } else {
+      if (keys->empty()) throw Error(Exit::usage, "integrate needs an experiment file or -s KEYS");
+      c.name = "integrate";
+      c.strategies = splitKeys(*keys);
+      c.integrands = {parseIntegrandFamily(*integrand)};
+      c.ns = *ns;
+      c.m = *m;
+      c.instances = *instances;
+      c.seed = *seed;
+      c.predict = *predict;
+      c.slopes = ns->size() >= 3;
+      validate(c);
+    }
+    const std::filesystem::path outDir =
+        !out->empty() ? std::filesystem::path(*out)
+                      : std::filesystem::path(experiment->empty() ? "results/integrate" : "results/integration");
+    ensureWritableDir(outDir);
+    const int code = withContext(global, [&](vk::Context& ctx) {
+      if (c.kind == "fig10") return runFig10(ctx, c, outDir);
+      const int r = runConvergence(ctx, c, outDir);
+      if (c.predict) {
+        Integrator integrator(ctx);
+        runPrediction(ctx, c, outDir, integrator);
+      }
+      return r;
+    });
+    if (code == 0) runPlot(c, outDir, c.kind == "fig10" ? "fig10" : "fig5");
+    return code;
+  };
+}
+
+}  // namespace stochspec

@@ -1,0 +1,298 @@
+#include "bench/bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <ctime>
+#include <optional>
+
+#include "common/rng.h"
+#include "common/scope_exit.h"
+#include "io/manifest.h"
+#include "shared.h"
+#include "spectrum/reference.h"
+#include "vk/buffer.h"
+#include "vk/program.h"
+#include "vk/timer.h"
+
+namespace stochspec {
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+double spectrumMsPerRealization(const SpectrumResult& r, int m) {
+  double ms = 0;
+  for (const char* stage : kSpectrumStages) ms += r.gpuMs.count(stage) ? r.gpuMs.at(stage) : 0;
+  return ms / m;
+}
+
+// Frequencies for the error measurement: DC, the corners and edges (where a rounded phase is worst) and
+// seeded random ones; the fp64 direct sum over all of them costs F·N·M sin/cos pairs.
+std::vector<std::pair<int, int>> errorFrequencies(int k, std::uint32_t seed, int count) {
+  const int h = k / 2;
+  std::vector<std::pair<int, int>> w = {{0, 0}, {-h, -h}, {h - 1, h - 1}, {-h, h - 1}, {h - 1, 0}, {0, -h}, {1, 0}};
+  for (std::uint32_t i = 0; int(w.size()) < count; ++i) {
+    const auto r = randomWords(seed, 0xfffffffdu, i, 9);
+    w.push_back({int(r[0] % std::uint32_t(k)) - h, int(r[1] % std::uint32_t(k)) - h});
+  }
+  return w;
+}
+
+struct Reference {
+  std::vector<std::pair<int, int>> omegas;
+  std::vector<SpectrumStats> stats;  // one 1×1 statistics per ω
+};
+
+Reference referenceAt(const PointSet& points, int k, std::uint32_t seed, int count) {
+  Reference ref;
+  ref.omegas = errorFrequencies(k, seed, count);
+  for (const auto& [wx, wy] : ref.omegas) {
+    Welford w;
+    for (int r = 0; r < points.realizations; ++r) {
+      const auto s = directSpectrum(points, r, wx, wy);
+      w.add(s.real(), s.imag());
+    }
+    ref.stats.push_back(finalize(1, points.n, {w}));
+  }
+  return ref;
+}
+
+PointSet singlePointSet(std::vector<std::uint32_t> xy) {
+  PointSet p;
+  p.n = int(xy.size() / 2);
+  p.realizations = 1;
+  p.xy = std::move(xy);
+  return p;
+}
+
+// Largest |S(ω) − expected(ω)| over the grid for a one-realization set.
+template <class Expected>
+double maxDeviation(vk::Context& ctx, const PointSet& set, Precision precision, Expected expected) {
+  SpectrumOptions o;
+  o.k = 512;
+  o.precision = precision;
+  const SpectrumStats s = computeSpectrumOfPoints(ctx, set, o).stats;
+  double worst = 0;
+  for (int wy = -256; wy < 256; ++wy)
+    for (int wx = -256; wx < 256; ++wx) {
+      const std::size_t i = s.index(wx, wy);
+      const std::complex<double> e = expected(wx, wy);
+      worst = std::max(worst, std::hypot(s.meanRe[i] - e.real(), s.meanIm[i] - e.imag()));
+    }
+  return worst;
+}
+
+}  // namespace
+
+std::vector<BenchWorkload> benchWorkloads(bool quick) {
+  if (quick) return {{"W1", 256, 8}, {"W2", 1024, 4}};
+  return {{"W1", 256, 20}, {"W2", 1024, 100}, {"W3", 4096, 20}};
+}
+
+double measurePeakGflops(vk::Context& ctx) {
+  vk::Program program = vk::createProgram(ctx, "fma_peak", 1, sizeof(gpu::PeakPush), {});
+  const std::uint32_t groups = 256;
+  vk::Buffer sink = vk::createBuffer(ctx, groups * 64 * 16, vk::Memory::device);
+  ScopeExit release([&] {
+    vk::destroyBuffer(ctx, sink);
+    vk::destroyProgram(ctx, program);
+  });
+  double best = 0;
+  gpu::PeakPush push{64};
+  // Scale the work until one dispatch takes ≥ 300 ms (vkpeak's rule), then keep the best of three.
+  for (int attempt = 0; attempt < 16; ++attempt) {
+    vk::GpuTimer t(ctx, 4);
+    vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+      t.reset(cmd);
+      vk::dispatch(ctx, cmd, program, {&sink}, &push, groups);
+      t.mark(cmd, "peak");
+    });
+    t.collect();
+    const double ms = t.totalsMs().at("peak");
+    const double gflops = 64.0 * push.iterations * groups * 64 / (ms * 1e6);
+    if (ms >= 300) {
+      best = std::max(best, gflops);
+      if (attempt >= 2 && best > 0) break;
+    } else {
+      push.iterations *= 2;
+    }
+  }
+  return best;
+}
+
+std::vector<HardCaseResult> benchHardCases(vk::Context& ctx, Precision precision) {
+  std::vector<HardCaseResult> out;
+  // Case 2: one point at (½, ½): S = (−1)^(ωx+ωy) at every frequency.
+  out.push_back({"one point at (1/2, 1/2)",
+                 maxDeviation(ctx, singlePointSet({0x80000000u, 0x80000000u}), precision,
+                              [](int wx, int wy) { return std::complex<double>((wx + wy) % 2 ? -1.0 : 1.0, 0.0); }),
+                 1e-6});
+  // Case 3: x = 1 − 2⁻²⁴ against the fp64 phasor of the same point.
+  const std::uint32_t u = 0xffffff00u;
+  out.push_back({"x = 1 - 2^-24",
+                 maxDeviation(ctx, singlePointSet({u, u}), precision,
+                              [u](int wx, int wy) { return referencePhasor(wx, u) * referencePhasor(wy, u); }),
+                 1e-6});
+  // Case 4: 64×64 centred grid, N = 4096: |S| = 1 with sign (−1)^(a+b) at the aliases ω = 64(a, b), 0 elsewhere.
+  std::vector<std::uint32_t> grid;
+  for (std::uint32_t y = 0; y < 64; ++y)
+    for (std::uint32_t x = 0; x < 64; ++x) grid.insert(grid.end(), {(2 * x + 1) << 25, (2 * y + 1) << 25});
+  out.push_back({"64x64 grid aliases",
+                 maxDeviation(ctx, singlePointSet(grid), precision,
+                              [](int wx, int wy) {
+                                if (wx % 64 || wy % 64) return std::complex<double>(0, 0);
+                                return std::complex<double>((wx / 64 + wy / 64) % 2 ? -1.0 : 1.0, 0.0);
+                              }),
+                 2e-6});
+  return out;
+}
+
+nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
+  const double peak = measurePeakGflops(ctx);
+  std::fprintf(stderr, "stochspec: bench: device peak %.1f GFLOP/s (fma_peak)\n", peak);
+  nlohmann::json rows = nlohmann::json::array();
+  for (const BenchWorkload& w : benchWorkloads(options.quick)) {
+    SamplerRun run{parseSamplerKey("random"), w.n, options.seed};
+    std::optional<Reference> ref;
+    for (Precision precision : kPrecisions) {
+      if (needsFloat64(precision) && !ctx.info.float64) {
+        rows.push_back({{"name", std::string("spectrum/") + precisionName(precision) + "/" + w.name},
+                        {"status", "unsupported"},
+                        {"reason", "device lacks shaderFloat64"}});
+        continue;
+      }
+      SpectrumOptions o;
+      o.k = options.k;
+      o.realizations = w.realizations;
+      o.precision = precision;
+      o.keepAllPoints = !ref;
+      {  // warm-up: pipelines compiled, caches filled
+        SpectrumOptions warm = o;
+        warm.realizations = 1;
+        warm.keepAllPoints = false;
+        computeSpectrum(ctx, run, warm);
+      }
+      std::vector<double> times;
+      SpectrumResult last;
+      for (int rep = 0; rep < options.repetitions; ++rep) {
+        last = computeSpectrum(ctx, run, o);
+        times.push_back(spectrumMsPerRealization(last, w.realizations));
+        o.keepAllPoints = false;
+      }
+      if (!ref) ref = referenceAt(last.points, options.k, options.seed, 512);
+      double maxErr = 0, sumSq = 0, perErr = 0, varErr = 0;
+      std::string worst;
+      for (std::size_t i = 0; i < ref->omegas.size(); ++i) {
+        const auto [wx, wy] = ref->omegas[i];
+        const SpectrumStats& r = ref->stats[i];
+        const std::size_t j = last.stats.index(wx, wy);
+        const double e = std::hypot(last.stats.meanRe[j] - r.meanRe[0], last.stats.meanIm[j] - r.meanIm[0]);
+        sumSq += e * e;
+        if (e > maxErr) maxErr = e, worst = "(" + std::to_string(wx) + ", " + std::to_string(wy) + ")";
+        perErr =
+            std::max(perErr, std::abs(last.stats.periodogram[j] - r.periodogram[0]) / std::max(1.0, r.periodogram[0]));
+        varErr = std::max(varErr, std::abs(last.stats.variance[j] - r.variance[0]) / std::max(1.0, r.variance[0]));
+      }
+      const double ms = median(times);
+      const double k2 = double(options.k) * options.k;
+      const double gflops = 8.0 * w.n * (k2 / 2) / (ms * 1e6);  // the half plane Hermitian symmetry needs
+      rows.push_back({{"name", std::string("spectrum/") + precisionName(precision) + "/" + w.name},
+                      {"status", "ok"},
+                      {"run_type", "iteration"},
+                      {"iterations", options.repetitions},
+                      {"real_time", ms},
+                      {"time_unit", "ms"},
+                      {"mode", precisionName(precision)},
+                      {"workload", w.name},
+                      {"n", w.n},
+                      {"realizations", w.realizations},
+                      {"k", options.k},
+                      {"time_per_realization_ms", ms},
+                      {"time_per_realization_ms_all", times},
+                      {"throughput_terms_per_s", w.n * k2 / (ms * 1e-3)},
+                      {"gflops", gflops},
+                      {"peak_fraction", peak > 0 ? gflops / peak : 0.0},
+                      {"max_error", maxErr},
+                      {"rms_error", std::sqrt(sumSq / double(ref->omegas.size()))},
+                      {"worst_frequency", worst},
+                      {"periodogram_max_rel_error", perErr},
+                      {"variance_max_rel_error", varErr},
+                      {"error_frequencies", ref->omegas.size()},
+                      {"device", ctx.info.name}});
+      std::fprintf(stderr, "stochspec: bench: %-14s %s  %8.2f ms/realization  max error %.2e\n",
+                   precisionName(precision), w.name.c_str(), ms, maxErr);
+    }
+  }
+  nlohmann::json hard = nlohmann::json::array();
+  for (Precision precision : kPrecisions) {
+    if (needsFloat64(precision) && !ctx.info.float64) continue;
+    for (const HardCaseResult& h : benchHardCases(ctx, precision))
+      hard.push_back({{"mode", precisionName(precision)},
+                      {"case", h.name},
+                      {"max_error", h.error},
+                      {"tolerance", h.tolerance},
+                      {"passed", h.passed()}});
+  }
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return {{"context",
+           {{"date", date},
+            {"command", commandLine()},
+            {"tool", toolJson()},
+            {"host", hostJson()},
+            {"num_cpus", hostJson()["threads"]},
+            {"device", deviceJson(ctx.info)},
+            {"peak_gflops", peak},
+            {"peak_method", "fma_peak.comp: 8 independent vec4 a*b+c chains, best of 3 dispatches >= 300 ms"},
+            {"error_reference", "fp64 direct sum on the CPU at 512 frequencies (DC, corners, edges, seeded random)"},
+            {"flops_counted", "8 N flops per frequency on the half plane (K^2/2), over the spectrum stage time"},
+            {"quick", options.quick}}},
+          {"benchmarks", rows},
+          {"hard_cases", hard}};
+}
+
+std::string benchMarkdown(const nlohmann::json& bench) {
+  const auto& c = bench["context"];
+  std::string md = "# stochspec bench on " + c["device"]["name"].get<std::string>() + "\n\n";
+  md += "Command: `" + c["command"].get<std::string>() + "` (" + c["date"].get<std::string>() + ", commit " +
+        c["tool"]["commit"].get<std::string>() + "); host " + c["host"]["cpu"].get<std::string>() + ", " +
+        std::to_string(c["host"]["threads"].get<int>()) +
+        " threads. Device peak (same run): " + std::to_string(int(std::lround(c["peak_gflops"].get<double>()))) +
+        " GFLOP/s.\n\n";
+  md +=
+      "| workload | mode | N | M | ms / realization | GFLOP/s | % of peak | max error ⟨S⟩ | rms error | worst ω | "
+      "periodogram rel | variance rel |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  char line[512];
+  for (const auto& r : bench["benchmarks"]) {
+    if (r["status"] != "ok") {
+      md += "| | " + r["name"].get<std::string>() + " | " + r["status"].get<std::string>() + ": " +
+            r["reason"].get<std::string>() + " |\n";
+      continue;
+    }
+    std::snprintf(line, sizeof line, "| %s | %s | %d | %d | %.2f | %.1f | %.1f | %.1e | %.1e | %s | %.1e | %.1e |\n",
+                  r["workload"].get<std::string>().c_str(), r["mode"].get<std::string>().c_str(), r["n"].get<int>(),
+                  r["realizations"].get<int>(), r["time_per_realization_ms"].get<double>(), r["gflops"].get<double>(),
+                  100 * r["peak_fraction"].get<double>(), r["max_error"].get<double>(), r["rms_error"].get<double>(),
+                  r["worst_frequency"].get<std::string>().c_str(), r["periodogram_max_rel_error"].get<double>(),
+                  r["variance_max_rel_error"].get<double>());
+    md += line;
+  }
+  md +=
+      "\n## Hard cases (NUMERICS.md), largest error over all 512² frequencies\n\n| mode | case | max error | "
+      "tolerance | |\n|---|---|---|---|---|\n";
+  for (const auto& h : bench["hard_cases"]) {
+    std::snprintf(line, sizeof line, "| %s | %s | %.1e | %.0e | %s |\n", h["mode"].get<std::string>().c_str(),
+                  h["case"].get<std::string>().c_str(), h["max_error"].get<double>(), h["tolerance"].get<double>(),
+                  h["passed"].get<bool>() ? "pass" : "**FAIL**");
+    md += line;
+  }
+  return md;
+}
+
+}  // namespace stochspec

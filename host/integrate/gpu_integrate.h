@@ -1,0 +1,43 @@
+// The integration stage on the device: sampler dispatch → evaluate.comp (f at every point, fp64 sum per
+// realization inside a workgroup) → only the M sums are read back. Instance i of an integrand uses realizations
+// [i·m, (i + 1)·m) of the sampler, so instances see independent point sets.
+#pragma once
+
+#include <vector>
+
+#include "integrate/integrands.h"
+#include "samplers/gpu_samplers.h"
+#include "samplers/point_set.h"
+#include "vk/context.h"
+
+namespace stochspec {
+
+class Integrator {
+ public:
+  explicit Integrator(vk::Context& ctx);
+  ~Integrator();
+  Integrator(const Integrator&) = delete;
+  Integrator& operator=(const Integrator&) = delete;
+
+  // estimates[k][r]: the secondary estimate (1/N) Σ f(x_j) of integrands[k][r / m] on realization r of `run`,
+  // for r < instances·m (every integrands[k] has the same number of instances). The points are generated once
+  // per batch and shared by all integrands. Throws Error(Exit::checkFailed) if point location in triangles
+  // missed or double-counted a point.
+  std::vector<std::vector<double>> estimate(const SamplerRun& run, int m,
+                                            const std::vector<std::vector<Integrand>>& integrands);
+
+  double gpuMs() const { return gpuMs_; }  // wall time spent in submissions, summed
+
+ private:
+  vk::Context& ctx_;
+  SamplerStage sampler_;
+  vk::Program evaluate_;
+  double gpuMs_ = 0;
+};
+
+// CPU twin: the same estimates from the points themselves, in fp64 (realization r of `points` is global
+// realization realization0 + r).
+std::vector<double> estimateOnCpu(const PointSet& points, int realization0, int m,
+                                  const std::vector<Integrand>& instances);
+
+}  // namespace stochspec

@@ -1,0 +1,152 @@
+// The integration stage on the Vulkan device (lavapipe in CI): GPU estimates against the fp64 CPU twin on the
+// same points, unbiasedness of the unbiased strategies on every integrand, random's convergence rate, and eq 3
+// on the device's estimates. The validation layer is on; any message it emits fails the test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "integrate/convergence.h"
+#include "integrate/gpu_integrate.h"
+#include "integrate/integrands.h"
+#include "integrate/predict.h"
+#include "samplers/gpu_samplers.h"
+#include "vk/context.h"
+
+namespace stochspec {
+namespace {
+
+const IntegrandFamily kFamilies[] = {IntegrandFamily::occlusion, IntegrandFamily::constant, IntegrandFamily::linear,
+                                     IntegrandFamily::zonePlate, IntegrandFamily::trig,     IntegrandFamily::gauss};
+
+SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
+  SamplerRun run;
+  run.spec = parseSamplerKey(key);
+  validatePointCount(run.spec, n);
+  run.n = n;
+  run.seed = seed;
+  return run;
+}
+
+std::vector<Integrand> instances(IntegrandFamily family, std::uint32_t seed, int count) {
+  std::vector<Integrand> out;
+  for (int i = 0; i < count; ++i) out.push_back(makeIntegrand(family, seed, std::uint32_t(i)));
+  return out;
+}
+
+class IntegrateGpu : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ctx_ = new vk::Context;
+    try {
+      vk::createContext(*ctx_, {"", true});
+      integrator_ = new Integrator(*ctx_);
+    } catch (const std::exception& e) {
+      error_ = e.what();
+      delete ctx_;
+      ctx_ = nullptr;
+    }
+  }
+  static void TearDownTestSuite() {
+    if (!ctx_) return;
+    delete integrator_;
+    const int messages = ctx_->validationMessages.load();
+    vk::destroyContext(*ctx_);
+    delete ctx_;
+    ctx_ = nullptr;
+    EXPECT_EQ(messages, 0) << "Vulkan validation messages in this suite";
+  }
+  void SetUp() override { ASSERT_NE(ctx_, nullptr) << "cannot create a Vulkan context: " << error_; }
+  void TearDown() override {
+    if (ctx_) {
+      EXPECT_EQ(ctx_->validationMessages.load(), 0) << "Vulkan validation messages (see stderr)";
+    }
+  }
+  static inline vk::Context* ctx_ = nullptr;
+  static inline Integrator* integrator_ = nullptr;
+  static inline std::string error_;
+};
+
+// Per-realization estimates agree with the CPU twin on the very points the device generated. Tolerance: the
+// sums differ only in order (tree vs sequential) and in the device's polynomial cos/sin/exp (≤ 1e-16 each).
+TEST_F(IntegrateGpu, EstimatesEqualCpuTwin) {
+  const int m = 6, count = 3;
+  for (const char* key : {"random", "jitter", "gjitter:0.25", "sobol.owen", "poisson", "halton"}) {
+    const SamplerRun run = makeRun(key, 100, 5);
+    std::vector<std::vector<Integrand>> all;
+    for (IntegrandFamily f : kFamilies) all.push_back(instances(f, 2, count));
+    const auto gpu = integrator_->estimate(run, m, all);
+    const PointSet points = samplePoints(*ctx_, run, m * count);
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      const std::vector<double> cpu = estimateOnCpu(points, 0, m, all[k]);
+      for (std::size_t r = 0; r < cpu.size(); ++r)
+        EXPECT_NEAR(gpu[k][r], cpu[r], 1e-13) << key << " " << integrandName(all[k][0].family) << " r " << r;
+    }
+  }
+}
+
+// Large N in several batches: the estimates do not depend on how realizations are batched.
+TEST_F(IntegrateGpu, LargeNMatchesCpuTwin) {
+  const SamplerRun run = makeRun("jitter", 65536, 3);
+  const auto gpu = integrator_->estimate(run, 2, {instances(IntegrandFamily::linear, 1, 1)});
+  const PointSet points = samplePoints(*ctx_, run, 2);
+  const std::vector<double> cpu = estimateOnCpu(points, 0, 2, instances(IntegrandFamily::linear, 1, 1));
+  for (int r = 0; r < 2; ++r) EXPECT_NEAR(gpu[0][std::size_t(r)], cpu[std::size_t(r)], 1e-13);
+}
+
+// NUMERICS.md hard case 17: unbiased strategies have mean error within ±4 standard errors of 0.
+TEST_F(IntegrateGpu, UnbiasedStrategiesOnEveryIntegrand) {
+  const int m = 64, count = 8;
+  std::vector<std::vector<Integrand>> all;
+  for (IntegrandFamily f : kFamilies) all.push_back(instances(f, 21, count));
+  for (const char* key : {"random", "jitter", "sobol.owen", "ujitter"}) {
+    const auto est = integrator_->estimate(makeRun(key, 64, 8), m, all);
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      std::vector<double> refs;
+      for (const Integrand& f : all[k]) refs.push_back(f.reference);
+      const EstimateSummary s = summarizeEstimates(est[k], m, refs);
+      EXPECT_LE(std::abs(s.meanError), 4 * s.meanErrorSe)
+          << key << " " << integrandName(all[k][0].family) << ": " << s.meanError << " ± " << s.meanErrorSe;
+    }
+  }
+}
+
+// Random sampling: relative variance ∝ N⁻¹, slope within 2 standard errors of −1 on test cases I–III.
+TEST_F(IntegrateGpu, RandomVarianceSlopeIsMinusOne) {
+  const int m = 100, count = 10;
+  std::vector<std::vector<Integrand>> all;
+  for (IntegrandFamily f : {IntegrandFamily::occlusion, IntegrandFamily::constant, IntegrandFamily::linear})
+    all.push_back(instances(f, 4, count));
+  std::vector<double> ns;
+  std::vector<std::vector<double>> variance(all.size()), logSe(all.size());
+  for (int n : {4, 9, 16, 36, 64, 121, 256, 529, 1024}) {
+    ns.push_back(n);
+    const auto est = integrator_->estimate(makeRun("random", n, 6), m, all);
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      std::vector<double> refs;
+      for (const Integrand& f : all[k]) refs.push_back(f.reference);
+      const EstimateSummary s = summarizeEstimates(est[k], m, refs);
+      variance[k].push_back(s.relVariance);
+      logSe[k].push_back(s.relVarianceLogSe);
+    }
+  }
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const SlopeFit fit = fitLogLog(ns, variance[k], logSe[k]);
+    EXPECT_NEAR(fit.slope, -1, 2 * fit.slopeSe) << integrandName(all[k][0].family) << " se " << fit.slopeSe;
+  }
+}
+
+// Eq 3 on the device's estimates: error = Σ f̂(−ω)·S(ω) on the same points, to fp64 round-off.
+TEST_F(IntegrateGpu, Eq3OnDeviceEstimates) {
+  const std::vector<Integrand> f = instances(IntegrandFamily::trig, 13, 1);
+  const auto terms = trigSpectrum(f[0]);
+  for (const char* key : {"jitter", "gjitter:0.1", "grid"}) {
+    const SamplerRun run = makeRun(key, 256, 2);
+    const auto gpu = integrator_->estimate(run, 4, {f});
+    const PointSet points = samplePoints(*ctx_, run, 4);
+    for (int r = 0; r < 4; ++r)
+      EXPECT_NEAR(gpu[0][std::size_t(r)] - f[0].reference, spectralError(terms, points, r).real(), 1e-13) << key;
+  }
+}
+
+}  // namespace
+}  // namespace stochspec
