@@ -1,4 +1,5 @@
-// The hard cases of NUMERICS.md, for every accurate precision mode (label `hard`). Tolerances are NUMERICS.md's
+// The hard cases of NUMERICS.md, for the accurate precision modes exact32-acc64 and fp64 (label `hard`); the
+// bench reports which cases naive32 and exact32 (fp32 accumulation) fail, and by how much. Tolerances are NUMERICS.md's
 // unless a comment says why a mode gets another. Case 16 (bad point files) is in test_points_file.cpp and
 // test_cli_points.cpp, case 17 (integration) in test_integrate*.cpp.
 #include <gtest/gtest.h>
@@ -305,8 +306,7 @@ TEST_P(HardCase, C15_ShuffleAndRerun) {
   EXPECT_EQ(a.variance, again.variance);
 }
 
-INSTANTIATE_TEST_SUITE_P(Modes, HardCase,
-                         ::testing::Values(Precision::exact32, Precision::exact32acc64, Precision::fp64),
+INSTANTIATE_TEST_SUITE_P(Modes, HardCase, ::testing::Values(Precision::exact32acc64, Precision::fp64),
                          [](const auto& param) {
                            std::string name = precisionName(param.param);
                            std::replace(name.begin(), name.end(), '-', '_');

@@ -207,6 +207,8 @@ TEST(JitterTheory, KeysMapToTheirModels) {
 
 TEST(JitterTheory, RadialTheoryColumnsAreRingMeansAndAppearInTheCsv) {
   EXPECT_TRUE(radialTheoryColumns(parseSamplerKey("random"), 256, 64).empty());
+  EXPECT_TRUE(radialTheoryColumns(parseSamplerKey("jitter"), 256, 64).empty());  // its CSV keeps its columns
+  EXPECT_EQ(radialTheoryColumns(parseSamplerKey("ugjitter:0.5,0.1"), 256, 64).size(), 2u);
   const auto columns = radialTheoryColumns(parseSamplerKey("gjitter:0.25"), 256, 64);
   ASSERT_EQ(columns.size(), 2u);
   EXPECT_EQ(columns[0].name, "theory_amplitude");

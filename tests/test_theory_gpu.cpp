@@ -12,47 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "spectrum/gpu_spectrum.h"
+#include "gpu_fixture.h"
 #include "theory/jitter_theory.h"
-#include "vk/context.h"
 
 namespace stochspec {
 namespace {
 
-SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
-  SamplerRun run;
-  run.spec = parseSamplerKey(key);
-  validatePointCount(run.spec, n);
-  run.n = n;
-  run.seed = seed;
-  return run;
-}
-
-// One Vulkan context for the suite, validation on; a missing device fails (the gpu label promises one).
-class TheoryGpu : public ::testing::Test {
+class TheoryGpu : public GpuTest {
  protected:
-  static void SetUpTestSuite() {
-    ctx_ = new vk::Context;
-    try {
-      vk::createContext(*ctx_, {"", true});
-    } catch (const std::exception& e) {
-      error_ = e.what();
-      delete ctx_;
-      ctx_ = nullptr;
-    }
-  }
-  static void TearDownTestSuite() {
-    if (!ctx_) return;
-    vk::destroyContext(*ctx_);
-    delete ctx_;
-    ctx_ = nullptr;
-  }
-  void SetUp() override { ASSERT_NE(ctx_, nullptr) << "cannot create a Vulkan context: " << error_; }
-  void TearDown() override {
-    if (ctx_) {
-      EXPECT_EQ(ctx_->validationMessages.load(), 0) << "Vulkan validation messages (see stderr)";
-    }
-  }
   static SpectrumResult compute(const SamplerRun& run, int k, int m, bool keepAll = false) {
     SpectrumOptions o;
     o.k = k;
@@ -60,8 +27,6 @@ class TheoryGpu : public ::testing::Test {
     o.keepAllPoints = keepAll;
     return computeSpectrum(*ctx_, run, o);
   }
-  static inline vk::Context* ctx_ = nullptr;
-  static inline std::string error_;
 };
 
 int positiveMod(int a, int k) { return ((a % k) + k) % k; }

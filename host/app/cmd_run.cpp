@@ -33,6 +33,7 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
         job.outDir = outDir;
         job.stem = r.stem;
         job.label = r.label;
+        job.gallery = ex.gallery;
         nlohmann::json manifest = runSpectrumJob(ctx, job);
         passed = passed && manifest["check"]["passed"].get<bool>();
         runs.push_back({{"label", r.label},

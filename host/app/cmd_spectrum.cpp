@@ -6,6 +6,7 @@
 #include "io/atomic_file.h"
 #include "io/experiment.h"
 #include "io/manifest.h"
+#include "io/npy.h"
 #include "io/points_file.h"
 #include "io/spectrum_files.h"
 #include "samplers/poisson.h"
@@ -45,7 +46,11 @@ nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out
       {"host", hostJson()},
       {"label", out.label},
       {out.originKey, out.origin},
-      {"config", {{"k", options.k}, {"realizations", m}, {"batch", result.batch}, {"precision", precisionName(options.precision)}}},
+      {"config",
+       {{"k", options.k},
+        {"realizations", m},
+        {"batch", result.batch},
+        {"precision", precisionName(options.precision)}}},
       {"normalization", kNormalization},
       {"timings",
        {{"gpu_ms", result.gpuMs},
@@ -79,6 +84,17 @@ nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out
   writeSpectrumExr(out.outDir / (out.stem + ".exr"), result.stats);
   writeRadialCsv(out.outDir / (out.stem + ".radial.csv"), radialAverage(result.stats), comments, out.extraColumns);
   if (!out.dumpPoints.empty()) writeUtkText(out.dumpPoints, result.points);
+  if (out.gallery) {
+    PointSet first = result.points;
+    first.realizations = 1;
+    first.xy.resize(2 * std::size_t(first.n));
+    writeUtkText(out.outDir / (out.stem + ".points.txt"), first);
+    const auto& s = result.stats;
+    std::vector<float> images;
+    for (const auto* channel : {&s.periodogram, &s.amplitude, &s.variance})
+      for (double v : *channel) images.push_back(float(v));
+    writeNpyFloat32(out.outDir / (out.stem + ".spectra.npy"), images, {3, s.k, s.k});
+  }
   writeJsonFile(out.outDir / (out.stem + ".json"), manifest);
   std::fprintf(stderr, "stochspec: %s: %.2f ms per realization on %s; check %s\n", out.stem.c_str(), spectrumMs / m,
                ctx.info.name.c_str(), check.passed ? "passed" : "FAILED");
@@ -97,6 +113,7 @@ nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
   out.dumpPoints = job.dumpPoints;
   out.stem = job.stem;
   out.label = job.label;
+  out.gallery = job.gallery;
   out.originKey = "sampler";
   out.origin = samplerJson(job.run);
   out.originComment = "sampler: " + job.run.spec.key + "  n: " + std::to_string(job.run.n) +
@@ -119,7 +136,8 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("-m,--realizations", *m, "Realizations M")->capture_default_str();
   cmd->add_option("-r,--resolution", *k, "Frequency grid K×K (even)")->capture_default_str();
   cmd->add_option("--seed", *seed, "Seed of the counter-based random numbers")->capture_default_str();
-  cmd->add_option("--precision", *precision, "Precision mode: naive32, exact32, exact32-acc64, fp64")->capture_default_str();
+  cmd->add_option("--precision", *precision, "Precision mode: naive32, exact32, exact32-acc64, fp64")
+      ->capture_default_str();
   cmd->add_option("--batch", *batch, "Realizations per submission (0 = automatic)")->capture_default_str();
   cmd->add_option("--dump-points", *dump, "Write the points used to FILE (UTK text)");
   cmd->add_option("--out", *out, "Output folder")->capture_default_str();

@@ -43,6 +43,7 @@ struct SpectrumJob {
   SpectrumOptions options;
   std::filesystem::path outDir, dumpPoints;
   std::string stem, label;
+  bool gallery = false;
 };
 nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job);
 
@@ -57,9 +58,9 @@ struct SpectrumOutputs {
   nlohmann::json origin;
   std::string originComment;
   std::vector<CsvColumn> extraColumns;
+  bool gallery = false;  // also <stem>.points.txt (realization 0) and <stem>.spectra.npy for plot_gallery.py
 };
 nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out, const SpectrumOptions& options,
                                     const SpectrumResult& result, const CheckResult& check);
-
 
 }  // namespace stochspec

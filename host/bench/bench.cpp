@@ -72,14 +72,14 @@ PointSet singlePointSet(std::vector<std::uint32_t> xy) {
 
 // Largest |S(ω) − expected(ω)| over the grid for a one-realization set.
 template <class Expected>
-double maxDeviation(vk::Context& ctx, const PointSet& set, Precision precision, Expected expected) {
+double maxDeviation(vk::Context& ctx, const PointSet& set, Precision precision, Expected expected, int k = 512) {
   SpectrumOptions o;
-  o.k = 512;
+  o.k = k;
   o.precision = precision;
   const SpectrumStats s = computeSpectrumOfPoints(ctx, set, o).stats;
   double worst = 0;
-  for (int wy = -256; wy < 256; ++wy)
-    for (int wx = -256; wx < 256; ++wx) {
+  for (int wy = -k / 2; wy < k / 2; ++wy)
+    for (int wx = -k / 2; wx < k / 2; ++wx) {
       const std::size_t i = s.index(wx, wy);
       const std::complex<double> e = expected(wx, wy);
       worst = std::max(worst, std::hypot(s.meanRe[i] - e.real(), s.meanIm[i] - e.imag()));
@@ -149,6 +149,16 @@ std::vector<HardCaseResult> benchHardCases(vk::Context& ctx, Precision precision
                                 return std::complex<double>((wx / 64 + wy / 64) % 2 ? -1.0 : 1.0, 0.0);
                               }),
                  2e-6});
+  // Case 11: 65 536 copies of one point (K = 128): every chunk's sum is the same number, so fp32 chunk sums
+  // accumulate their rounding; |S| = 1 with the point's phase.
+  const std::uint32_t px = 0x12345678u, py = 0xdeadbeefu;
+  std::vector<std::uint32_t> copies;
+  for (int j = 0; j < 65536; ++j) copies.insert(copies.end(), {px, py});
+  out.push_back({"65536 copies of one point",
+                 maxDeviation(
+                     ctx, singlePointSet(copies), precision,
+                     [&](int wx, int wy) { return referencePhasor(wx, px) * referencePhasor(wy, py); }, 128),
+                 1e-6});
   return out;
 }
 
@@ -284,7 +294,7 @@ std::string benchMarkdown(const nlohmann::json& bench) {
     md += line;
   }
   md +=
-      "\n## Hard cases (NUMERICS.md), largest error over all 512² frequencies\n\n| mode | case | max error | "
+      "\n## Hard cases (NUMERICS.md), largest error over all frequencies of the grid\n\n| mode | case | max error | "
       "tolerance | |\n|---|---|---|---|---|\n";
   for (const auto& h : bench["hard_cases"]) {
     std::snprintf(line, sizeof line, "| %s | %s | %.1e | %.0e | %s |\n", h["mode"].get<std::string>().c_str(),

@@ -22,8 +22,8 @@ std::vector<BenchWorkload> benchWorkloads(bool quick);
 // Best of several timed runs of bench/fma_peak.comp, GFLOP/s (multiply and add counted as two flops).
 double measurePeakGflops(vk::Context& ctx);
 
-// NUMERICS.md hard cases that separate the modes (one point at (½, ½), x = 1 − 2⁻²⁴, a 64×64 grid's aliases),
-// each the largest error over all 512² frequencies against its closed form.
+// NUMERICS.md hard cases that separate the modes (one point at (½, ½), x = 1 − 2⁻²⁴, a 64×64 grid's aliases,
+// 65 536 copies of one point), each the largest error over all frequencies against its closed form.
 struct HardCaseResult {
   std::string name;
   double error = 0, tolerance = 0;

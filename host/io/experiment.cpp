@@ -57,6 +57,10 @@ Experiment loadExperiment(const std::filesystem::path& path) {
   ex.file = path;
   ex.name = text(root, "name", path.stem().string(), file);
   ex.description = text(root, "description", "", file);
+  if (const toml::node* g = root.get("gallery")) {
+    if (!g->is_boolean()) throw Error(Exit::usage, file, line(g, root), "'gallery' must be true or false");
+    ex.gallery = g->as_boolean()->get();
+  }
   const long long k = integer(root, "k", 512, file);
   const long long n = integer(root, "n", 256, file);
   const long long m = integer(root, "realizations", 20, file);

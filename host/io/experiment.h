@@ -5,6 +5,7 @@
 //   n = 256                    # points per realization (a run may override)
 //   realizations = 20
 //   seed = 1
+//   gallery = false            # true: also <stem>.points.txt and <stem>.spectra.npy (experiments/plot_gallery.py)
 //   [[spectrum]]
 //   sampler = "gjitter:0.1"
 //   label = "Gaussian jitter σ = 0.1"
@@ -35,6 +36,7 @@ struct Experiment {
   std::vector<ExperimentRun> runs;
   std::filesystem::path plotScript;  // empty: no plot
   std::string plotTitle;
+  bool gallery = false;  // `gallery = true`: each run also writes realization 0's points and its spectra images
 };
 
 // Parses and validates everything (keys, counts, grid size) so that no GPU work starts on a bad file.

@@ -113,8 +113,8 @@ SpectrumStats readSpectrumExr(const fs::path& path) {
   return s;
 }
 
-void writeRadialCsv(const fs::path& path, const std::vector<RadialRow>& rows,
-                    const std::vector<std::string>& comments, const std::vector<CsvColumn>& extra) {
+void writeRadialCsv(const fs::path& path, const std::vector<RadialRow>& rows, const std::vector<std::string>& comments,
+                    const std::vector<CsvColumn>& extra) {
   for (const CsvColumn& c : extra)
     if (c.values.size() != rows.size())
       throw Error(Exit::internal, "writeRadialCsv: column " + c.name + " has " + std::to_string(c.values.size()) +
@@ -132,8 +132,8 @@ void writeRadialCsv(const fs::path& path, const std::vector<RadialRow>& rows,
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const RadialRow& r = rows[i];
     // %.9g round-trips float, the precision of the device's data.
-    std::snprintf(buf, sizeof buf, "%d,%" PRId64 ",%.9g,%.9g,%.9g,%.9g", r.radius, r.count, r.periodogram,
-                  r.amplitude, r.variance, r.anisotropyDb);
+    std::snprintf(buf, sizeof buf, "%d,%" PRId64 ",%.9g,%.9g,%.9g,%.9g", r.radius, r.count, r.periodogram, r.amplitude,
+                  r.variance, r.anisotropyDb);
     text += buf;
     for (const CsvColumn& c : extra) {
       std::snprintf(buf, sizeof buf, ",%.9g", c.values[i]);

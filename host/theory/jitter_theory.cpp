@@ -132,8 +132,10 @@ std::optional<JitterModel> jitterModel(const SamplerSpec& spec, int n) {
 }
 
 std::vector<CsvColumn> radialTheoryColumns(const SamplerSpec& spec, int n, int k) {
+  const bool parametrized =
+      spec.family == Family::gjitter || spec.family == Family::bjitter || spec.family == Family::ugjitter;
   const std::optional<JitterModel> model = jitterModel(spec, n);
-  if (!model) return {};
+  if (!parametrized || !model) return {};
   CsvColumn amplitude{"theory_amplitude", {}}, variance{"theory_variance", {}};
   for (const RadialRow& row : radialAverage(expectedStats(*model, k))) {
     amplitude.values.push_back(row.amplitude);

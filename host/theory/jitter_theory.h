@@ -63,7 +63,8 @@ SpectrumStats expectedStats(const JitterModel& model, int k);
 std::optional<JitterModel> jitterModel(const SamplerSpec& spec, int n);
 
 // Extra columns for a radial CSV: theory_amplitude and theory_variance, the ring means of the exact |⟨S⟩| and
-// N·V over the same frequencies as radialAverage; empty when the key has no exact form.
+// N·V over the same frequencies as radialAverage, for the jitter families with a parameter (gjitter, bjitter,
+// ugjitter); empty for the others, whose CSV keeps its original columns.
 std::vector<CsvColumn> radialTheoryColumns(const SamplerSpec& spec, int n, int k);
 
 // ---- the paper's second-order forms against the exact ones, as functions of x = 2π·s·|ω| ----------------------

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <charconv>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -192,7 +193,11 @@ TheoryExperiment loadTheoryExperiment(const std::filesystem::path& path) {
   return ex;
 }
 
-std::string fig4Key(const TheoryExperiment& ex, double sigma) { return ex.sampler + ":" + format("%.17g", sigma); }
+std::string fig4Key(const TheoryExperiment& ex, double sigma) {
+  char text[32];
+  const auto [end, ec] = std::to_chars(text, text + sizeof text, sigma);  // shortest round trip: "gjitter:0.05"
+  return ex.sampler + ":" + std::string(text, end);
+}
 
 // Standard errors (what the measured columns are good to):
 // - Ratio: the measured ⟨S⟩ at ω is the mean of M realizations, so E|⟨S⟩^ − ⟨S⟩|² = V(S)/M with V(S) = N·V/N;
