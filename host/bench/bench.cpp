@@ -192,9 +192,11 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
       for (int rep = 0; rep < options.repetitions; ++rep) {
         last = computeSpectrum(ctx, run, o);
         times.push_back(spectrumMsPerRealization(last, w.realizations));
+        // Every mode and repetition draws the same points (same seed): the reference is computed once, from
+        // all realizations of the first run that kept them.
+        if (!ref) ref = referenceAt(last.points, options.k, options.seed, 512);
         o.keepAllPoints = false;
       }
-      if (!ref) ref = referenceAt(last.points, options.k, options.seed, 512);
       double maxErr = 0, sumSq = 0, perErr = 0, varErr = 0;
       std::string worst;
       for (std::size_t i = 0; i < ref->omegas.size(); ++i) {
