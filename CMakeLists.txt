@@ -67,6 +67,7 @@ add_library(stochspec_core STATIC
   host/io/points_file.cpp
   host/io/manifest.cpp
   host/io/experiment.cpp
+  host/io/toml_fields.cpp
   host/io/npy.cpp
   host/bench/bench.cpp
   host/theory/jitter_theory.cpp

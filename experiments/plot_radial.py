@@ -31,35 +31,60 @@ def fail(message):
     sys.exit(f"plot_radial.py: {message}")
 
 
-def read_radial(path):
-    """Returns ({comment key: value}, {column: array}) for one CSV."""
+def read_csv(path, required, fail=fail):
+    """Returns ({comment key: value}, {column: array}) for one CSV of '# key: value' lines and a header.
+
+    Every column in `required` must be present; `fail` reports a problem (its message names the file and line).
+    """
     meta, header, rows = {}, None, []
-    with open(path, encoding="utf-8") as f:
-        for lineno, line in enumerate(f, 1):
-            line = line.strip()
-            if not line:
-                continue
-            if line.startswith("#"):
-                key, sep, value = line[1:].strip().partition(":")
-                if sep:
-                    meta.setdefault(key.strip(), value.strip())
-            elif header is None:
-                header = line.split(",")
-                missing = [c for c in COLUMNS if c not in header]
-                if missing:
-                    fail(f"{path}:{lineno}: missing column(s) {', '.join(missing)}")
-            else:
-                fields = line.split(",")
-                if len(fields) != len(header):
-                    fail(f"{path}:{lineno}: expected {len(header)} fields, got {len(fields)}")
-                try:
-                    rows.append([float(x) for x in fields])
-                except ValueError as e:
-                    fail(f"{path}:{lineno}: {e}")
+    try:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except OSError as e:
+        fail(f"{path}: {e.strerror}")
+    for lineno, line in enumerate(lines, 1):
+        line = line.strip()
+        if not line:
+            continue
+        if line.startswith("#"):
+            key, sep, value = line[1:].strip().partition(":")
+            if sep:
+                meta.setdefault(key.strip(), value.strip())
+        elif header is None:
+            header = line.split(",")
+            missing = [c for c in required if c not in header]
+            if missing:
+                fail(f"{path}:{lineno}: missing column(s) {', '.join(missing)}")
+        else:
+            fields = line.split(",")
+            if len(fields) != len(header):
+                fail(f"{path}:{lineno}: expected {len(header)} fields, got {len(fields)}")
+            try:
+                rows.append([float(x) for x in fields])
+            except ValueError as e:
+                fail(f"{path}:{lineno}: {e}")
     if header is None or not rows:
         fail(f"{path}: no data rows")
     data = np.array(rows)
-    return meta, {name: data[:, header.index(name)] for name in COLUMNS + THEORY if name in header}
+    return meta, {name: data[:, header.index(name)] for name in header}
+
+
+def read_radial(path):
+    """Returns ({comment key: value}, {column: array}) for one radial CSV: COLUMNS and whichever of THEORY it has."""
+    meta, columns = read_csv(path, COLUMNS)
+    return meta, {name: columns[name] for name in COLUMNS + THEORY if name in columns}
+
+
+def save_figure(fig, out, dpi, fail=fail):
+    """Writes `fig` to `out` (format from its suffix, PNG by default), atomically like every stochspec output: a
+    temp name beside the target, then rename."""
+    tmp = out.with_name(f"{out.name}.tmp-{os.getpid()}")
+    fmt = out.suffix[1:].lower() or "png"
+    try:
+        fig.savefig(tmp, format=fmt, dpi=dpi)
+        os.replace(tmp, out)
+    except (OSError, ValueError) as e:
+        tmp.unlink(missing_ok=True)
+        fail(f"cannot write {out}: {e}")
 
 
 def main():
@@ -131,16 +156,7 @@ def main():
     fig.text(0.01, 0.01, "\n".join(footer), fontsize=7, family="monospace", va="bottom", wrap=True)
     fig.tight_layout(rect=(0, 0.025 * len(footer) + 0.01, 1, 1))
 
-    # Atomic, like every stochspec output: a temp name beside the target, then rename.
-    out = args.out
-    tmp = out.with_name(f"{out.name}.tmp-{os.getpid()}")
-    fmt = out.suffix[1:].lower() or "png"
-    try:
-        fig.savefig(tmp, format=fmt, dpi=150)
-        os.replace(tmp, out)
-    except (OSError, ValueError) as e:
-        tmp.unlink(missing_ok=True)
-        fail(f"cannot write {out}: {e}")
+    save_figure(fig, args.out, 150)
 
 
 if __name__ == "__main__":

@@ -10,7 +10,6 @@ fig11 reads RUN_DIR/fig11.csv and draws box jitter over Gaussian jitter for each
 """
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
@@ -19,6 +18,9 @@ import matplotlib
 matplotlib.use("Agg")  # headless: CI and the GPU machines have no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import plot_radial  # noqa: E402  (its CSV reader; lives beside this script)
 
 HEAT_MAX = 2.0  # both quantities are ≤ 1 exactly; the paper's forms run past it (its "yellow" region)
 
@@ -29,36 +31,7 @@ def fail(message):
 
 def read_csv(path, required):
     """Returns ({comment key: value}, {column: array}) for one CSV of '# key: value' lines and a header."""
-    meta, header, rows = {}, None, []
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as e:
-        fail(f"{path}: {e.strerror}")
-    for lineno, line in enumerate(lines, 1):
-        line = line.strip()
-        if not line:
-            continue
-        if line.startswith("#"):
-            key, sep, value = line[1:].strip().partition(":")
-            if sep:
-                meta.setdefault(key.strip(), value.strip())
-        elif header is None:
-            header = line.split(",")
-            missing = [c for c in required if c not in header]
-            if missing:
-                fail(f"{path}:{lineno}: missing column(s) {', '.join(missing)}")
-        else:
-            fields = line.split(",")
-            if len(fields) != len(header):
-                fail(f"{path}:{lineno}: expected {len(header)} fields, got {len(fields)}")
-            try:
-                rows.append([float(x) for x in fields])
-            except ValueError as e:
-                fail(f"{path}:{lineno}: {e}")
-    if header is None or not rows:
-        fail(f"{path}: no data rows")
-    data = np.array(rows)
-    return meta, {name: data[:, i] for i, name in enumerate(header)}
+    return plot_radial.read_csv(path, required, fail)
 
 
 def edges(centres):
@@ -175,16 +148,7 @@ def main():
     footer = [f"{key}: {meta[key]}" for key in ("device", "command") if meta.get(key)]
     fig.text(0.01, 0.005, "\n".join(footer), fontsize=7, family="monospace", va="bottom")
 
-    # Atomic, like every stochspec output: a temp name beside the target, then rename.
-    out = args.out
-    tmp = out.with_name(f"{out.name}.tmp-{os.getpid()}")
-    fmt = out.suffix[1:].lower() or "png"
-    try:
-        fig.savefig(tmp, format=fmt, dpi=130)
-        os.replace(tmp, out)
-    except (OSError, ValueError) as e:
-        tmp.unlink(missing_ok=True)
-        fail(f"cannot write {out}: {e}")
+    plot_radial.save_figure(fig, args.out, 130, fail)
 
 
 if __name__ == "__main__":

@@ -14,88 +14,15 @@
 #include <string>
 #include <vector>
 
+#include "cli_harness.h"
 #include "io/experiment.h"
 #include "io/spectrum_files.h"
 #include "samplers/cpu_samplers.h"
 
-namespace fs = std::filesystem;
-
 namespace stochspec {
 namespace {
 
-std::string readAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ =
-        fs::temp_directory_path() / ("stochspec-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "logs");
-    out_ = dir_ / "out";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // Runs `stochspec ARGS` with stdout and stderr captured in files outside the output folder.
-  Outcome run(const std::string& args) const {
-    const fs::path o = dir_ / "logs" / "stdout", e = dir_ / "logs" / "stderr";
-    const std::string command = quoted(STOCHSPEC_BINARY) + " " + args + " >" + quoted(o) + " 2>" + quoted(e);
-    const int status = std::system(command.c_str());
-    Outcome r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readAll(o);
-    r.err = readAll(e);
-    return r;
-  }
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-
-  // Files (recursively) in the output folder; 0 when it does not exist.
-  std::size_t outputFiles() const {
-    if (!fs::exists(out_)) return 0;
-    std::size_t n = 0;
-    for (const auto& e : fs::recursive_directory_iterator(out_)) n += e.is_regular_file();
-    return n;
-  }
-
-  // A documented failure: exit code, one stderr line "stochspec: …", nothing written.
-  void expectFailure(const std::string& args, int code, const std::string& mustContain = "") const {
-    SCOPED_TRACE("stochspec " + args);
-    const Outcome r = run(args);
-    EXPECT_EQ(r.code, code) << r.err;
-    EXPECT_EQ(r.err.rfind("stochspec: ", 0), 0u) << r.err;
-    EXPECT_FALSE(r.err.empty());
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "stderr must be exactly one line:\n" << r.err;
-    if (!mustContain.empty()) {
-      EXPECT_NE(r.err.find(mustContain), std::string::npos) << r.err;
-    }
-    EXPECT_EQ(outputFiles(), 0u);
-  }
-
-  std::string outArg() const { return " --out " + quoted(out_); }
-
-  fs::path dir_, out_;
-};
+class Cli : public CliTest {};
 
 // ---- spectrum
 // ----------------------------------------------------------------------------------------------

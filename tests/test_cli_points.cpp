@@ -12,81 +12,14 @@
 #include <sstream>
 #include <string>
 
+#include "cli_harness.h"
 #include "io/points_file.h"
 #include "io/spectrum_files.h"
-
-namespace fs = std::filesystem;
 
 namespace stochspec {
 namespace {
 
-std::string readAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-class CliPoints : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ =
-        fs::temp_directory_path() / ("stochspec-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "logs");
-    out_ = dir_ / "out";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Outcome run(const std::string& args) const {
-    const fs::path o = dir_ / "logs" / "stdout", e = dir_ / "logs" / "stderr";
-    const std::string command = quoted(STOCHSPEC_BINARY) + " " + args + " >" + quoted(o) + " 2>" + quoted(e);
-    const int status = std::system(command.c_str());
-    Outcome r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readAll(o);
-    r.err = readAll(e);
-    return r;
-  }
-
-  fs::path write(const std::string& name, const std::string& bytes) const {
-    std::ofstream(dir_ / name, std::ios::binary) << bytes;
-    return dir_ / name;
-  }
-
-  std::size_t outputFiles() const {
-    if (!fs::exists(out_)) return 0;
-    std::size_t n = 0;
-    for (const auto& e : fs::recursive_directory_iterator(out_)) n += e.is_regular_file();
-    return n;
-  }
-
-  void expectFailure(const std::string& args, int code, const std::string& mustContain) const {
-    SCOPED_TRACE("stochspec " + args);
-    const Outcome r = run(args);
-    EXPECT_EQ(r.code, code) << r.err;
-    EXPECT_EQ(r.err.rfind("stochspec: ", 0), 0u) << r.err;
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "stderr must be exactly one line:\n" << r.err;
-    EXPECT_NE(r.err.find(mustContain), std::string::npos) << r.err;
-    EXPECT_EQ(outputFiles(), 0u);
-  }
-
-  std::string outArg(const std::string& sub = "") const { return " --out " + quoted(out_ / sub); }
-
-  fs::path dir_, out_;
-};
+class CliPoints : public CliTest {};
 
 void expectSameStats(const SpectrumStats& a, const SpectrumStats& b) {
   EXPECT_EQ(a.k, b.k);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "gpu_fixture.h"
 #include "integrate/convergence.h"
 #include "integrate/gpu_integrate.h"
 #include "integrate/integrands.h"
@@ -18,52 +19,33 @@ namespace {
 const IntegrandFamily kFamilies[] = {IntegrandFamily::occlusion, IntegrandFamily::constant, IntegrandFamily::linear,
                                      IntegrandFamily::zonePlate, IntegrandFamily::trig,     IntegrandFamily::gauss};
 
-SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
-  SamplerRun run;
-  run.spec = parseSamplerKey(key);
-  validatePointCount(run.spec, n);
-  run.n = n;
-  run.seed = seed;
-  return run;
-}
-
 std::vector<Integrand> instances(IntegrandFamily family, std::uint32_t seed, int count) {
   std::vector<Integrand> out;
   for (int i = 0; i < count; ++i) out.push_back(makeIntegrand(family, seed, std::uint32_t(i)));
   return out;
 }
 
-class IntegrateGpu : public ::testing::Test {
+// GpuTest's context, plus one integrator for the suite.
+class IntegrateGpu : public GpuTest {
  protected:
   static void SetUpTestSuite() {
-    ctx_ = new vk::Context;
+    GpuTest::SetUpTestSuite();
+    if (!ctx_) return;
     try {
-      vk::createContext(*ctx_, {"", true});
       integrator_ = new Integrator(*ctx_);
     } catch (const std::exception& e) {
       error_ = e.what();
+      vk::destroyContext(*ctx_);
       delete ctx_;
       ctx_ = nullptr;
     }
   }
   static void TearDownTestSuite() {
-    if (!ctx_) return;
     delete integrator_;
-    const int messages = ctx_->validationMessages.load();
-    vk::destroyContext(*ctx_);
-    delete ctx_;
-    ctx_ = nullptr;
-    EXPECT_EQ(messages, 0) << "Vulkan validation messages in this suite";
+    integrator_ = nullptr;
+    GpuTest::TearDownTestSuite();
   }
-  void SetUp() override { ASSERT_NE(ctx_, nullptr) << "cannot create a Vulkan context: " << error_; }
-  void TearDown() override {
-    if (ctx_) {
-      EXPECT_EQ(ctx_->validationMessages.load(), 0) << "Vulkan validation messages (see stderr)";
-    }
-  }
-  static inline vk::Context* ctx_ = nullptr;
   static inline Integrator* integrator_ = nullptr;
-  static inline std::string error_;
 };
 
 // Per-realization estimates agree with the CPU twin on the very points the device generated. Tolerance: the

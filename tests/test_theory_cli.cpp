@@ -11,25 +11,11 @@
 #include <sstream>
 #include <string>
 
+#include "cli_harness.h"
 #include "theory/theory_experiment.h"
-
-namespace fs = std::filesystem;
 
 namespace stochspec {
 namespace {
-
-std::string readAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 // The header line of a CSV (the first line that is not a '#' comment).
 std::string csvHeader(const fs::path& path) {
@@ -39,37 +25,12 @@ std::string csvHeader(const fs::path& path) {
   return "";
 }
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-class TheoryCli : public ::testing::Test {
+class TheoryCli : public CliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("stochspec-theory-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "logs");
-    out_ = dir_ / "out";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  TheoryCli() : CliTest("stochspec-theory-") {}
 
-  Outcome run(const std::string& args) const {
-    const fs::path o = dir_ / "logs" / "stdout", e = dir_ / "logs" / "stderr";
-    const std::string command = quoted(STOCHSPEC_BINARY) + " " + args + " >" + quoted(o) + " 2>" + quoted(e);
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readAll(o), readAll(e)};
-  }
-  fs::path write(const std::string& text) const {
-    std::ofstream(dir_ / "t.toml") << text;
-    return dir_ / "t.toml";
-  }
-  std::string outArg() const { return " --out " + quoted(out_); }
+  fs::path write(const std::string& text) const { return CliTest::write("t.toml", text); }
   static fs::path experiment(const std::string& name) { return fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / name; }
-
-  fs::path dir_, out_;
 };
 
 TEST_F(TheoryCli, TheRepositorysExperimentsLoad) {

@@ -26,6 +26,7 @@
 #include "integrate/predict.h"
 #include "io/atomic_file.h"
 #include "io/manifest.h"
+#include "io/toml_fields.h"
 #include "samplers/gpu_samplers.h"
 
 namespace stochspec {
@@ -86,29 +87,6 @@ void validate(const Config& c) {
       if (f != IntegrandFamily::trig) throw Error(Exit::usage, "--predict needs --integrand trig (band-limited)");
 }
 
-template <class T>
-std::vector<T> array(const toml::table& t, const std::string& key, const std::string& file) {
-  std::vector<T> out;
-  const toml::node* node = t.get(key);
-  if (!node) return out;
-  const toml::array* a = node->as_array();
-  if (!a) throw Error(Exit::usage, file, long(node->source().begin.line), "'" + key + "' must be an array");
-  for (const toml::node& v : *a) {
-    if constexpr (std::is_same_v<T, std::string>) {
-      if (auto s = v.value<std::string>())
-        out.push_back(*s);
-      else
-        throw Error(Exit::usage, file, long(v.source().begin.line), "'" + key + "' must hold strings");
-    } else {
-      if (auto x = v.value<T>())
-        out.push_back(*x);
-      else
-        throw Error(Exit::usage, file, long(v.source().begin.line), "'" + key + "' must hold numbers");
-    }
-  }
-  return out;
-}
-
 Config loadConfig(const std::filesystem::path& path) {
   const std::string file = path.string();
   toml::table root;
@@ -119,6 +97,7 @@ Config loadConfig(const std::filesystem::path& path) {
   } catch (const std::exception& e) {
     throw Error(Exit::input, file + ": " + e.what());
   }
+  const TomlFields f(root, file);
   Config c;
   c.file = path;
   c.name = root["name"].value_or(path.stem().string());
@@ -126,17 +105,16 @@ Config loadConfig(const std::filesystem::path& path) {
   if (c.kind != "convergence" && c.kind != "fig10")
     throw Error(Exit::usage, file, 1, "kind must be 'convergence' or 'fig10' (got '" + c.kind + "')");
   c.description = root["description"].value_or(std::string());
-  c.strategies = array<std::string>(root, "strategies", file);
-  for (const std::string& s : array<std::string>(root, "integrands", file))
-    c.integrands.push_back(parseIntegrandFamily(s));
-  for (std::int64_t n : array<std::int64_t>(root, "n", file)) c.ns.push_back(int(n));
+  c.strategies = f.array<std::string>("strategies");
+  for (const std::string& s : f.array<std::string>("integrands")) c.integrands.push_back(parseIntegrandFamily(s));
+  for (std::int64_t n : f.array<std::int64_t>("n")) c.ns.push_back(int(n));
   c.m = int(root["realizations"].value_or(std::int64_t(50)));
   c.instances = int(root["instances"].value_or(std::int64_t(10)));
   c.seed = std::uint32_t(root["seed"].value_or(std::int64_t(1)));
   c.slopes = root["slopes"].value_or(false);
   c.params.zoneK = root["zone_k"].value_or(c.params.zoneK);
-  c.betas = array<double>(root, "betas", file);
-  c.sigmas = array<double>(root, "sigmas", file);
+  c.betas = f.array<double>("betas");
+  c.sigmas = f.array<double>("sigmas");
   c.referenceStrategy = root["reference"].value_or(c.referenceStrategy);
   if (c.kind == "fig10") c.integrands = {IntegrandFamily::zonePlate};
   if (const toml::table* plot = root["plot"].as_table()) {

@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "io/experiment.h"
+#include "io/toml_fields.h"
 #include "samplers/sampler_key.h"
 
 namespace stochspec {
@@ -22,58 +23,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Reads fields of one TOML table, naming the file and line of whatever is wrong.
-class Fields {
- public:
-  Fields(const toml::table& table, std::string file) : t_(table), file_(std::move(file)) {}
-
-  long line(const std::string& key) const {
-    const toml::node* node = t_.get(key);
-    return long(node ? node->source().begin.line : t_.source().begin.line);
-  }
-  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
-    throw Error(Exit::usage, file_, line(key), message);
-  }
-
-  long long integer(const std::string& key, long long fallback) const {
-    const toml::node* node = t_.get(key);
-    if (!node) return fallback;
-    if (!node->is_integer()) fail(key, "'" + key + "' must be an integer");
-    return *node->value<std::int64_t>();
-  }
-  double number(const std::string& key, double fallback) const {
-    const toml::node* node = t_.get(key);
-    if (!node) return fallback;
-    if (!node->is_number()) fail(key, "'" + key + "' must be a number");
-    return *node->value<double>();
-  }
-  std::string text(const std::string& key, const std::string& fallback) const {
-    const toml::node* node = t_.get(key);
-    if (!node) return fallback;
-    if (!node->is_string()) fail(key, "'" + key + "' must be a string");
-    return *node->value<std::string>();
-  }
-  // A non-empty, strictly increasing list of finite numbers.
-  std::vector<double> increasing(const std::string& key) const {
-    const toml::array* array = t_[key].as_array();
-    if (!array || array->empty()) fail(key, "'" + key + "' must be a non-empty list of numbers");
-    std::vector<double> values;
-    for (const toml::node& node : *array) {
-      if (!node.is_number()) fail(key, "'" + key + "' must hold numbers only");
-      const double v = *node.value<double>();
-      if (!std::isfinite(v) || (!values.empty() && v <= values.back()))
-        fail(key, "'" + key + "' must be finite and strictly increasing");
-      values.push_back(v);
-    }
-    return values;
-  }
-
- private:
-  const toml::table& t_;
-  std::string file_;
-};
-
-int squareSide(const Fields& f, long long n) {
+int squareSide(const TomlFields& f, long long n) {
   const int k = gridSide(n);
   if (k == 0 || n > (1 << 24)) f.fail("n", "'n' must be a square number of points k×k, at most 2^24");
   return k;
@@ -122,15 +72,8 @@ const char* formDescription(Offset offset, Quantity quantity, double theta) {
 
 TheoryExperiment loadTheoryExperiment(const std::filesystem::path& path) {
   const std::string file = path.string();
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    if (e.source().begin.line == 0)
-      throw Error(Exit::input, "cannot read experiment " + file + ": " + std::string(e.description()));
-    throw Error(Exit::input, file, long(e.source().begin.line), std::string(e.description()));
-  }
-  const Fields f(root, file);
+  const toml::table root = parseExperimentFile(file);
+  const TomlFields f(root, file);
   TheoryExperiment ex;
   ex.file = path;
   ex.name = f.text("name", path.stem().string());
@@ -183,7 +126,7 @@ TheoryExperiment loadTheoryExperiment(const std::filesystem::path& path) {
     f.fail("kind", "'kind' must be fig4, fig11 or departures" + (ex.kind.empty() ? "" : ", got '" + ex.kind + "'"));
   }
   if (const toml::table* plot = root["plot"].as_table()) {
-    const Fields p(*plot, file);
+    const TomlFields p(*plot, file);
     const std::string script = p.text("script", "");
     if (script.empty()) p.fail("script", "[plot] needs 'script'");
     ex.plotScript = path.parent_path() / script;
