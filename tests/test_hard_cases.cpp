@@ -41,6 +41,19 @@ class HardCase : public GpuTest, public ::testing::WithParamInterface<Precision>
     return computeSpectrum(*ctx_, makeRun(key, n, seed), o);
   }
   bool fp64() const { return GetParam() == Precision::fp64; }
+
+  // Two UTK texts read with --wrap must give bitwise the same spectrum.
+  void expectSameSpectrumUnderWrap(const std::string& a, const std::string& b) const {
+    const auto dir = std::filesystem::temp_directory_path() / ("stochspec-hard-wrap-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "a.txt") << a;
+    std::ofstream(dir / "b.txt") << b;
+    const SpectrumStats sa = ofPoints(readPoints(dir / "a.txt", PointFormat::utkText, WrapPolicy::wrap), 64);
+    const SpectrumStats sb = ofPoints(readPoints(dir / "b.txt", PointFormat::utkText, WrapPolicy::wrap), 64);
+    EXPECT_EQ(sa.meanRe, sb.meanRe);
+    EXPECT_EQ(sa.meanIm, sb.meanIm);
+    std::filesystem::remove_all(dir);
+  }
 };
 
 PointSet pointsOf(int m, std::vector<std::uint32_t> xy) {
@@ -94,15 +107,7 @@ TEST_P(HardCase, C03_CoordinatesNextToOne) {
   });
   EXPECT_LE(worst, 1e-6);
 
-  const auto dir = std::filesystem::temp_directory_path() / ("stochspec-hard3-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "one.txt") << "1.0 1.0\n";
-  std::ofstream(dir / "zero.txt") << "0 0\n";
-  const SpectrumStats one = ofPoints(readPoints(dir / "one.txt", PointFormat::utkText, WrapPolicy::wrap), 64);
-  const SpectrumStats zero = ofPoints(readPoints(dir / "zero.txt", PointFormat::utkText, WrapPolicy::wrap), 64);
-  EXPECT_EQ(one.meanRe, zero.meanRe);
-  EXPECT_EQ(one.meanIm, zero.meanIm);
-  std::filesystem::remove_all(dir);
+  expectSameSpectrumUnderWrap("1.0 1.0\n", "0 0\n");
 }
 
 // 4: 64×64 centred grid: |S| = 1 at the aliases (sign (−1)^(a+b)), ≈ 0 elsewhere, V ≡ 0 and never negative.
@@ -264,15 +269,7 @@ TEST_P(HardCase, C12_HundredThousandRealizations) {
 // 13: shifting coordinates by whole turns, or jittering past 0 into negative values, leaves the fixed-point
 // coordinates, and so S, unchanged: bitwise.
 TEST_P(HardCase, C13_IntegerShiftsAndNegativeCoordinatesWrap) {
-  const auto dir = std::filesystem::temp_directory_path() / ("stochspec-hard13-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "a.txt") << "0.25 0.75\n0.5 0.125\n";
-  std::ofstream(dir / "b.txt") << "3.25 -0.25\n-1.5 2.125\n";
-  const SpectrumStats a = ofPoints(readPoints(dir / "a.txt", PointFormat::utkText, WrapPolicy::wrap), 64);
-  const SpectrumStats b = ofPoints(readPoints(dir / "b.txt", PointFormat::utkText, WrapPolicy::wrap), 64);
-  EXPECT_EQ(a.meanRe, b.meanRe);
-  EXPECT_EQ(a.meanIm, b.meanIm);
-  std::filesystem::remove_all(dir);
+  expectSameSpectrumUnderWrap("0.25 0.75\n0.5 0.125\n", "3.25 -0.25\n-1.5 2.125\n");
 }
 
 // 14: every point duplicated: S unchanged — 1e-12 in fp64; the fp32 modes sum 2N terms in another order, so
