@@ -220,8 +220,11 @@ std::string reason(const std::string& key, double ours, double paper) {
            "Maddock's method, whose density of the packing differs, and Poisson disk has no single asymptotic rate";
   if (key == "lhs") return "Latin hypercube stratifies only the marginals: its rate depends on how separable f is";
   if (key == "jitter")
-    return "jittered sampling's variance is N^-1.5 for integrands with edges and N^-1.5…-2 for piecewise linear "
-           "ones (NUMERICS hard case 17); the paper's fit over fewer N lies between";
+    return steeper ? "jittered sampling's variance falls as N^-1.5 with edges and up to N^-2 for piecewise linear "
+                     "integrands (NUMERICS hard case 17); our slope is the closer to those rates, the paper's fit "
+                     "over fewer N, without error bars, is shallower"
+                   : "jittered sampling's variance falls as N^-1.5 with edges and up to N^-2 for piecewise linear "
+                     "integrands; the paper's steeper fit is within those bounds and ours is flattened at small N";
   return "statistical: the paper's fit had no error bars, and its own values scatter by about this much";
 }
 
