@@ -184,6 +184,23 @@ TEST_P(GpuGridSizes, MatchTheReferenceAtEveryFrequency) {
 
 INSTANTIATE_TEST_SUITE_P(K, GpuGridSizes, ::testing::Values(2, 4, 6, 130, 258));
 
+// Each frequency's sum runs over the samples in the same order whatever the workgroup shape, so the width of the
+// outer product's workgroups (a specialization constant) cannot change a single bit.
+TEST_F(Gpu, WorkgroupWidthDoesNotChangeTheResult) {
+  const SamplerRun run = makeRun("jitter", 256, 12);
+  SpectrumOptions o;
+  o.k = 128;
+  o.realizations = 3;
+  const SpectrumStats automatic = computeSpectrum(*ctx_, run, o).stats;
+  for (int lanes : {1, 8, 32, 64}) {
+    o.lanes = lanes;
+    const SpectrumStats s = computeSpectrum(*ctx_, run, o).stats;
+    EXPECT_EQ(s.meanRe, automatic.meanRe) << lanes << " lanes";
+    EXPECT_EQ(s.meanIm, automatic.meanIm) << lanes << " lanes";
+    EXPECT_EQ(s.variance, automatic.variance) << lanes << " lanes";
+  }
+}
+
 // ---- closed forms
 // ------------------------------------------------------------------------------------------
 

@@ -68,6 +68,7 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
   // Lanes per workgroup: kOpLanes, fewer for small grids so that a tile does not dwarf the grid.
   std::uint32_t lanes = gpu::kOpLanes;
   while (lanes > 1 && lanes * gpu::kOpCols / 2 >= k) lanes /= 2;
+  if (options.lanes > 0) lanes = std::uint32_t(options.lanes);
   const std::uint32_t tileCols = lanes * gpu::kOpCols;
   const std::uint32_t chunk = std::min(n, gpu::kSampleChunk);
   std::vector<Region> regions = {{false, 0, k / 2 + 1, 0, k, {}, {}}};
