@@ -43,7 +43,8 @@ SS_CONST uint kSampleChunk = 256u;
 // with the length of a sum of equal terms (a lattice alias), so two short levels keep it near 1e-7.
 SS_CONST uint kOpBlock = 16u;
 
-// Outer-product tiling: one workgroup covers kOpLanes·kOpCols columns × kOpRows rows of ω.
+// Outer-product tiling: one workgroup covers lanes·kOpCols columns × kOpRows rows of ω (lanes = kOpLanes, or
+// fewer for small K: a specialization constant).
 SS_CONST uint kOpLanes = 64u;
 SS_CONST uint kOpCols = 8u;
 SS_CONST uint kOpRows = 4u;
@@ -68,7 +69,7 @@ struct PhasorPush {
   uint n;        // points per realization (stride of the points buffer)
   uint sample0;  // first point of the chunk
   uint samples;  // points in the chunk
-  uint width;    // frequencies per table row (K plus padding)
+  uint width;    // frequencies per table row (K; the outer product clamps its reads to it)
   int freq0;     // ω of column 0 (−K/2)
   uint realizations;
 };
