@@ -7,6 +7,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools glslang-dev spirv-tools
   libglm-dev libglfw3-dev libopenexr-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libgtest-dev
+  libpng-dev
   python3 python3-matplotlib python3-numpy
   clang-format
 )
