@@ -22,6 +22,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 # The commit is read at every build, not at configure time (cmake/git_commit.cmake).
@@ -37,6 +38,7 @@ stochspec_add_shaders(stochspec_shaders
   shaders/samplers/sequences.comp
   shaders/integrate/evaluate.comp
   shaders/bench/fma_peak.comp
+  shaders/render/render.comp
   # Precision variants (shaders/common/precision.glsl; README, "Precision modes").
   "shaders/spectrum/phasors.comp|phasors_exact32"
   "shaders/spectrum/phasors.comp|phasors_naive32|SS_NAIVE"
@@ -69,6 +71,9 @@ add_library(stochspec_core STATIC
   host/io/experiment.cpp
   host/io/toml_fields.cpp
   host/io/npy.cpp
+  host/io/png_file.cpp
+  host/io/image_files.cpp
+  host/render/scene.cpp
   host/bench/bench.cpp
   host/theory/jitter_theory.cpp
   host/theory/theory_experiment.cpp
@@ -76,13 +81,17 @@ add_library(stochspec_core STATIC
   host/integrate/gpu_integrate.cpp
   host/integrate/convergence.cpp
   host/integrate/predict.cpp
+  host/render/geometry.cpp
+  host/render/effects.cpp
+  host/render/cpu_render.cpp
+  host/render/gpu_render.cpp
   ${git_commit_cpp}
 )
 add_dependencies(stochspec_core stochspec_git_commit)
 target_include_directories(stochspec_core PUBLIC host shaders/common)
 target_compile_definitions(stochspec_core PUBLIC STOCHSPEC_VERSION="${PROJECT_VERSION}")
 target_link_libraries(stochspec_core PUBLIC stochspec_shaders Vulkan::Vulkan glm::glm OpenEXR::OpenEXR
-  CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+  CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG)
 stochspec_warnings(stochspec_core)
 
 add_executable(stochspec
@@ -97,6 +106,7 @@ add_executable(stochspec
   host/app/cmd_points.cpp
   host/app/cmd_theory.cpp
   host/app/cmd_integrate.cpp
+  host/app/cmd_render.cpp
 )
 target_link_libraries(stochspec PRIVATE stochspec_core)
 # bench finds its plot script in the source tree (bench/plot_pareto.py).

@@ -48,3 +48,9 @@ target_link_libraries(stochspec_hard_tests PRIVATE stochspec_core GTest::gtest_m
 stochspec_warnings(stochspec_hard_tests)
 gtest_discover_tests(stochspec_hard_tests PROPERTIES LABELS "hard;gpu" ENVIRONMENT STOCHSPEC_VALIDATION=1
                      DISCOVERY_TIMEOUT 60)
+
+# Scene files and PNG output for the renderer (host/render/scene.cpp, host/io/png_file.cpp).
+add_executable(stochspec_render_unit_tests test_scene.cpp)
+target_link_libraries(stochspec_render_unit_tests PRIVATE stochspec_core GTest::gtest_main)
+stochspec_warnings(stochspec_render_unit_tests)
+gtest_discover_tests(stochspec_render_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -8,23 +8,6 @@
 #include "io/manifest.h"
 
 namespace stochspec {
-namespace {
-
-// "llvmpipe (LLVM 15.0.6, 256 bits)" → "llvmpipe-llvm-15.0.6-256-bits": a folder name per device.
-std::string deviceSlug(const std::string& name) {
-  std::string slug;
-  for (char c : name) {
-    const bool keep = std::isalnum(static_cast<unsigned char>(c)) || c == '.';
-    if (keep)
-      slug += char(std::tolower(static_cast<unsigned char>(c)));
-    else if (!slug.empty() && slug.back() != '-')
-      slug += '-';
-  }
-  while (!slug.empty() && slug.back() == '-') slug.pop_back();
-  return slug;
-}
-
-}  // namespace
 
 Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand("bench", "What accuracy costs in time: every precision mode on this device");

@@ -31,6 +31,7 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global);
 Command addPointsCommand(CLI::App& app, const GlobalOptions& global);
 Command addTheoryCommand(CLI::App& app, const GlobalOptions& global);
 Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global);
+Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
 
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
 // into Error(Exit::internal): a run that the layer complains about is not a clean run.

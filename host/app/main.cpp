@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add(addPointsCommand);
   add(addTheoryCommand);
   add(addIntegrateCommand);
+  add(addRenderCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

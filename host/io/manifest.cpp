@@ -1,5 +1,6 @@
 #include "io/manifest.h"
 
+#include <cctype>
 #include <fstream>
 #include <thread>
 
@@ -41,5 +42,18 @@ void setCommandLine(int argc, char** argv) {
 }
 
 const std::string& commandLine() { return gCommandLine; }
+
+std::string deviceSlug(const std::string& name) {
+  std::string slug;
+  for (char c : name) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) || c == '.';
+    if (keep)
+      slug += char(std::tolower(static_cast<unsigned char>(c)));
+    else if (!slug.empty() && slug.back() != '-')
+      slug += '-';
+  }
+  while (!slug.empty() && slug.back() == '-') slug.pop_back();
+  return slug;
+}
 
 }  // namespace stochspec

@@ -18,6 +18,8 @@ nlohmann::json toolJson();
 nlohmann::json deviceJson(const vk::DeviceInfo& device);
 // {"cpu", "threads"}: the machine the host ran on (for lavapipe, also the device's silicon).
 nlohmann::json hostJson();
+// "llvmpipe (LLVM 15.0.6, 256 bits)" → "llvmpipe-llvm-15.0.6-256-bits": a folder name per device.
+std::string deviceSlug(const std::string& name);
 // Pretty-printed, written atomically.
 void writeJsonFile(const std::filesystem::path& path, const nlohmann::json& json);
 

@@ -16,15 +16,11 @@
 
 #include "common/error.h"
 #include "io/toml_fields.h"
+#include "render/geometry.h"
 
 namespace stochspec {
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
 double length(const Vec3& a) { return std::hypot(a[0], a[1], a[2]); }
 bool finite(const Vec3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 
@@ -152,7 +148,7 @@ Vec3 motion(const Fields& f, const Vec3& start, const Camera& camera) {
 }
 
 Camera loadCamera(const Fields& f) {
-  f.onlyKeys({"position", "target", "up", "fov", "resolution", "aperture", "focus_distance", "shutter"});
+  f.onlyKeys({"position", "target", "up", "fov", "resolution", "aperture", "focus_distance", "shutter", "antialias"});
   Camera c;
   c.position = f.vec("position");
   c.target = f.vec("target");
@@ -183,6 +179,11 @@ Camera loadCamera(const Fields& f) {
   c.apertureRadius = f.number("aperture", 0);
   if (c.apertureRadius < 0) f.fail("aperture", "'aperture' must be ≥ 0 (got " + show(c.apertureRadius) + ")");
   c.focusDistance = f.has("focus_distance") ? f.positive("focus_distance") : distance;
+  if (f.has("antialias")) {
+    const std::optional<bool> antialias = f.node("antialias")->value_exact<bool>();
+    if (!antialias) f.fail("antialias", "'antialias' must be true or false");
+    c.antialias = *antialias;
+  }
 
   if (f.has("shutter")) {
     const toml::array* shutter = f.node("shutter")->as_array();

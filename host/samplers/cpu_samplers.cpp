@@ -29,53 +29,6 @@ std::pair<double, double> gaussianPair(std::uint32_t w0, std::uint32_t w1) {
   return {radius * std::cos(angle), radius * std::sin(angle)};
 }
 
-void stratified(const SamplerRun& run, std::uint32_t realization, std::uint32_t* out) {
-  const auto k = std::uint32_t(gridSide(run.n));
-  const double jitter = samplerJitterScale(run), shift = samplerShiftScale(run);
-  const auto once = randomWords(run.seed, realization, kRealizationDraw, 0);
-  for (std::uint32_t j = 0; j < std::uint32_t(run.n); ++j) {
-    const std::uint32_t cx = j % k, cy = j / k;
-    std::uint32_t* u = out + 2 * j;
-    const auto w = randomWords(run.seed, realization, j, 0);
-    switch (run.spec.family) {
-      case Family::grid:
-        u[0] = centre(cx, k), u[1] = centre(cy, k);
-        break;
-      case Family::ujitter:
-        u[0] = inStratum(cx, once[0], k), u[1] = inStratum(cy, once[1], k);
-        break;
-      case Family::jitter:
-        u[0] = inStratum(cx, w[0], k), u[1] = inStratum(cy, w[1], k);
-        break;
-      case Family::gjitter: {
-        const auto [gx, gy] = gaussianPair(w[0], w[1]);
-        u[0] = wrapAdd(centre(cx, k), gx * jitter), u[1] = wrapAdd(centre(cy, k), gy * jitter);
-        break;
-      }
-      case Family::bjitter: {  // uniform offset (2t − 1)·σ/k per axis, t = w·2⁻³²
-        const double scale = jitter * 0x1p-32;
-        u[0] = wrapAdd(centre(cx, k), double(2 * std::int64_t(w[0]) - (std::int64_t(1) << 32)) * scale);
-        u[1] = wrapAdd(centre(cy, k), double(2 * std::int64_t(w[1]) - (std::int64_t(1) << 32)) * scale);
-        break;
-      }
-      case Family::ugjitter: {  // β × one shift in [0, 1/k)² per realization, then Gaussian σ per sample
-        const auto [gx, gy] = gaussianPair(w[0], w[1]);
-        const double s = shift * 0x1p-32;
-        u[0] = wrapAdd(centre(cx, k), double(once[0]) * s + gx * jitter);
-        u[1] = wrapAdd(centre(cy, k), double(once[1]) * s + gy * jitter);
-        break;
-      }
-      default: {  // rotgrid: the grid centred on (½, ½), rotated by θ = 2π·once[2]·2⁻³², then shifted
-        const double theta = 2 * std::numbers::pi * double(std::int32_t(once[2])) * 0x1p-32;
-        const double a = (cx + 0.5) / k - 0.5, b = (cy + 0.5) / k - 0.5;
-        const double c = std::cos(theta), s = std::sin(theta);
-        u[0] = wrapAdd(once[0] + 0x80000000u, c * a - s * b);
-        u[1] = wrapAdd(once[1] + 0x80000000u, s * a + c * b);
-      }
-    }
-  }
-}
-
 // Base-2 nested uniform (Owen) scramble by hashing (Burley 2020): on the bit-reversed value every step changes
 // a bit only as a function of less significant bits there, i.e. of the more significant digits of the value.
 std::uint32_t owenBase2(std::uint32_t x, std::uint32_t seed) {
@@ -88,11 +41,31 @@ std::uint32_t owenBase2(std::uint32_t x, std::uint32_t seed) {
   return reverseBits(x);
 }
 
-// Second Sobol dimension: generator matrix of the polynomial x + 1, direction numbers v_{k+1} = v_k ^ (v_k >> 1).
-std::uint32_t sobol2(std::uint32_t i) {
-  std::uint32_t v = 1u << 31, r = 0;
-  for (; i; i >>= 1, v ^= v >> 1)
-    if (i & 1) r ^= v;
+// Sobol dimensions (Joe & Kuo 2008, new-joe-kuo-6.21201): degree s, coefficients a, initial m_1…m_s;
+// dimension 0 is van der Corput.
+constexpr std::uint32_t kSobolS[kSequenceDims] = {0, 1, 2, 3, 3, 4, 4, 5};
+constexpr std::uint32_t kSobolA[kSequenceDims] = {0, 0, 1, 1, 2, 1, 4, 2};
+constexpr std::uint32_t kSobolM[kSequenceDims][5] = {{1},       {1},          {1, 3},        {1, 3, 1},
+                                                     {1, 1, 1}, {1, 1, 3, 3}, {1, 3, 5, 13}, {1, 1, 5, 5, 17}};
+constexpr std::uint32_t kPrimes[kSequenceDims] = {2, 3, 5, 7, 11, 13, 17, 19};
+
+// Unscrambled point j of Sobol dimension d: XOR of v_k = m_k·2^(32−k) over the set bits of j, with
+// m_k = ⊕_{i<s} 2^i a_i m_{k−i} ⊕ 2^s m_{k−s} ⊕ m_{k−s}.
+std::uint32_t sobol(std::uint32_t j, std::uint32_t d) {
+  if (d == 0) return reverseBits(j);
+  const std::uint32_t s = kSobolS[d], a = kSobolA[d];
+  std::uint32_t m[32], r = 0;
+  for (std::uint32_t k = 0; k < 32 && (j >> k) != 0; ++k) {
+    if (k < s) {
+      m[k] = kSobolM[d][k];
+    } else {
+      std::uint32_t mk = m[k - s] ^ (m[k - s] << s);
+      for (std::uint32_t i = 1; i < s; ++i)
+        if ((a >> (s - 1 - i)) & 1) mk ^= m[k - i] << i;
+      m[k] = mk;
+    }
+    if ((j >> k) & 1) r ^= m[k] << (31 - k);
+  }
   return r;
 }
 
@@ -123,31 +96,90 @@ std::uint32_t permute(std::uint32_t i, std::uint32_t l, std::uint32_t p) {
   return (i + p) % l;
 }
 
-void sequence(const SamplerRun& run, std::uint32_t realization, std::uint32_t* out) {
-  const auto seeds = randomWords(run.seed, realization, kRealizationDraw, 1);
-  const auto n = std::uint32_t(run.n);
-  for (std::uint32_t j = 0; j < n; ++j) {
-    std::uint32_t* u = out + 2 * j;
-    switch (run.spec.family) {
-      case Family::sobolOwen:
-        u[0] = owenBase2(reverseBits(j), seeds[0]), u[1] = owenBase2(sobol2(j), seeds[1]);
-        break;
-      case Family::halton:
-        u[0] = owenBase2(reverseBits(j), seeds[0]), u[1] = halton3(j, seeds[1]);
-        break;
-      case Family::hammersley:
-        u[0] = owenBase2(std::uint32_t((std::uint64_t(j) << 32) / n), seeds[0]);
-        u[1] = owenBase2(reverseBits(j), seeds[1]);
-        break;
-      default: {  // lhs
-        const auto t = randomWords(run.seed, realization, j, 0);
-        u[0] = inStratum(j, t[0], n), u[1] = inStratum(permute(j, n, seeds[2]), t[1], n);
-      }
+// Owen-scrambled radical inverse in a base b ≥ 5 with as many digits as b^digits ≤ 2³² allows; digit d is
+// permuted by a hash permutation of [0, b) picked by (seed, d, the digits before it).
+std::uint32_t radicalInverse(std::uint32_t i, std::uint32_t b, std::uint32_t seed) {
+  std::uint32_t rest = i, prefix = 0;
+  std::uint64_t numerator = 0, scale = 1;
+  for (std::uint32_t d = 0; scale * b <= (std::uint64_t(1) << 32); ++d) {
+    const std::uint32_t digit = rest % b;
+    rest /= b;
+    numerator = numerator * b + permute(digit, b, randomWords(seed, d, prefix, b)[0]);
+    prefix = prefix * b + digit;
+    scale *= b;
+  }
+  return std::uint32_t((numerator << 32) / scale);
+}
+
+std::uint32_t haltonCoord(std::uint32_t j, std::uint32_t d, std::uint32_t seed) {
+  if (d == 0) return owenBase2(reverseBits(j), seed);
+  if (d == 1) return halton3(j, seed);
+  return radicalInverse(j, kPrimes[d], seed);
+}
+
+}  // namespace
+
+std::array<std::uint32_t, 2> stratifiedPoint(const SamplerSpec& spec, std::uint32_t seed, const GridScales& g,
+                                             std::uint32_t realization, std::uint32_t j) {
+  const std::uint32_t k = g.k, cx = j % k, cy = j / k;
+  const auto once = randomWords(seed, realization, kRealizationDraw, 0);
+  const auto w = randomWords(seed, realization, j, 0);
+  switch (spec.family) {
+    case Family::grid:
+      return {centre(cx, k), centre(cy, k)};
+    case Family::ujitter:
+      return {inStratum(cx, once[0], k), inStratum(cy, once[1], k)};
+    case Family::jitter:
+      return {inStratum(cx, w[0], k), inStratum(cy, w[1], k)};
+    case Family::gjitter: {
+      const auto [gx, gy] = gaussianPair(w[0], w[1]);
+      return {wrapAdd(centre(cx, k), gx * g.jitter), wrapAdd(centre(cy, k), gy * g.jitter)};
+    }
+    case Family::bjitter: {  // uniform offset (2t − 1)·σ/k per axis, t = w·2⁻³²
+      const double scale = g.jitter * 0x1p-32;
+      return {wrapAdd(centre(cx, k), double(2 * std::int64_t(w[0]) - (std::int64_t(1) << 32)) * scale),
+              wrapAdd(centre(cy, k), double(2 * std::int64_t(w[1]) - (std::int64_t(1) << 32)) * scale)};
+    }
+    case Family::ugjitter: {  // β × one shift in [0, 1/k)² per realization, then Gaussian σ per sample
+      const auto [gx, gy] = gaussianPair(w[0], w[1]);
+      const double s = g.shift * 0x1p-32;
+      return {wrapAdd(centre(cx, k), double(once[0]) * s + gx * g.jitter),
+              wrapAdd(centre(cy, k), double(once[1]) * s + gy * g.jitter)};
+    }
+    default: {  // rotgrid: the grid centred on (½, ½), rotated by θ = 2π·once[2]·2⁻³², then shifted
+      const double theta = 2 * std::numbers::pi * double(std::int32_t(once[2])) * 0x1p-32;
+      const double a = (cx + 0.5) / k - 0.5, b = (cy + 0.5) / k - 0.5;
+      const double c = std::cos(theta), s = std::sin(theta);
+      return {wrapAdd(once[0] + 0x80000000u, c * a - s * b), wrapAdd(once[1] + 0x80000000u, s * a + c * b)};
     }
   }
 }
 
-}  // namespace
+std::uint32_t sequenceCoord(const SamplerSpec& spec, std::uint32_t seed, std::uint32_t n, std::uint32_t realization,
+                            std::uint32_t j, std::uint32_t d) {
+  const auto seeds = randomWords(seed, realization, kRealizationDraw, 1 + d / 2);
+  const std::uint32_t scramble = d % 2 == 0 ? seeds[0] : seeds[1];
+  switch (spec.family) {
+    case Family::sobolOwen:
+      return owenBase2(sobol(j, d), scramble);
+    case Family::halton:
+      return haltonCoord(j, d, scramble);
+    case Family::hammersley:
+      return d == 0 ? owenBase2(std::uint32_t((std::uint64_t(j) << 32) / n), scramble)
+                    : haltonCoord(j, d - 1, scramble);
+    default: {  // lhs: stratum π_d(j) jittered, π_0 the identity, π_d for d ≥ 1 drawn per realization
+      const std::uint32_t t = randomWords(seed, realization, j, d / 4)[d % 4];
+      const std::uint32_t stratum = d == 0 ? j : permute(j, n, d % 2 == 1 ? seeds[2] : seeds[3]);
+      return inStratum(stratum, t, n);
+    }
+  }
+}
+
+std::uint32_t permuteIndex(std::uint32_t i, std::uint32_t l, std::uint32_t seed) { return permute(i, l, seed); }
+
+GridScales gridScales(const SamplerRun& run) {
+  return {std::uint32_t(std::max(1, gridSide(run.n))), samplerJitterScale(run), samplerShiftScale(run)};
+}
 
 std::uint32_t reverseBits(std::uint32_t x) {
   x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
@@ -176,9 +208,15 @@ PointSet generatePoints(const SamplerRun& run, std::uint32_t first, int count) {
     } else if (run.spec.family == Family::poisson) {
       poissonDisk(run, realization, out);
     } else if (run.spec.sequence()) {
-      sequence(run, realization, out);
+      for (std::uint32_t j = 0; j < std::uint32_t(run.n); ++j)
+        for (std::uint32_t d = 0; d < 2; ++d)
+          out[2 * j + d] = sequenceCoord(run.spec, run.seed, std::uint32_t(run.n), realization, j, d);
     } else {
-      stratified(run, realization, out);
+      const GridScales g = gridScales(run);
+      for (std::uint32_t j = 0; j < std::uint32_t(run.n); ++j) {
+        const auto u = stratifiedPoint(run.spec, run.seed, g, realization, j);
+        out[2 * j] = u[0], out[2 * j + 1] = u[1];
+      }
     }
   }
   return set;

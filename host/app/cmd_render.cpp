@@ -1,0 +1,421 @@
+// `stochspec render`: the analytic-scene renderer. With a scene file (experiments/scenes/*.toml) it renders one
+// image (or, with --explain, says what it would simulate and how it would sample); with a sheet experiment
+// (experiments/fig7.toml, fig8.toml, fig9.toml) it renders the paper's comparison sheets: strategies × spp,
+// error against render time, and what each effect costs on this device.
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "app/commands.h"
+#include "app/plot_script.h"
+#include "common/error.h"
+#include "io/atomic_file.h"
+#include "io/image_files.h"
+#include "io/manifest.h"
+#include "io/npy.h"
+#include "io/png_file.h"
+#include "io/toml_fields.h"
+#include "render/cpu_render.h"
+#include "render/gpu_render.h"
+#include "vk/embedded_shaders.h"
+
+namespace stochspec {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kReferenceStrategy = "sobol.owen";     // unbiased, and the lowest variance per sample here
+constexpr std::uint32_t kReferenceSeedOffset = 0x9e3779b9u;  // the reference's noise is independent of the render's
+
+struct RenderRequest {
+  std::string strategy = "jitter";
+  int spp = 16;
+  std::map<std::string, std::string> domainStrategies;
+  std::map<Effect, bool> forced;
+  std::uint32_t seed = 1;
+};
+
+RenderSetup makeSetup(const Scene& scene, const RenderRequest& r) {
+  if (r.spp < 1) throw Error(Exit::usage, "--spp must be ≥ 1");
+  RenderSetup setup;
+  setup.scene = scene;
+  setup.effects = deriveEffects(scene, r.forced);
+  setup.domains = packDomains(setup.effects, scene, r.spp, r.strategy, r.domainStrategies, r.seed);
+  setup.spp = r.spp;
+  return setup;
+}
+
+// The device image against its CPU twin at an 8×8 spread of pixels. fp32 against fp64 moves sample positions by
+// ~1e-7: a pixel whose estimates straddle an edge can then see one estimate flip, so a pixel agrees when it is
+// within 1e-4 (relative to max(1, |twin|)) or within one estimate's share of the image's largest value; the
+// run passes when at most one pixel in 16 needs the second allowance.
+struct TwinCheck {
+  int pixels = 0, flips = 0;
+  double maxDiff = 0;
+  bool passed = true;
+};
+
+TwinCheck checkAgainstTwin(const RenderSetup& setup, const Image& gpu) {
+  TwinCheck c;
+  const int w = gpu.width, h = gpu.height;
+  const float peak = *std::max_element(gpu.rgb.begin(), gpu.rgb.end());
+  const double flip = double(std::max(1.0f, peak)) / setup.spp;
+  int bad = 0;
+  for (int j = 0; j < std::min(8, h); ++j)
+    for (int i = 0; i < std::min(8, w); ++i) {
+      const int x = int((i + 0.5) * w / std::min(8, w)), y = int((j + 0.5) * h / std::min(8, h));
+      const auto twin = renderPixelOnCpu(setup, x, y);
+      double worst = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double d = std::abs(double(gpu.rgb[3 * (std::size_t(y) * w + x) + k]) - twin[k]);
+        worst = std::max(worst, d / std::max(1.0, std::abs(twin[k])));
+        c.maxDiff = std::max(c.maxDiff, d);
+      }
+      ++c.pixels;
+      if (worst > 1e-4) ++(worst <= flip ? c.flips : bad);
+    }
+  c.passed = bad == 0 && 16 * c.flips <= c.pixels;
+  return c;
+}
+
+double meanSquaredError(const Image& a, const Image& b) {
+  double sum = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) sum += (double(a.rgb[i]) - b.rgb[i]) * (double(a.rgb[i]) - b.rgb[i]);
+  return sum / double(a.rgb.size());
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// FNV-1a over everything the reference depends on: the scene file, the effects forced, its spp and seed, and
+// the render shader itself.
+std::string referenceKey(const Scene& scene, const RenderRequest& r, int spp) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, std::size_t bytes) {
+    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ static_cast<const unsigned char*>(data)[i]) * 1099511628211ull;
+  };
+  const std::string text = readFile(scene.file);
+  mix(text.data(), text.size());
+  for (const auto& [effect, on] : r.forced) {
+    const int v[2] = {int(effect), on};
+    mix(v, sizeof v);
+  }
+  const std::uint32_t v[2] = {std::uint32_t(spp), r.seed};
+  mix(v, sizeof v);
+  for (const vk::EmbeddedShader& s : vk::embeddedShaders())
+    if (s.name == "render") mix(s.words, s.count * sizeof(std::uint32_t));
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+struct Reference {
+  Image image;
+  fs::path file;
+  int spp = 0;
+  bool cached = false;
+};
+
+// The same scene with the same effects, rendered once at high spp and cached under <out>/reference/.
+Reference referenceImage(vk::Context& ctx, const Scene& scene, const RenderRequest& r, int spp, const fs::path& out) {
+  Reference ref;
+  ref.spp = spp;
+  ref.file = out / "reference" / (scene.name + "-" + referenceKey(scene, r, spp) + ".exr");
+  if (fs::exists(ref.file)) {
+    ref.image = readImageExr(ref.file);
+    if (ref.image.width == scene.camera.width && ref.image.height == scene.camera.height) {
+      ref.cached = true;
+      return ref;
+    }
+  }
+  RenderRequest rr = r;
+  rr.strategy = kReferenceStrategy;
+  rr.domainStrategies.clear();
+  rr.spp = spp;
+  rr.seed = r.seed + kReferenceSeedOffset;
+  ref.image = renderOnGpu(ctx, makeSetup(scene, rr)).image;
+  ensureWritableDir(ref.file.parent_path());
+  writeImageExr(ref.file, ref.image);
+  return ref;
+}
+
+nlohmann::json effectsJson(const RenderSetup& s) {
+  nlohmann::json effects = nlohmann::json::array(), domains = nlohmann::json::array();
+  for (int i = 0; i < kEffects; ++i)
+    effects.push_back(
+        {{"name", effectName(Effect(i))}, {"on", s.effects.state[i].on}, {"reason", s.effects.state[i].reason}});
+  for (const Domain& d : s.domains)
+    domains.push_back(
+        {{"name", d.name}, {"dims", {d.first, d.first + d.dims - 1}}, {"strategy", d.spec.key}, {"n", d.n}});
+  return {{"effects", effects}, {"domains", domains}};
+}
+
+struct RenderResult {
+  GpuRender gpu;
+  TwinCheck check;
+  double mse = -1;
+  nlohmann::json manifest;
+};
+
+// Renders, checks the twin, compares with the reference (when refSpp > 0) and writes <stem>.exr, .png, .json
+// (and .npy when `npy`).
+RenderResult renderJob(vk::Context& ctx, const Scene& scene, const RenderRequest& r, int refSpp, const fs::path& out,
+                       const std::string& stem, bool npy) {
+  const RenderSetup setup = makeSetup(scene, r);
+  RenderResult res;
+  res.gpu = renderOnGpu(ctx, setup);
+  res.check = checkAgainstTwin(setup, res.gpu.image);
+  const Image& img = res.gpu.image;
+  nlohmann::json reference = nullptr;
+  if (refSpp > 0) {
+    const Reference ref = referenceImage(ctx, scene, r, refSpp, out);
+    res.mse = meanSquaredError(img, ref.image);
+    reference = {
+        {"strategy", kReferenceStrategy}, {"spp", ref.spp}, {"file", ref.file.string()}, {"cached", ref.cached}};
+  }
+  writeImageExr(out / (stem + ".exr"), img);
+  writePng(out / (stem + ".png"), img.width, img.height, img.rgb);
+  if (npy) writeNpyFloat32(out / (stem + ".npy"), img.rgb, {img.height, img.width, 3});
+  res.manifest = {{"tool", toolJson()},
+                  {"command", commandLine()},
+                  {"device", deviceJson(ctx.info)},
+                  {"host", hostJson()},
+                  {"scene",
+                   {{"file", scene.file},
+                    {"name", scene.name},
+                    {"width", img.width},
+                    {"height", img.height},
+                    {"light_samples", scene.lightSamples}}},
+                  {"strategy", parseSamplerKey(r.strategy).key},
+                  {"spp", r.spp},
+                  {"seed", r.seed},
+                  {"sampling", effectsJson(setup)},
+                  {"render_ms", res.gpu.milliseconds},
+                  {"render_ms_source", ctx.timestamps ? "device timestamps" : "unavailable"},
+                  {"reference", reference},
+                  {"mse", refSpp > 0 ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
+                  {"check",
+                   {{"against", "CPU twin (fp64), 8x8 pixels"},
+                    {"pixels", res.check.pixels},
+                    {"edge_flips", res.check.flips},
+                    {"max_abs_diff", res.check.maxDiff},
+                    {"passed", res.check.passed}}},
+                  {"outputs", {stem + ".exr", stem + ".png"}}};
+  writeJsonFile(out / (stem + ".json"), res.manifest);
+  return res;
+}
+
+std::string fileStem(const std::string& key) {
+  std::string s;
+  for (char c : key) s += std::isalnum(static_cast<unsigned char>(c)) || c == '.' ? c : '_';
+  return s;
+}
+
+// ---- comparison sheets ----
+
+struct Sheet {
+  std::string file, name, title;
+  fs::path scene, plot;
+  std::vector<std::string> strategies;
+  std::vector<int> spps;
+  int referenceSpp = 4096;
+  std::uint32_t seed = 1;
+  std::string costStrategy = "random";
+};
+
+bool isSheet(const toml::table& t) { return t.contains("sheet"); }
+
+Sheet loadSheet(const std::string& file, const toml::table& root) {
+  Sheet s;
+  s.file = file;
+  s.name = fs::path(file).stem().string();
+  const toml::table* t = root["sheet"].as_table();
+  if (!t) throw Error(Exit::usage, file, long(root.source().begin.line), "[sheet] must be a table");
+  TomlFields f(*t, file);
+  const fs::path dir = fs::path(file).parent_path();
+  const std::string scene = f.text("scene", "");
+  if (scene.empty()) f.fail("scene", "[sheet] needs 'scene' (a scene file, relative to this file)");
+  s.scene = dir / scene;
+  s.title = f.text("title", s.name);
+  s.strategies = f.array<std::string>("strategies");
+  if (s.strategies.empty()) f.fail("strategies", "[sheet] needs a non-empty 'strategies' list");
+  for (const std::string& k : s.strategies) {
+    try {
+      parseSamplerKey(k);
+    } catch (const Error& e) {
+      f.fail("strategies", e.what());
+    }
+  }
+  for (std::int64_t v : f.array<std::int64_t>("spp")) {
+    if (v < 1 || v > 1 << 16) f.fail("spp", "'spp' values must be in [1, 65536]");
+    s.spps.push_back(int(v));
+  }
+  if (s.spps.empty()) f.fail("spp", "[sheet] needs a non-empty 'spp' list");
+  s.referenceSpp = int(f.integer("reference_spp", s.referenceSpp));
+  if (s.referenceSpp < 1) f.fail("reference_spp", "'reference_spp' must be ≥ 1");
+  s.seed = std::uint32_t(f.integer("seed", 1));
+  s.costStrategy = f.text("effect_cost_strategy", s.costStrategy);
+  const std::string plot = f.text("plot", "");
+  if (!plot.empty()) s.plot = dir / plot;
+  for (const auto& [key, node] : *t) {
+    static const std::vector<std::string> known = {"scene",         "title", "strategies",           "spp",
+                                                   "reference_spp", "seed",  "effect_cost_strategy", "plot"};
+    if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
+      f.fail(std::string(key.str()), "unknown key '" + std::string(key.str()) + "' in [sheet]");
+  }
+  return s;
+}
+
+int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs::path& outRoot) {
+  const fs::path out = outRoot / deviceSlug(ctx.info.name) / sheet.name;
+  ensureWritableDir(out / "renders");
+  nlohmann::json rows = nlohmann::json::array();
+  bool passed = true;
+  RenderRequest base;
+  base.seed = sheet.seed;
+  for (int spp : sheet.spps)
+    for (const std::string& key : sheet.strategies) {
+      RenderRequest r = base;
+      r.strategy = key, r.spp = spp;
+      const std::string stem = fileStem(parseSamplerKey(key).key) + "-" + std::to_string(spp) + "spp";
+      std::fprintf(stderr, "render %s: %s at %d spp\n", sheet.name.c_str(), key.c_str(), spp);
+      const RenderResult res = renderJob(ctx, scene, r, sheet.referenceSpp, out / "renders", stem, true);
+      passed = passed && res.check.passed;
+      rows.push_back({{"strategy", res.manifest["strategy"]},
+                      {"spp", spp},
+                      {"render_ms", res.gpu.milliseconds},
+                      {"mse", res.mse},
+                      {"check_passed", res.check.passed},
+                      {"image", "renders/" + stem + ".npy"}});
+    }
+  // What each effect the scene has costs: the same render with that effect compiled out, at the largest spp.
+  nlohmann::json costs = nlohmann::json::array();
+  RenderRequest c = base;
+  c.strategy = sheet.costStrategy, c.spp = sheet.spps.back();
+  const double all = renderOnGpu(ctx, makeSetup(scene, c)).milliseconds;
+  const Effects effects = deriveEffects(scene);
+  for (int i = 0; i < kEffects; ++i) {
+    if (!effects.state[i].on) continue;
+    RenderRequest off = c;
+    off.forced[Effect(i)] = false;
+    const double without = renderOnGpu(ctx, makeSetup(scene, off)).milliseconds;
+    costs.push_back(
+        {{"effect", effectName(Effect(i))}, {"ms_with", all}, {"ms_without", without}, {"cost_ms", all - without}});
+  }
+  const RenderSetup setup = makeSetup(scene, base);
+  nlohmann::json summary = {
+      {"tool", toolJson()},
+      {"command", commandLine()},
+      {"device", deviceJson(ctx.info)},
+      {"host", hostJson()},
+      {"sheet", sheet.name},
+      {"title", sheet.title},
+      {"scene", scene.file},
+      {"resolution", {scene.camera.width, scene.camera.height}},
+      {"light_samples", scene.lightSamples},
+      {"sampling", effectsJson(setup)},
+      {"reference", {{"strategy", kReferenceStrategy}, {"spp", sheet.referenceSpp}}},
+      {"renders", rows},
+      {"effect_costs", {{"strategy", parseSamplerKey(c.strategy).key}, {"spp", c.spp}, {"effects", costs}}},
+      {"checks_passed", passed}};
+  writeJsonFile(out / "summary.json", summary);
+
+  std::ostringstream md;
+  md << "# " << sheet.title << "\n\nCommand: `" << commandLine() << "` (commit " << kGitCommit << "); device "
+     << ctx.info.name << ". Scene " << scene.file << ", " << scene.camera.width << "×" << scene.camera.height
+     << ", reference " << kReferenceStrategy << " at " << sheet.referenceSpp << " spp.\n\n";
+  md << "| strategy | spp | render ms | MSE |\n|---|---|---|---|\n";
+  for (const auto& row : rows) {
+    char line[160];
+    std::snprintf(line, sizeof line, "| %s | %d | %.2f | %.3e |\n", row["strategy"].get<std::string>().c_str(),
+                  row["spp"].get<int>(), row["render_ms"].get<double>(), row["mse"].get<double>());
+    md << line;
+  }
+  md << "\nWhat each effect costs (" << parseSamplerKey(c.strategy).key << ", " << c.spp
+     << " spp; the same render with the effect compiled out):\n\n| effect | ms with | ms without | cost ms |\n"
+     << "|---|---|---|---|\n";
+  for (const auto& e : costs) {
+    char line[160];
+    std::snprintf(line, sizeof line, "| %s | %.2f | %.2f | %.2f |\n", e["effect"].get<std::string>().c_str(),
+                  e["ms_with"].get<double>(), e["ms_without"].get<double>(), e["cost_ms"].get<double>());
+    md << line;
+  }
+  writeTextFile(out / "table.md", md.str());
+  if (!sheet.plot.empty()) runPlotScript(sheet.plot, {(out / "summary.json").string()});
+  return passed ? 0 : int(Exit::checkFailed);
+}
+
+}  // namespace
+
+Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render an analytic scene, simulating only the effects it calls for (Fig 7-9 with a sheet file)");
+  auto file = std::make_shared<std::string>(), out = std::make_shared<std::string>();
+  auto request = std::make_shared<RenderRequest>();
+  auto explainOnly = std::make_shared<bool>(false), noReference = std::make_shared<bool>(false);
+  auto effects = std::make_shared<std::vector<std::string>>(), domains = std::make_shared<std::vector<std::string>>();
+  auto referenceSpp = std::make_shared<int>(1024);
+  cmd->add_option("file", *file, "Scene (experiments/scenes/*.toml) or sheet experiment (experiments/fig7.toml)")
+      ->required();
+  cmd->add_option("-s,--sampler", request->strategy, "Sampler key driving every domain")->capture_default_str();
+  cmd->add_option("--spp", request->spp, "Estimates per pixel")->capture_default_str();
+  cmd->add_option("--domain", *domains, "Per-domain strategy, NAME=KEY (pixel, lens, light, time)");
+  cmd->add_option("--effect", *effects,
+                  "Force an effect, NAME=on|off (antialiasing, defocus, soft-shadows, motion-blur)");
+  cmd->add_option("--seed", request->seed, "Seed of the sample sets")->capture_default_str();
+  cmd->add_option("--reference-spp", *referenceSpp, "Samples per pixel of the cached reference")->capture_default_str();
+  cmd->add_flag("--no-reference", *noReference, "Skip the reference image and the MSE");
+  cmd->add_flag("--explain", *explainOnly, "Print the effects and sampling domains, render nothing");
+  cmd->add_option("--out", *out, "Output folder (default results/render)");
+  return [=, &global] {
+    const toml::table root = parseExperimentFile(*file);
+    const fs::path outDir = out->empty() ? fs::path("results/render") : fs::path(*out);
+    if (isSheet(root)) {
+      const Sheet sheet = loadSheet(*file, root);
+      const Scene scene = loadScene(sheet.scene.string());
+      for (const std::string& key : sheet.strategies)
+        for (int spp : sheet.spps) makeSetup(scene, {key, spp, {}, {}, sheet.seed});
+      ensureWritableDir(outDir);
+      return withContext(global, [&](vk::Context& ctx) { return runSheet(ctx, sheet, scene, outDir); });
+    }
+    const Scene scene = loadScene(*file);
+    RenderRequest r = *request;
+    for (const std::string& e : *effects) {
+      const auto eq = e.find('=');
+      const std::string value = eq == std::string::npos ? "" : e.substr(eq + 1);
+      if (value != "on" && value != "off") throw Error(Exit::usage, "--effect takes NAME=on|off, not '" + e + "'");
+      r.forced[parseEffect(e.substr(0, eq))] = value == "on";
+    }
+    for (const std::string& d : *domains) {
+      const auto eq = d.find('=');
+      if (eq == std::string::npos) throw Error(Exit::usage, "--domain takes NAME=KEY, not '" + d + "'");
+      r.domainStrategies[d.substr(0, eq)] = d.substr(eq + 1);
+    }
+    const RenderSetup setup = makeSetup(scene, r);
+    if (*explainOnly) {
+      std::fputs(explain(setup.effects, setup.domains).c_str(), stdout);
+      return 0;
+    }
+    if (*referenceSpp < 1) throw Error(Exit::usage, "--reference-spp must be ≥ 1");
+    ensureWritableDir(outDir);
+    return withContext(global, [&](vk::Context& ctx) {
+      const std::string stem =
+          scene.name + "-" + fileStem(parseSamplerKey(r.strategy).key) + "-" + std::to_string(r.spp) + "spp";
+      const RenderResult res = renderJob(ctx, scene, r, *noReference ? 0 : *referenceSpp, outDir, stem, false);
+      std::printf("%s: %.2f ms", (outDir / (stem + ".exr")).c_str(), res.gpu.milliseconds);
+      if (res.mse >= 0) std::printf(", MSE %.3e against %d spp", res.mse, *referenceSpp);
+      std::printf("%s\n", res.check.passed ? "" : " (CPU twin check FAILED)");
+      return res.check.passed ? 0 : int(Exit::checkFailed);
+    });
+  };
+}
+
+}  // namespace stochspec

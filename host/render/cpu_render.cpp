@@ -1,0 +1,207 @@
+#include "render/cpu_render.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "../../shaders/render/render_shared.h"  // beside its shader: domain ids
+#include "render/geometry.h"
+
+namespace stochspec {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct Context {
+  const RenderSetup& setup;
+  const Scene& scene;
+  double epsilon;
+  bool defocus, softShadows, motion;
+};
+
+std::array<double, 2> unit2(const std::array<std::uint32_t, 2>& u) { return {u[0] * 0x1p-32, u[1] * 0x1p-32}; }
+
+std::array<double, 2> concentric(const std::array<double, 2>& u) {
+  const double ox = 2 * u[0] - 1, oy = 2 * u[1] - 1;
+  if (ox == 0 && oy == 0) return {0, 0};
+  double r, theta;
+  if (std::abs(ox) > std::abs(oy)) {
+    r = ox, theta = 0.25 * kPi * (oy / ox);
+  } else {
+    r = oy, theta = 0.5 * kPi - 0.25 * kPi * (ox / oy);
+  }
+  return {r * std::cos(theta), r * std::sin(theta)};
+}
+
+std::array<double, 2> sample(const Context& c, std::uint32_t id, std::uint32_t realization, std::uint32_t e) {
+  return unit2(domainPoint(*c.setup.domain(id), realization, e));
+}
+
+Vec3 shapeOrigin(const Context& c, const Shape& s, double dt) {
+  return c.motion ? add(s.center, scale(s.velocity, dt)) : s.center;
+}
+
+double planeHit(const Vec3& p, const Vec3& n, const Vec3& o, const Vec3& d) {
+  const double denom = dot(n, d);
+  return denom == 0 ? -1 : dot(n, sub(p, o)) / denom;
+}
+
+bool inParallelogram(const Vec3& q, const Vec3& a, const Vec3& b) {
+  const Vec3 m = cross(a, b);
+  const double mm = dot(m, m), u = dot(cross(q, b), m) / mm, v = dot(cross(a, q), m) / mm;
+  return u >= 0 && u <= 1 && v >= 0 && v <= 1;
+}
+
+// Nearest hit in (ε, tMax) at shutter time dt, or tMax; n: the geometric normal there.
+double hitShape(const Context& c, const Shape& s, double dt, const Vec3& o, const Vec3& d, double tMax, Vec3& n) {
+  const Vec3 p = shapeOrigin(c, s, dt);
+  if (s.kind == ShapeKind::sphere) {
+    const Vec3 oc = sub(o, p);
+    const double b = dot(oc, d), disc = b * b - (dot(oc, oc) - s.radius * s.radius);
+    if (disc < 0) return tMax;
+    const double root = std::sqrt(disc);
+    double t = -b - root;
+    if (t <= c.epsilon) t = -b + root;
+    if (t <= c.epsilon || t >= tMax) return tMax;
+    n = scale(sub(add(o, scale(d, t)), p), 1 / s.radius);
+    return t;
+  }
+  n = s.kind == ShapeKind::quad ? cross(s.edge1, s.edge2) : s.normal;
+  const double t = planeHit(p, n, o, d);
+  if (t <= c.epsilon || t >= tMax) return tMax;
+  const Vec3 q = sub(add(o, scale(d, t)), p);
+  if (s.kind == ShapeKind::disc) return dot(q, q) <= s.radius * s.radius ? t : tMax;
+  return inParallelogram(q, s.edge1, s.edge2) ? t : tMax;
+}
+
+double hitLight(const Context& c, const Light& l, const Vec3& o, const Vec3& d, double tMax) {
+  const double t = planeHit(l.position, lightNormal(l), o, d);
+  if (t <= c.epsilon || t >= tMax) return tMax;
+  const Vec3 q = sub(add(o, scale(d, t)), l.position);
+  if (l.kind == LightKind::disc) return dot(q, q) <= l.radius * l.radius ? t : tMax;
+  return inParallelogram(q, l.edge1, l.edge2) ? t : tMax;
+}
+
+bool occluded(const Context& c, const Vec3& o, const Vec3& d, double tMax, double dt) {
+  Vec3 n;
+  for (const Shape& s : c.scene.shapes)
+    if (hitShape(c, s, dt, o, d, tMax, n) < tMax) return true;
+  return false;
+}
+
+double lightTerm(const Context& c, const Vec3& x, const Vec3& n, const Vec3& y, const Vec3& ny, double dt) {
+  Vec3 w = sub(y, x);
+  const double dist2 = dot(w, w), dist = std::sqrt(dist2);
+  w = scale(w, 1 / dist);
+  const double cosX = dot(n, w), cosY = -dot(ny, w);
+  if (cosX <= 0 || cosY <= 0) return 0;
+  if (occluded(c, add(x, scale(n, c.epsilon)), w, dist - 2 * c.epsilon, dt)) return 0;
+  return cosX * cosY / dist2;
+}
+
+Vec3 direct(const Context& c, const Vec3& x, const Vec3& n, double dt, std::uint32_t lightRealization) {
+  Vec3 sum{0, 0, 0};
+  for (const Light& l : c.scene.lights) {
+    if (l.kind == LightKind::point) {
+      Vec3 w = sub(l.position, x);
+      const double dist2 = dot(w, w), dist = std::sqrt(dist2);
+      w = scale(w, 1 / dist);
+      const double cosX = dot(n, w);
+      if (cosX > 0 && !occluded(c, add(x, scale(n, c.epsilon)), w, dist - 2 * c.epsilon, dt))
+        sum = add(sum, scale(l.intensity, cosX / dist2));
+      continue;
+    }
+    const auto [a, b] = lightAxes(l);
+    const Vec3 ny = lightNormal(l);
+    double estimate = 0;
+    if (c.softShadows) {
+      for (int k = 0; k < c.scene.lightSamples; ++k) {
+        const auto u = sample(c, gpu::kDomainLight, lightRealization, std::uint32_t(k));
+        Vec3 y;
+        if (l.kind == LightKind::disc) {
+          const auto q = concentric(u);
+          y = add(l.position, add(scale(a, l.radius * q[0]), scale(b, l.radius * q[1])));
+        } else {
+          y = add(l.position, add(scale(a, u[0]), scale(b, u[1])));
+        }
+        estimate += lightTerm(c, x, n, y, ny, dt);
+      }
+      estimate /= c.scene.lightSamples;
+    } else {  // soft shadows off: a point emitter at the light's centre
+      const Vec3 y = l.kind == LightKind::disc ? l.position : add(l.position, scale(add(a, b), 0.5));
+      estimate = lightTerm(c, x, n, y, ny, dt);
+    }
+    sum = add(sum, scale(l.intensity, lightArea(l) * estimate));
+  }
+  return sum;
+}
+
+Vec3 radiance(const Context& c, const Vec3& o, const Vec3& d, double dt, std::uint32_t lightRealization) {
+  double tMax = std::numeric_limits<double>::max();
+  const Shape* nearest = nullptr;
+  const Light* light = nullptr;
+  Vec3 n, hitN{0, 0, 0};
+  for (const Shape& s : c.scene.shapes) {
+    const double t = hitShape(c, s, dt, o, d, tMax, n);
+    if (t < tMax) tMax = t, nearest = &s, hitN = n;
+  }
+  for (const Light& l : c.scene.lights) {
+    if (!l.area()) continue;
+    const double t = hitLight(c, l, o, d, tMax);
+    if (t < tMax) tMax = t, light = &l;
+  }
+  if (light) return dot(lightNormal(*light), d) < 0 ? light->intensity : Vec3{0, 0, 0};
+  if (!nearest) return c.scene.background;
+  const Vec3 x = add(o, scale(d, tMax));
+  n = normalized(hitN);
+  if (dot(n, d) > 0) n = scale(n, -1);
+  const Vec3 e = direct(c, x, n, dt, lightRealization);
+  const Vec3& albedo = nearest->albedo;
+  return add(nearest->emission, {albedo[0] / kPi * e[0], albedo[1] / kPi * e[1], albedo[2] / kPi * e[2]});
+}
+
+}  // namespace
+
+std::array<double, 3> renderPixelOnCpu(const RenderSetup& setup, int x, int y) {
+  const Scene& scene = setup.scene;
+  const Context c{setup,
+                  scene,
+                  rayEpsilon(scene),
+                  setup.effects.on(Effect::defocus),
+                  setup.effects.on(Effect::softShadows),
+                  setup.effects.on(Effect::motionBlur)};
+  const CameraFrame f = cameraFrame(scene.camera);
+  const int w = scene.camera.width, h = scene.camera.height;
+  const auto pixel = std::uint32_t(y * w + x);
+  const double shutter = scene.camera.shutterClose - scene.camera.shutterOpen;
+  Vec3 sum{0, 0, 0};
+  for (std::uint32_t e = 0; e < std::uint32_t(setup.spp); ++e) {
+    const auto film = setup.effects.on(Effect::antialiasing) ? sample(c, gpu::kDomainPixel, pixel, e)
+                                                             : std::array<double, 2>{0.5, 0.5};
+    const double sx = 2 * (x + film[0]) / w - 1, sy = 1 - 2 * (y + film[1]) / h;
+    Vec3 dir = add(f.forward, add(scale(f.right, sx), scale(f.up, sy)));
+    Vec3 origin = f.position;
+    if (c.defocus) {
+      const auto l = concentric(sample(c, gpu::kDomainLens, pixel, e));
+      const double a = scene.camera.apertureRadius;
+      origin = add(f.position, add(scale(normalized(f.right), a * l[0]), scale(normalized(f.up), a * l[1])));
+      dir = sub(add(f.position, scale(dir, scene.camera.focusDistance)), origin);
+    }
+    const double dt = c.motion ? shutter * sample(c, gpu::kDomainTime, pixel, e)[0] : 0;
+    sum = add(sum, radiance(c, origin, normalized(dir), dt, pixel * std::uint32_t(setup.spp) + e));
+  }
+  return {sum[0] / setup.spp, sum[1] / setup.spp, sum[2] / setup.spp};
+}
+
+Image renderOnCpu(const RenderSetup& setup) {
+  Image image{setup.scene.camera.width, setup.scene.camera.height, {}};
+  image.rgb.resize(3 * std::size_t(image.width) * image.height);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const auto v = renderPixelOnCpu(setup, x, y);
+      for (int k = 0; k < 3; ++k) image.rgb[3 * (std::size_t(y) * image.width + x) + k] = float(v[k]);
+    }
+  return image;
+}
+
+}  // namespace stochspec

@@ -1,0 +1,149 @@
+#include "render/gpu_render.h"
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+
+#include "../../shaders/render/render_shared.h"  // beside its shader: the renderer's buffer layouts
+#include "common/scope_exit.h"
+#include "render/geometry.h"
+#include "samplers/gpu_samplers.h"
+#include "vk/buffer.h"
+#include "vk/program.h"
+#include "vk/timer.h"
+
+namespace stochspec {
+namespace {
+
+constexpr std::uint32_t kBandRows = 64;  // rows per dispatch: keeps each submission short on slow devices
+
+void put(float* out, const Vec3& v) {
+  for (int k = 0; k < 3; ++k) out[k] = float(v[k]);
+}
+
+gpu::RenderParams renderParams(const RenderSetup& setup) {
+  const Scene& s = setup.scene;
+  const CameraFrame f = cameraFrame(s.camera);
+  gpu::RenderParams p{};
+  p.width = std::uint32_t(s.camera.width), p.height = std::uint32_t(s.camera.height);
+  p.spp = std::uint32_t(setup.spp), p.lightSamples = std::uint32_t(s.lightSamples);
+  p.shapes = std::uint32_t(s.shapes.size()), p.lights = std::uint32_t(s.lights.size());
+  put(&p.posX, f.position), put(&p.rightX, f.right), put(&p.upX, f.up), put(&p.forwardX, f.forward);
+  p.aperture = float(s.camera.apertureRadius), p.focusDistance = float(s.camera.focusDistance);
+  p.shutterOpen = float(s.camera.shutterOpen), p.shutterLength = float(s.camera.shutterClose - s.camera.shutterOpen);
+  put(&p.backgroundR, s.background);
+  p.epsilon = float(rayEpsilon(s));
+  return p;
+}
+
+gpu::GpuShape gpuShape(const Shape& s) {
+  gpu::GpuShape g{};
+  g.kind = s.kind == ShapeKind::sphere ? gpu::kShapeSphere
+           : s.kind == ShapeKind::quad ? gpu::kShapeQuad
+                                       : gpu::kShapeDisc;
+  put(&g.px, s.center);
+  g.radius = float(s.radius);
+  put(&g.ax, s.kind == ShapeKind::disc ? s.normal : s.edge1);
+  put(&g.bx, s.edge2);
+  put(&g.albedoR, s.albedo), put(&g.emitR, s.emission), put(&g.vx, s.velocity);
+  return g;
+}
+
+gpu::GpuLight gpuLight(const Light& l) {
+  gpu::GpuLight g{};
+  g.kind = l.kind == LightKind::point  ? gpu::kLightPoint
+           : l.kind == LightKind::disc ? gpu::kLightDisc
+                                       : gpu::kLightQuad;
+  put(&g.px, l.position);
+  g.radius = float(l.radius);
+  if (l.area()) {
+    const auto axes = lightAxes(l);
+    put(&g.ax, axes[0]), put(&g.bx, axes[1]), put(&g.nx, lightNormal(l));
+    g.area = float(lightArea(l));
+  }
+  put(&g.r, l.intensity);
+  return g;
+}
+
+gpu::DomainParams domainParams(const Domain& d, std::uint32_t poolFirst) {
+  gpu::DomainParams g{};
+  g.strategy = samplerPush(SamplerRun{d.spec, d.n, d.seed}, 0);
+  g.strategy.k = d.grid.k;
+  const auto jitter = std::bit_cast<std::uint64_t>(d.grid.jitter), shift = std::bit_cast<std::uint64_t>(d.grid.shift);
+  g.strategy.jitterLo = std::uint32_t(jitter), g.strategy.jitterHi = std::uint32_t(jitter >> 32);
+  g.strategy.shiftLo = std::uint32_t(shift), g.strategy.shiftHi = std::uint32_t(shift >> 32);
+  g.points = d.points;
+  g.dim0 = std::uint32_t(d.first);
+  g.shuffle = d.shuffle ? 1 : 0;
+  g.poolFirst = poolFirst;
+  g.poolSets = std::uint32_t(d.poolSets);
+  return g;
+}
+
+template <class T>
+vk::Buffer upload(vk::Context& ctx, const T* data, std::size_t count) {
+  vk::Buffer b = vk::createBuffer(ctx, std::max<std::size_t>(sizeof(T) * count, 16), vk::Memory::host);
+  if (count) std::memcpy(b.mapped, data, sizeof(T) * count);
+  return b;
+}
+
+}  // namespace
+
+GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup) {
+  const Scene& scene = setup.scene;
+  const gpu::RenderParams params = renderParams(setup);
+  std::vector<gpu::DomainParams> domains(gpu::kDomains);
+  std::vector<std::uint32_t> pool;
+  for (const Domain& d : setup.domains) {
+    domains[d.id] = domainParams(d, std::uint32_t(pool.size() / 2));
+    pool.insert(pool.end(), d.pool.begin(), d.pool.end());
+  }
+  std::vector<gpu::GpuShape> shapes;
+  for (const Shape& s : scene.shapes) shapes.push_back(gpuShape(s));
+  std::vector<gpu::GpuLight> lights;
+  for (const Light& l : scene.lights) lights.push_back(gpuLight(l));
+
+  const auto& e = setup.effects;
+  vk::Program program = vk::createProgram(
+      ctx, "render", 6, sizeof(gpu::RenderPush),
+      {e.on(Effect::antialiasing), e.on(Effect::defocus), e.on(Effect::softShadows), e.on(Effect::motionBlur)});
+  vk::Buffer paramBuffer = upload(ctx, &params, 1), domainBuffer = upload(ctx, domains.data(), domains.size());
+  vk::Buffer shapeBuffer = upload(ctx, shapes.data(), shapes.size());
+  vk::Buffer lightBuffer = upload(ctx, lights.data(), lights.size());
+  vk::Buffer poolBuffer = upload(ctx, pool.data(), pool.size());
+  const std::size_t pixels = std::size_t(scene.camera.width) * scene.camera.height;
+  vk::Buffer imageBuffer = vk::createBuffer(ctx, 3 * sizeof(float) * pixels, vk::Memory::host);
+  ScopeExit release([&] {
+    for (vk::Buffer* b : {&paramBuffer, &domainBuffer, &shapeBuffer, &lightBuffer, &poolBuffer, &imageBuffer})
+      vk::destroyBuffer(ctx, *b);
+    vk::destroyProgram(ctx, program);
+  });
+  auto band = [&](VkCommandBuffer cmd, std::uint32_t row0, std::uint32_t rows) {
+    const gpu::RenderPush push{row0, rows};
+    vk::dispatch(ctx, cmd, program,
+                 {&paramBuffer, &domainBuffer, &shapeBuffer, &lightBuffer, &poolBuffer, &imageBuffer}, &push,
+                 (params.width + 7) / 8, (rows + 7) / 8);
+  };
+  // lavapipe compiles a pipeline at its first dispatch: an empty band first keeps that out of the timing.
+  vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) { band(cmd, 0, 0); });
+
+  vk::GpuTimer timer(ctx, 2);
+  for (std::uint32_t row0 = 0; row0 < params.height; row0 += kBandRows) {
+    vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+      timer.reset(cmd);
+      band(cmd, row0, std::min(kBandRows, params.height - row0));
+      timer.mark(cmd, "render");
+      vk::computeBarrier(cmd);
+    });
+    timer.collect();
+  }
+  GpuRender out;
+  out.image = {scene.camera.width, scene.camera.height, {}};
+  const auto* data = static_cast<const float*>(imageBuffer.mapped);
+  out.image.rgb.assign(data, data + 3 * pixels);
+  const auto& totals = timer.totalsMs();
+  out.milliseconds = totals.count("render") ? totals.at("render") : 0;
+  return out;
+}
+
+}  // namespace stochspec
