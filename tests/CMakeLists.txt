@@ -54,3 +54,10 @@ add_executable(stochspec_render_unit_tests test_scene.cpp)
 target_link_libraries(stochspec_render_unit_tests PRIVATE stochspec_core GTest::gtest_main)
 stochspec_warnings(stochspec_render_unit_tests)
 gtest_discover_tests(stochspec_render_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The renderer on the device: CPU twin, effects-drive-sampling contract, closed forms.
+add_executable(stochspec_render_gpu_tests test_render_gpu.cpp)
+target_link_libraries(stochspec_render_gpu_tests PRIVATE stochspec_core GTest::gtest_main)
+stochspec_warnings(stochspec_render_gpu_tests)
+gtest_discover_tests(stochspec_render_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT STOCHSPEC_VALIDATION=1
+                     DISCOVERY_TIMEOUT 60)

@@ -15,7 +15,7 @@
 namespace stochspec {
 namespace {
 
-constexpr std::uint32_t kBandRows = 64;  // rows per dispatch: keeps each submission short on slow devices
+constexpr std::uint32_t kBandRows = 64;  // rows per submission: keeps each one short on slow devices
 
 void put(float* out, const Vec3& v) {
   for (int k = 0; k < 3; ++k) out[k] = float(v[k]);
@@ -118,22 +118,25 @@ GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup) {
       vk::destroyBuffer(ctx, *b);
     vk::destroyProgram(ctx, program);
   });
-  auto band = [&](VkCommandBuffer cmd, std::uint32_t row0, std::uint32_t rows) {
-    const gpu::RenderPush push{row0, rows};
-    vk::dispatch(ctx, cmd, program,
-                 {&paramBuffer, &domainBuffer, &shapeBuffer, &lightBuffer, &poolBuffer, &imageBuffer}, &push,
-                 (params.width + 7) / 8, (rows + 7) / 8);
+  // Every estimate of a band of rows, in order, each dispatch adding to the sums of the one before.
+  auto band = [&](VkCommandBuffer cmd, std::uint32_t row0, std::uint32_t rows, std::uint32_t estimates) {
+    for (std::uint32_t estimate = 0; estimate < estimates; ++estimate) {
+      const gpu::RenderPush push{row0, rows, estimate};
+      vk::dispatch(ctx, cmd, program,
+                   {&paramBuffer, &domainBuffer, &shapeBuffer, &lightBuffer, &poolBuffer, &imageBuffer}, &push,
+                   (params.width + 7) / 8, (rows + 7) / 8);
+      vk::computeBarrier(cmd);
+    }
   };
   // lavapipe compiles a pipeline at its first dispatch: an empty band first keeps that out of the timing.
-  vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) { band(cmd, 0, 0); });
+  vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) { band(cmd, 0, 0, 1); });
 
   vk::GpuTimer timer(ctx, 2);
   for (std::uint32_t row0 = 0; row0 < params.height; row0 += kBandRows) {
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
       timer.reset(cmd);
-      band(cmd, row0, std::min(kBandRows, params.height - row0));
+      band(cmd, row0, std::min(kBandRows, params.height - row0), params.spp);
       timer.mark(cmd, "render");
-      vk::computeBarrier(cmd);
     });
     timer.collect();
   }
@@ -141,6 +144,7 @@ GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup) {
   out.image = {scene.camera.width, scene.camera.height, {}};
   const auto* data = static_cast<const float*>(imageBuffer.mapped);
   out.image.rgb.assign(data, data + 3 * pixels);
+  for (float& v : out.image.rgb) v /= float(setup.spp);
   const auto& totals = timer.totalsMs();
   out.milliseconds = totals.count("render") ? totals.at("render") : 0;
   return out;

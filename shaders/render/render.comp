@@ -26,7 +26,7 @@ layout(std430, binding = 1) readonly buffer Domains { DomainParams domains[kDoma
 layout(std430, binding = 2) readonly buffer Shapes { GpuShape shapes[]; };
 layout(std430, binding = 3) readonly buffer Lights { GpuLight lights[]; };
 layout(std430, binding = 4) readonly buffer Pool { uvec2 pool[]; };
-layout(std430, binding = 5) writeonly buffer Image { float image[]; };
+layout(std430, binding = 5) buffer Image { float image[]; };  // the sum of the estimates so far
 
 const float kPi = 3.14159265358979;
 
@@ -203,23 +203,18 @@ void main() {
   uint pixel = y * p.width + x;
   vec3 pos = vec3(p.posX, p.posY, p.posZ), right = vec3(p.rightX, p.rightY, p.rightZ);
   vec3 up = vec3(p.upX, p.upY, p.upZ), forward = vec3(p.forwardX, p.forwardY, p.forwardZ);
-  vec3 sum = vec3(0.0);
-  for (uint e = 0u; e < p.spp; ++e) {
-    vec2 film = kAntialias ? unit2(domainPoint(kDomainPixel, pixel, e)) : vec2(0.5);
-    float sx = 2.0 * (float(x) + film.x) / float(p.width) - 1.0;
-    float sy = 1.0 - 2.0 * (float(y) + film.y) / float(p.height);
-    vec3 dir = forward + sx * right + sy * up;
-    vec3 origin = pos;
-    if (kDefocus) {
-      vec2 l = p.aperture * concentric(unit2(domainPoint(kDomainLens, pixel, e)));
-      origin = pos + l.x * normalize(right) + l.y * normalize(up);
-      dir = pos + p.focusDistance * dir - origin;
-    }
-    float dt = kMotion ? p.shutterLength * unit2(domainPoint(kDomainTime, pixel, e)).x : 0.0;
-    sum += radiance(origin, normalize(dir), dt, pixel * p.spp + e);
+  uint e = push.estimate;
+  vec2 film = kAntialias ? unit2(domainPoint(kDomainPixel, pixel, e)) : vec2(0.5);
+  float sx = 2.0 * (float(x) + film.x) / float(p.width) - 1.0;
+  float sy = 1.0 - 2.0 * (float(y) + film.y) / float(p.height);
+  vec3 dir = forward + sx * right + sy * up;
+  vec3 origin = pos;
+  if (kDefocus) {
+    vec2 l = p.aperture * concentric(unit2(domainPoint(kDomainLens, pixel, e)));
+    origin = pos + l.x * normalize(right) + l.y * normalize(up);
+    dir = pos + p.focusDistance * dir - origin;
   }
-  sum /= float(p.spp);
-  image[3u * pixel] = sum.r;
-  image[3u * pixel + 1u] = sum.g;
-  image[3u * pixel + 2u] = sum.b;
+  float dt = kMotion ? p.shutterLength * unit2(domainPoint(kDomainTime, pixel, e)).x : 0.0;
+  vec3 value = radiance(origin, normalize(dir), dt, pixel * p.spp + e);
+  for (uint c = 0u; c < 3u; ++c) image[3u * pixel + c] = (e == 0u ? 0.0 : image[3u * pixel + c]) + value[c];
 }

@@ -81,9 +81,12 @@ struct RenderParams {
   float epsilon;  // ray offset against self-intersection, relative to the scene size
 };
 
+// One dispatch adds one estimate per pixel: lavapipe stops every loop of an invocation once the invocation's
+// loops have taken 65 535 back-edges in all (README, "Renderer"), so an invocation must not loop over estimates.
 struct RenderPush {
   uint row0;  // first image row of this dispatch
   uint rows;
+  uint estimate;  // e: which estimate of each pixel
 };
 
 #ifdef __cplusplus

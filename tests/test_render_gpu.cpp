@@ -1,0 +1,223 @@
+// The renderer on the device against its fp64 CPU twin, the effects-drive-sampling contract, and closed forms:
+// irradiance under a disc light, the thin-lens circle of confusion, the smear of a moving shape.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "../shaders/render/render_shared.h"
+#include "gpu_fixture.h"
+#include "render/cpu_render.h"
+#include "render/geometry.h"
+#include "render/gpu_render.h"
+
+namespace stochspec {
+namespace {
+
+Shape sphere(Vec3 c, double r, Vec3 albedo, Vec3 emission = {0, 0, 0}) {
+  Shape s;
+  s.kind = ShapeKind::sphere, s.center = c, s.radius = r, s.albedo = albedo, s.emission = emission;
+  s.name = "sphere";
+  return s;
+}
+
+Shape quad(Vec3 corner, Vec3 e1, Vec3 e2, Vec3 albedo) {
+  Shape s;
+  s.kind = ShapeKind::quad, s.center = corner, s.edge1 = e1, s.edge2 = e2, s.albedo = albedo;
+  s.name = "quad";
+  return s;
+}
+
+Light discLight(Vec3 c, double r, Vec3 radiance) {
+  Light l;
+  l.kind = LightKind::disc, l.position = c, l.radius = r, l.normal = {0, -1, 0}, l.intensity = radiance;
+  return l;
+}
+
+Light pointLight(Vec3 p, Vec3 intensity) {
+  Light l;
+  l.kind = LightKind::point, l.position = p, l.intensity = intensity;
+  return l;
+}
+
+// A floor, a ball, an occluding square and a small emitter; each test turns on what it needs.
+Scene testScene(int size) {
+  Scene s;
+  s.file = "test", s.name = "test";
+  s.camera.position = {0, 1.5, 4}, s.camera.target = {0, 0.3, 0};
+  s.camera.fovY = 40, s.camera.width = size, s.camera.height = size;
+  s.camera.focusDistance = 4;
+  s.shapes = {quad({-3, 0, -3}, {0, 0, 6}, {6, 0, 0}, {0.7, 0.7, 0.7}), sphere({0.4, 0.5, 0}, 0.5, {0.8, 0.4, 0.3}),
+              quad({-1, 1.2, -0.5}, {0, 0, 0.6}, {0.6, 0, 0}, {0.5, 0.5, 0.9}),
+              sphere({-1, 1.6, -2}, 0.1, {0, 0, 0}, {6, 5, 4})};
+  s.lights = {pointLight({2, 4, 3}, {20, 20, 20})};
+  s.lightSamples = 4;
+  return s;
+}
+
+RenderSetup setupOf(const Scene& scene, const std::string& key, int spp, const std::map<Effect, bool>& forced = {},
+                    std::uint32_t seed = 7) {
+  RenderSetup s;
+  s.scene = scene;
+  s.effects = deriveEffects(scene, forced);
+  s.domains = packDomains(s.effects, scene, spp, key, {}, seed);
+  s.spp = spp;
+  return s;
+}
+
+// GPU (fp32) against the twin (fp64): a pixel agrees within 1e-4·max(1, |twin|), or else within one
+// estimate's share of the largest value (an estimate that straddles an edge flips when fp32 rounding moves its
+// ray); at most one pixel in 16 may need that.
+void expectMatchesTwin(const Image& gpu, const Image& cpu, int spp) {
+  ASSERT_EQ(gpu.rgb.size(), cpu.rgb.size());
+  const float peak = std::max(1.0f, *std::max_element(cpu.rgb.begin(), cpu.rgb.end()));
+  int flips = 0, bad = 0;
+  double worst = 0;
+  for (std::size_t p = 0; p < gpu.rgb.size() / 3; ++p) {
+    double d = 0;
+    for (int k = 0; k < 3; ++k)
+      d = std::max(d, std::abs(double(gpu.rgb[3 * p + k]) - cpu.rgb[3 * p + k]) /
+                          std::max(1.0, std::abs(double(cpu.rgb[3 * p + k]))));
+    worst = std::max(worst, d);
+    if (d > 1e-4) ++(d <= double(peak) / spp ? flips : bad);
+  }
+  EXPECT_EQ(bad, 0) << "largest relative difference " << worst;
+  EXPECT_LE(16 * flips, int(gpu.rgb.size() / 3)) << flips << " pixels with a flipped estimate";
+}
+
+class RenderGpu : public GpuTest {};
+
+struct EffectCase {
+  const char* name;
+  bool defocus, area, motion;
+};
+
+class RenderEffects : public RenderGpu, public ::testing::WithParamInterface<std::tuple<EffectCase, const char*>> {};
+
+TEST_P(RenderEffects, TinyImageMatchesTheCpuTwin) {
+  const auto& [c, key] = GetParam();
+  Scene scene = testScene(16);
+  if (c.defocus) scene.camera.apertureRadius = 0.2, scene.camera.focusDistance = 3;
+  if (c.area) scene.lights.push_back(discLight({0, 3, 0}, 0.8, {4, 4, 4}));
+  if (c.motion) scene.camera.shutterClose = 1, scene.shapes[1].velocity = {0.6, 0, 0};
+  const RenderSetup setup = setupOf(scene, key, 4);
+  EXPECT_EQ(setup.effects.on(Effect::defocus), c.defocus);
+  EXPECT_EQ(setup.effects.on(Effect::softShadows), c.area);
+  EXPECT_EQ(setup.effects.on(Effect::motionBlur), c.motion);
+  const Image gpu = renderOnGpu(*ctx_, setup).image;
+  expectMatchesTwin(gpu, renderOnCpu(setup), setup.spp);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Effects, RenderEffects,
+    ::testing::Combine(::testing::Values(EffectCase{"pixel", false, false, false},
+                                         EffectCase{"defocus", true, false, false},
+                                         EffectCase{"soft", false, true, false},
+                                         EffectCase{"motion", false, false, true}, EffectCase{"all", true, true, true}),
+                       ::testing::Values("jitter", "sobol.owen", "gjitter:0.5", "halton", "poisson", "rotgrid")),
+    [](const auto& p) {
+      std::string key = std::get<1>(p.param);
+      for (char& ch : key)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return std::string(std::get<0>(p.param).name) + "_" + key;
+    });
+
+bool bitwiseEqual(const Image& a, const Image& b) {
+  return a.rgb.size() == b.rgb.size() && std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)) == 0;
+}
+
+TEST_F(RenderGpu, StaticSceneEqualsTheMotionPathWithZeroMotion) {
+  Scene scene = testScene(16);
+  scene.camera.apertureRadius = 0.1;
+  scene.lights.push_back(discLight({0, 3, 0}, 0.8, {4, 4, 4}));
+  scene.camera.shutterClose = 1;  // a shutter, but nothing moves
+  for (const char* key : {"sobol.owen", "jitter", "random"}) {
+    SCOPED_TRACE(key);
+    const RenderSetup still = setupOf(scene, key, 4);
+    EXPECT_EQ(still.domain(gpu::kDomainTime), nullptr);
+    EXPECT_EQ(explain(still.effects, still.domains).find("domain time"), std::string::npos);
+    const RenderSetup forced = setupOf(scene, key, 4, {{Effect::motionBlur, true}});
+    ASSERT_NE(forced.domain(gpu::kDomainTime), nullptr);
+    EXPECT_TRUE(bitwiseEqual(renderOnGpu(*ctx_, still).image, renderOnGpu(*ctx_, forced).image));
+  }
+}
+
+TEST_F(RenderGpu, RerunsWithTheSameSeedAreBitwiseIdentical) {
+  Scene scene = testScene(16);
+  scene.lights.push_back(discLight({0, 3, 0}, 0.8, {4, 4, 4}));
+  const RenderSetup setup = setupOf(scene, "gjitter:0.25", 4);
+  EXPECT_TRUE(bitwiseEqual(renderOnGpu(*ctx_, setup).image, renderOnGpu(*ctx_, setup).image));
+  EXPECT_FALSE(bitwiseEqual(renderOnGpu(*ctx_, setup).image,
+                            renderOnGpu(*ctx_, setupOf(scene, "gjitter:0.25", 4, {}, 8)).image));
+}
+
+// A floor point straight below a disc light of radius R at height h: E = π·L·R²/(h² + R²), so a white diffuse
+// floor leaves radiance L·R²/(h² + R²).
+TEST_F(RenderGpu, IrradianceUnderAnUnoccludedDiscLightIsAnalytic) {
+  Scene s;
+  s.file = s.name = "disc";
+  s.camera.position = {0, 1, 0}, s.camera.target = {0, 0, 0}, s.camera.up = {0, 0, -1};
+  s.camera.fovY = 1, s.camera.width = s.camera.height = 1, s.camera.antialias = false;
+  const double h = 2, r = 0.75, le = 3;
+  s.shapes = {quad({-5, 0, -5}, {0, 0, 10}, {10, 0, 0}, {1, 1, 1})};
+  s.lights = {discLight({0, h, 0}, r, {le, le, le})};
+  s.lightSamples = 256;
+  const double expected = le * r * r / (h * h + r * r);
+  for (const char* key : {"sobol.owen", "jitter"}) {
+    SCOPED_TRACE(key);
+    const RenderSetup setup = setupOf(s, key, 16);
+    const Image img = renderOnGpu(*ctx_, setup).image;
+    EXPECT_NEAR(img.rgb[0], expected, 2e-3 * expected);
+    EXPECT_NEAR(renderPixelOnCpu(setup, 0, 0)[0], expected, 2e-3 * expected);
+  }
+}
+
+// Pixels of the middle row brighter than half the brightest. A small disc of even brightness blurred by a wider
+// disc (defocus) or a line segment (motion) is at half its peak where the small disc's centre reaches the edge
+// of the blur: the width is the blur's diameter or length, whatever the small disc's size.
+int litWidth(const Image& img) {
+  const int y = img.height / 2;
+  float peak = 0;
+  for (int x = 0; x < img.width; ++x) peak = std::max(peak, img.rgb[3 * (std::size_t(y) * img.width + x)]);
+  int n = 0;
+  for (int x = 0; x < img.width; ++x) n += img.rgb[3 * (std::size_t(y) * img.width + x)] > 0.5f * peak;
+  return n;
+}
+
+// A point at depth z seen through a thin lens of radius A focused at F blurs into a disc of diameter
+// 2A·|1 − F/z| on the focus plane; the image spans 2F·tan(fov/2) there.
+TEST_F(RenderGpu, OutOfFocusPointBlursIntoTheCircleOfConfusion) {
+  Scene s;
+  s.file = s.name = "bokeh";
+  s.camera.position = {0, 0, 0}, s.camera.target = {0, 0, -1};
+  s.camera.fovY = 20, s.camera.width = s.camera.height = 96;
+  const double a = 0.25, f = 4, z = 10, radius = 0.1;
+  s.camera.apertureRadius = a, s.camera.focusDistance = f;
+  s.shapes = {sphere({0, 0, -z}, radius, {0, 0, 0}, {1000, 1000, 1000})};
+  const double pixelsPerUnit = s.camera.height / (2 * f * std::tan(s.camera.fovY * std::numbers::pi / 360));
+  const double expected = 2 * a * std::abs(1 - f / z) * pixelsPerUnit;
+  const Image img = renderOnGpu(*ctx_, setupOf(s, "sobol.owen", 256)).image;
+  EXPECT_NEAR(litWidth(img), expected, 1.5) << "expected diameter " << expected << " px";
+}
+
+// A sphere moving at v over a shutter T smears over v·T.
+TEST_F(RenderGpu, MovingShapeSmearsOverVelocityTimesShutter) {
+  Scene s;
+  s.file = s.name = "smear";
+  s.camera.position = {0, 0, 0}, s.camera.target = {0, 0, -1};
+  s.camera.fovY = 30, s.camera.width = s.camera.height = 96;
+  s.camera.shutterOpen = 0.25, s.camera.shutterClose = 0.75;
+  const double v = 3, z = 8, radius = 0.05, t = 0.5;
+  Shape ball = sphere({-v * t / 2, 0, -z}, radius, {0, 0, 0}, {1, 1, 1});
+  ball.velocity = {v, 0, 0};
+  s.shapes = {ball};
+  const double pixelsPerUnit = s.camera.height / (2 * z * std::tan(s.camera.fovY * std::numbers::pi / 360));
+  const double expected = v * t * pixelsPerUnit;
+  const Image img = renderOnGpu(*ctx_, setupOf(s, "jitter", 256)).image;
+  EXPECT_NEAR(litWidth(img), expected, 1.5) << "expected streak " << expected << " px";
+}
+
+}  // namespace
+}  // namespace stochspec
