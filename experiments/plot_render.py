@@ -1,0 +1,132 @@
+#!/usr/bin/python3
+"""Figures 7-9 of Subr & Kautz 2013 from the summary.json a `stochspec render` sheet writes.
+
+Usage: plot_render.py SUMMARY_JSON
+
+Writes beside SUMMARY_JSON:
+  sheet.png       the renders (renders/*.npy, linear RGB float32 H×W×3) in a grid, rows = spp, columns =
+                  strategies, each clamped to [0, 1], sRGB-encoded and labelled with strategy, spp and MSE.
+  error_time.png  MSE against render time (log-log), one line per strategy, one marker per spp.
+"""
+
+import json
+import os
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless: CI and the GPU machines have no display
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+MARKERS = ["o", "s", "^", "D", "v", "P", "X"]
+
+
+def fail(message):
+    sys.exit(f"plot_render.py: {message}")
+
+
+def srgb(linear):
+    x = np.clip(linear, 0.0, 1.0)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
+
+
+def save(fig, out, dpi):
+    tmp = out.with_name(f"{out.name}.tmp-{os.getpid()}")
+    try:
+        fig.savefig(tmp, format="png", dpi=dpi)
+        os.replace(tmp, out)
+    except (OSError, ValueError) as e:
+        tmp.unlink(missing_ok=True)
+        fail(f"cannot write {out}: {e}")
+    plt.close(fig)
+
+
+def footer(summary):
+    device = summary.get("device", {})
+    ref = summary.get("reference", {})
+    return (f"device: {device.get('name', '?')} ({device.get('driver_info', '')}); reference "
+            f"{ref.get('strategy', '?')} at {ref.get('spp', '?')} spp\ncommand: {summary.get('command', '')}")
+
+
+def sheet(summary, rows, base, out):
+    strategies = list(dict.fromkeys(r["strategy"] for r in rows))
+    spps = sorted({int(r["spp"]) for r in rows})
+    cell = {(r["strategy"], int(r["spp"])): r for r in rows}
+    fig, axes = plt.subplots(len(spps), len(strategies), figsize=(1.9 * len(strategies), 2.05 * len(spps) + 0.6),
+                             squeeze=False)
+    for i, spp in enumerate(spps):
+        for j, key in enumerate(strategies):
+            ax = axes[i][j]
+            ax.set_xticks([])
+            ax.set_yticks([])
+            r = cell.get((key, spp))
+            if r is None:
+                ax.set_axis_off()
+                continue
+            path = base / r["image"]
+            try:
+                img = np.load(path)
+            except (OSError, ValueError) as e:
+                fail(f"{path}: {e}")
+            if img.ndim != 3 or img.shape[2] != 3:
+                fail(f"{path}: expected H×W×3, got {img.shape}")
+            ax.imshow(srgb(img.astype(np.float64)), interpolation="nearest")
+            mse = r.get("mse")
+            mse_text = f"MSE {mse:.2e}" if mse is not None and mse >= 0 else "MSE -"
+            ax.set_title(f"{key}, {spp} spp\n{mse_text}", fontsize=7)
+    fig.suptitle(summary.get("title", summary.get("sheet", "")), fontsize=10)
+    fig.text(0.01, 0.003, footer(summary), fontsize=5, family="monospace", va="bottom")
+    fig.tight_layout(rect=(0, 0.035, 1, 0.985))
+    save(fig, out, 110)
+
+
+def error_time(summary, rows, out):
+    strategies = list(dict.fromkeys(r["strategy"] for r in rows))
+    spps = sorted({int(r["spp"]) for r in rows})
+    colors = plt.cm.tab10(np.linspace(0, 1, 10))
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for s, key in enumerate(strategies):
+        sel = sorted((r for r in rows if r["strategy"] == key and r.get("mse") is not None and r["mse"] > 0),
+                     key=lambda r: int(r["spp"]))
+        if not sel:
+            continue
+        ms = [float(r["render_ms"]) for r in sel]
+        mse = [float(r["mse"]) for r in sel]
+        color = colors[s % 10]
+        ax.loglog(ms, mse, "-", color=color, label=key, linewidth=1.2)
+        for r, x, y in zip(sel, ms, mse):
+            ax.loglog([x], [y], MARKERS[spps.index(int(r["spp"])) % len(MARKERS)], color=color, markersize=6)
+    for k, spp in enumerate(spps):  # marker legend entries, in gray
+        ax.plot([], [], MARKERS[k % len(MARKERS)], color="gray", label=f"{spp} spp")
+    device = summary.get("device", {}).get("name", "?")
+    ax.set_title(f"{summary.get('title', summary.get('sheet', ''))}\nMSE against render time on {device}",
+                 fontsize=9)
+    ax.set_xlabel("render time (ms, device timestamps)")
+    ax.set_ylabel("MSE against the reference")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    fig.text(0.01, 0.003, footer(summary), fontsize=5, family="monospace", va="bottom")
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    save(fig, out, 100)
+
+
+def main():
+    if len(sys.argv) != 2:
+        fail("usage: plot_render.py SUMMARY_JSON")
+    path = Path(sys.argv[1])
+    try:
+        summary = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:
+        fail(f"{path}: {e}")
+    rows = summary.get("renders", [])
+    if not rows:
+        fail(f"{path}: no renders")
+    base = path.parent
+    sheet(summary, rows, base, base / "sheet.png")
+    error_time(summary, rows, base / "error_time.png")
+
+
+if __name__ == "__main__":
+    main()
