@@ -13,7 +13,7 @@ target_link_libraries(stochspec_gpu_tests PRIVATE stochspec_core GTest::gtest_ma
 stochspec_warnings(stochspec_gpu_tests)
 gtest_discover_tests(stochspec_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT STOCHSPEC_VALIDATION=1 DISCOVERY_TIMEOUT 60)
 
-add_executable(stochspec_cli_tests test_cli.cpp test_cli_points.cpp test_theory_cli.cpp)
+add_executable(stochspec_cli_tests test_cli.cpp test_cli_points.cpp test_theory_cli.cpp test_render_cli.cpp)
 target_link_libraries(stochspec_cli_tests PRIVATE stochspec_core GTest::gtest_main)
 target_compile_definitions(stochspec_cli_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>"
                            STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -50,7 +50,7 @@ gtest_discover_tests(stochspec_hard_tests PROPERTIES LABELS "hard;gpu" ENVIRONME
                      DISCOVERY_TIMEOUT 60)
 
 # Scene files and PNG output for the renderer (host/render/scene.cpp, host/io/png_file.cpp).
-add_executable(stochspec_render_unit_tests test_scene.cpp)
+add_executable(stochspec_render_unit_tests test_scene.cpp test_effects.cpp)
 target_link_libraries(stochspec_render_unit_tests PRIVATE stochspec_core GTest::gtest_main)
 stochspec_warnings(stochspec_render_unit_tests)
 gtest_discover_tests(stochspec_render_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

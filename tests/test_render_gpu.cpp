@@ -67,24 +67,11 @@ RenderSetup setupOf(const Scene& scene, const std::string& key, int spp, const s
   return s;
 }
 
-// GPU (fp32) against the twin (fp64): a pixel agrees within 1e-4·max(1, |twin|), or else within one
-// estimate's share of the largest value (an estimate that straddles an edge flips when fp32 rounding moves its
-// ray); at most one pixel in 16 may need that.
-void expectMatchesTwin(const Image& gpu, const Image& cpu, int spp) {
-  ASSERT_EQ(gpu.rgb.size(), cpu.rgb.size());
-  const float peak = std::max(1.0f, *std::max_element(cpu.rgb.begin(), cpu.rgb.end()));
-  int flips = 0, bad = 0;
-  double worst = 0;
-  for (std::size_t p = 0; p < gpu.rgb.size() / 3; ++p) {
-    double d = 0;
-    for (int k = 0; k < 3; ++k)
-      d = std::max(d, std::abs(double(gpu.rgb[3 * p + k]) - cpu.rgb[3 * p + k]) /
-                          std::max(1.0, std::abs(double(cpu.rgb[3 * p + k]))));
-    worst = std::max(worst, d);
-    if (d > 1e-4) ++(d <= double(peak) / spp ? flips : bad);
-  }
-  EXPECT_EQ(bad, 0) << "largest relative difference " << worst;
-  EXPECT_LE(16 * flips, int(gpu.rgb.size() / 3)) << flips << " pixels with a flipped estimate";
+// GPU (fp32) against the twin (fp64) at every pixel (compareWithTwin states the tolerance).
+void expectMatchesTwin(const RenderSetup& setup, const Image& gpu) {
+  const TwinComparison c = compareWithTwin(setup, gpu, 0);
+  EXPECT_EQ(c.mismatches, 0) << "largest difference " << c.maxDiff;
+  EXPECT_LE(16 * c.flips, c.pixels) << c.flips << " pixels with a flipped estimate";
 }
 
 class RenderGpu : public GpuTest {};
@@ -107,7 +94,7 @@ TEST_P(RenderEffects, TinyImageMatchesTheCpuTwin) {
   EXPECT_EQ(setup.effects.on(Effect::softShadows), c.area);
   EXPECT_EQ(setup.effects.on(Effect::motionBlur), c.motion);
   const Image gpu = renderOnGpu(*ctx_, setup).image;
-  expectMatchesTwin(gpu, renderOnCpu(setup), setup.spp);
+  expectMatchesTwin(setup, gpu);
 }
 
 INSTANTIATE_TEST_SUITE_P(

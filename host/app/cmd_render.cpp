@@ -51,39 +51,6 @@ RenderSetup makeSetup(const Scene& scene, const RenderRequest& r) {
   return setup;
 }
 
-// The device image against its CPU twin at an 8×8 spread of pixels. fp32 against fp64 moves sample positions by
-// ~1e-7: a pixel whose estimates straddle an edge can then see one estimate flip, so a pixel agrees when it is
-// within 1e-4 (relative to max(1, |twin|)) or within one estimate's share of the image's largest value; the
-// run passes when at most one pixel in 16 needs the second allowance.
-struct TwinCheck {
-  int pixels = 0, flips = 0;
-  double maxDiff = 0;
-  bool passed = true;
-};
-
-TwinCheck checkAgainstTwin(const RenderSetup& setup, const Image& gpu) {
-  TwinCheck c;
-  const int w = gpu.width, h = gpu.height;
-  const float peak = *std::max_element(gpu.rgb.begin(), gpu.rgb.end());
-  const double flip = double(std::max(1.0f, peak)) / setup.spp;
-  int bad = 0;
-  for (int j = 0; j < std::min(8, h); ++j)
-    for (int i = 0; i < std::min(8, w); ++i) {
-      const int x = int((i + 0.5) * w / std::min(8, w)), y = int((j + 0.5) * h / std::min(8, h));
-      const auto twin = renderPixelOnCpu(setup, x, y);
-      double worst = 0;
-      for (int k = 0; k < 3; ++k) {
-        const double d = std::abs(double(gpu.rgb[3 * (std::size_t(y) * w + x) + k]) - twin[k]);
-        worst = std::max(worst, d / std::max(1.0, std::abs(twin[k])));
-        c.maxDiff = std::max(c.maxDiff, d);
-      }
-      ++c.pixels;
-      if (worst > 1e-4) ++(worst <= flip ? c.flips : bad);
-    }
-  c.passed = bad == 0 && 16 * c.flips <= c.pixels;
-  return c;
-}
-
 double meanSquaredError(const Image& a, const Image& b) {
   double sum = 0;
   for (std::size_t i = 0; i < a.rgb.size(); ++i) sum += (double(a.rgb[i]) - b.rgb[i]) * (double(a.rgb[i]) - b.rgb[i]);
@@ -141,7 +108,11 @@ Reference referenceImage(vk::Context& ctx, const Scene& scene, const RenderReque
   rr.domainStrategies.clear();
   rr.spp = spp;
   rr.seed = r.seed + kReferenceSeedOffset;
-  ref.image = renderOnGpu(ctx, makeSetup(scene, rr)).image;
+  const RenderSetup setup = makeSetup(scene, rr);
+  ref.image = renderOnGpu(ctx, setup).image;
+  // Every MSE rests on it: the reference is checked against the twin too (a 4×4 lattice of pixels).
+  if (!compareWithTwin(setup, ref.image, 4).passed())
+    throw Error(Exit::checkFailed, "the reference image disagrees with its CPU twin");
   ensureWritableDir(ref.file.parent_path());
   writeImageExr(ref.file, ref.image);
   return ref;
@@ -160,7 +131,7 @@ nlohmann::json effectsJson(const RenderSetup& s) {
 
 struct RenderResult {
   GpuRender gpu;
-  TwinCheck check;
+  TwinComparison check;
   double mse = -1;
   nlohmann::json manifest;
 };
@@ -172,7 +143,7 @@ RenderResult renderJob(vk::Context& ctx, const Scene& scene, const RenderRequest
   const RenderSetup setup = makeSetup(scene, r);
   RenderResult res;
   res.gpu = renderOnGpu(ctx, setup);
-  res.check = checkAgainstTwin(setup, res.gpu.image);
+  res.check = compareWithTwin(setup, res.gpu.image, 8);
   const Image& img = res.gpu.image;
   nlohmann::json reference = nullptr;
   if (refSpp > 0) {
@@ -206,8 +177,9 @@ RenderResult renderJob(vk::Context& ctx, const Scene& scene, const RenderRequest
                    {{"against", "CPU twin (fp64), 8x8 pixels"},
                     {"pixels", res.check.pixels},
                     {"edge_flips", res.check.flips},
+                    {"mismatches", res.check.mismatches},
                     {"max_abs_diff", res.check.maxDiff},
-                    {"passed", res.check.passed}}},
+                    {"passed", res.check.passed()}}},
                   {"outputs", {stem + ".exr", stem + ".png"}}};
   writeJsonFile(out / (stem + ".json"), res.manifest);
   return res;
@@ -288,12 +260,12 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
       const std::string stem = fileStem(parseSamplerKey(key).key) + "-" + std::to_string(spp) + "spp";
       std::fprintf(stderr, "render %s: %s at %d spp\n", sheet.name.c_str(), key.c_str(), spp);
       const RenderResult res = renderJob(ctx, scene, r, sheet.referenceSpp, out / "renders", stem, true);
-      passed = passed && res.check.passed;
+      passed = passed && res.check.passed();
       rows.push_back({{"strategy", res.manifest["strategy"]},
                       {"spp", spp},
                       {"render_ms", res.gpu.milliseconds},
                       {"mse", res.mse},
-                      {"check_passed", res.check.passed},
+                      {"check_passed", res.check.passed()},
                       {"image", "renders/" + stem + ".npy"}});
     }
   // What each effect the scene has costs: the same render with that effect compiled out, at the largest spp.
@@ -412,8 +384,8 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
       const RenderResult res = renderJob(ctx, scene, r, *noReference ? 0 : *referenceSpp, outDir, stem, false);
       std::printf("%s: %.2f ms", (outDir / (stem + ".exr")).c_str(), res.gpu.milliseconds);
       if (res.mse >= 0) std::printf(", MSE %.3e against %d spp", res.mse, *referenceSpp);
-      std::printf("%s\n", res.check.passed ? "" : " (CPU twin check FAILED)");
-      return res.check.passed ? 0 : int(Exit::checkFailed);
+      std::printf("%s\n", res.check.passed() ? "" : " (CPU twin check FAILED)");
+      return res.check.passed() ? 0 : int(Exit::checkFailed);
     });
   };
 }

@@ -1,5 +1,6 @@
 #include "render/cpu_render.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -202,6 +203,32 @@ Image renderOnCpu(const RenderSetup& setup) {
       for (int k = 0; k < 3; ++k) image.rgb[3 * (std::size_t(y) * image.width + x) + k] = float(v[k]);
     }
   return image;
+}
+
+TwinComparison compareWithTwin(const RenderSetup& setup, const Image& gpu, int spread) {
+  const Scene& scene = setup.scene;
+  double brightest = std::max(1.0f, *std::max_element(gpu.rgb.begin(), gpu.rgb.end()));
+  for (const Shape& s : scene.shapes) brightest = std::max({brightest, s.emission[0], s.emission[1], s.emission[2]});
+  for (const Light& l : scene.lights)
+    if (l.area()) brightest = std::max({brightest, l.intensity[0], l.intensity[1], l.intensity[2]});
+  const double flip = brightest / setup.spp;
+  const int nx = spread ? std::min(spread, gpu.width) : gpu.width,
+            ny = spread ? std::min(spread, gpu.height) : gpu.height;
+  TwinComparison c;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int x = spread ? int((i + 0.5) * gpu.width / nx) : i, y = spread ? int((j + 0.5) * gpu.height / ny) : j;
+      const auto twin = renderPixelOnCpu(setup, x, y);
+      double worst = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double d = std::abs(double(gpu.rgb[3 * (std::size_t(y) * gpu.width + x) + k]) - twin[k]);
+        worst = std::max(worst, d / std::max(1.0, std::abs(twin[k])));
+        c.maxDiff = std::max(c.maxDiff, d);
+      }
+      ++c.pixels;
+      if (worst > 1e-4) ++(worst <= flip ? c.flips : c.mismatches);
+    }
+  return c;
 }
 
 }  // namespace stochspec

@@ -13,4 +13,16 @@ namespace stochspec {
 std::array<double, 3> renderPixelOnCpu(const RenderSetup& setup, int x, int y);
 Image renderOnCpu(const RenderSetup& setup);
 
+// A device image against the twin. fp32 rounding moves sample positions by ~1e-7: an estimate whose ray grazes
+// an edge can then land on the other side, moving its pixel by up to (brightest radiance in the scene)/spp. A
+// pixel agrees when it is within 1e-4·max(1, |twin|), flips when it is within that one-estimate bound, and
+// mismatches otherwise; the comparison passes with no mismatch and at most one pixel in 16 flipped.
+struct TwinComparison {
+  int pixels = 0, flips = 0, mismatches = 0;
+  double maxDiff = 0;
+  bool passed() const { return mismatches == 0 && 16 * flips <= pixels; }
+};
+// `spread` = 0 compares every pixel, otherwise a spread×spread lattice of them.
+TwinComparison compareWithTwin(const RenderSetup& setup, const Image& gpu, int spread);
+
 }  // namespace stochspec
