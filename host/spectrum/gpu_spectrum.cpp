@@ -64,13 +64,16 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
                                     precisionName(options.precision) + " (exact32 works without it)");
   const ModeShaders mode = shadersFor(options.precision);
   const auto k = std::uint32_t(options.k), n = std::uint32_t(pointCount);
-  const std::uint32_t width = k;  // the outer product clamps its reads, so tiles may overhang the table
+  static_assert(gpu::kOpRows % gpu::kOpAlign == 0 && gpu::kOpCols % gpu::kOpAlign == 0);
+  // Table rows padded to whole packs of the outer product's loads; it clamps its reads, so tiles may overhang.
+  const std::uint32_t width = (k + gpu::kOpAlign - 1) / gpu::kOpAlign * gpu::kOpAlign;
   // Lanes per workgroup: kOpLanes, fewer for small grids so that a tile does not dwarf the grid.
   std::uint32_t lanes = gpu::kOpLanes;
   while (lanes > 1 && lanes * gpu::kOpCols / 2 >= k) lanes /= 2;
   if (options.lanes > 0) lanes = std::uint32_t(options.lanes);
   const std::uint32_t tileCols = lanes * gpu::kOpCols;
   const std::uint32_t chunk = std::min(n, gpu::kSampleChunk);
+  // Both start their rows at table column 0, a pack boundary of the outer product's loads (columns may not).
   std::vector<Region> regions = {{false, 0, k / 2 + 1, 0, k, {}, {}}};
   if (k > 2) regions.push_back({true, 0, 1, k / 2 + 1, k / 2 - 1, {}, {}});
 
@@ -138,12 +141,13 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
           vk::computeBarrier(cmd);
           timer.mark(cmd, "phasors");
           for (Region& g : regions) {
+            const std::uint32_t skip = g.colStart % gpu::kOpAlign;
             gpu::OuterProductPush push{
-                samples, sample0 > 0 ? 1u : 0u, width, g.rowStart, g.colStart, g.rows, g.cols, count, n};
+                samples, sample0 > 0 ? 1u : 0u, width, g.rowStart, g.colStart, g.rows, g.cols, count, n, skip};
             const Buffer& rowTable = g.transposed ? tableX : tableY;
             const Buffer& colTable = g.transposed ? tableY : tableX;
             vk::dispatch(ctx, cmd, st.outerProduct, {&rowTable, &colTable, &g.spectrum}, &push,
-                         ceilDiv(g.cols, tileCols), ceilDiv(g.rows, gpu::kOpRows), count);
+                         ceilDiv(g.cols + skip, tileCols), ceilDiv(g.rows, gpu::kOpRows), count);
           }
           vk::computeBarrier(cmd);
           timer.mark(cmd, "outer_product");

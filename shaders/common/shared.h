@@ -47,7 +47,10 @@ SS_CONST uint kOpBlock = 16u;
 // fewer for small K: a specialization constant).
 SS_CONST uint kOpLanes = 64u;
 SS_CONST uint kOpCols = 8u;
-SS_CONST uint kOpRows = 4u;
+SS_CONST uint kOpRows = 8u;
+// Phasor tables are read in packs of 4 fp32 (2 fp64) phasors: the table width is padded to a multiple of
+// kOpAlign, rows and columns of a tile start on a pack boundary, and kOpRows and kOpCols are multiples of it.
+SS_CONST uint kOpAlign = 4u;
 
 // Scales are doubles computed once on the host (passed as two 32-bit halves), so that the device and its CPU
 // twin multiply by the same value: offsets that need no transcendental function then agree bit for bit.
@@ -85,7 +88,8 @@ struct OuterProductPush {
   uint rows;
   uint cols;  // S is stored rows × cols per realization
   uint realizations;
-  uint n;  // points per realization: S is normalized by 1/N
+  uint n;        // points per realization: S is normalized by 1/N
+  uint colSkip;  // colStart mod kOpAlign: tiles start that many columns left of the region
 };
 
 // Welford update of the per-frequency state with `realizations` new spectra, in order.

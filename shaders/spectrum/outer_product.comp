@@ -1,23 +1,42 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 // S[row][col] (+)= (1/N) Σ_j R_j(row)·C_j(col) over one sample chunk: the separable DFT as a complex
-// outer-product sum. A workgroup owns kOpRows rows × (lanes·kOpCols) columns. Row phasors are the same for
-// the whole workgroup (uniform loads, broadcast on SIMD CPUs); column phasors are contiguous across lanes.
+// outer-product sum. A workgroup owns kOpRows rows × (lanes·kOpCols) columns; each lane owns kOpCols adjacent
+// columns.
+//
+// Loads come in packs of 32 bytes (4 fp32 or 2 fp64 phasors): lavapipe (Mesa 22.3) turns every storage-buffer
+// load inside a loop into a scalar loop over the SIMD invocations, with a bounds check per invocation, even
+// where the address is uniform (rows here). One trip of that loop per 4 phasors instead of per phasor, and
+// 8 × 8 tiles, halved the outer product's time there; the loads are still most of it (README, "Measured speed").
 #include "shared.h"
 #include "precision.glsl"
+
+#ifdef SS_TABLE64
+#define tablePack f64vec4
+const uint kTablePack = 2u;
+#define unpackTable(v, i) ((i) == 0u ? (v).xy : (v).zw)
+#else
+#define tablePack u64vec4
+const uint kTablePack = 4u;
+#define unpackTable(v, i) uintBitsToFloat(unpackUint2x32((v)[i]))
+#endif
 
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint kLanes = kOpLanes;
 layout(push_constant) uniform Push { OuterProductPush p; };
-layout(std430, binding = 0) readonly buffer RowTable { table2 rowTable[]; };
-layout(std430, binding = 1) readonly buffer ColTable { table2 colTable[]; };
+layout(std430, binding = 0) readonly buffer RowTable { tablePack rowTable[]; };
+layout(std430, binding = 1) readonly buffer ColTable { tablePack colTable[]; };
 layout(std430, binding = 2) buffer Spectrum { spec2 spectrum[]; };
 
 void main() {
   uint lane = gl_LocalInvocationID.x;
   uint row0 = gl_WorkGroupID.y * kOpRows;
-  uint col0 = gl_WorkGroupID.x * kLanes * kOpCols + lane;
+  // Columns are counted from the pack boundary p.colSkip columns before the region's first column.
+  uint col0 = (gl_WorkGroupID.x * kLanes + lane) * kOpCols;
   uint r = gl_WorkGroupID.z;
+  uint packs = p.width / kTablePack;  // per table row (the host pads the width to kOpAlign)
+  uint rowPack0 = (p.rowStart + row0) / kTablePack, colPack0 = (p.colStart - p.colSkip + col0) / kTablePack;
 
   table2 chunk[kOpRows][kOpCols];
   for (uint s = 0u; s < kOpRows; ++s)
@@ -29,15 +48,20 @@ void main() {
       for (uint t = 0u; t < kOpCols; ++t) block[s][t] = table2(0.0);
     uint j1 = min(j0 + kOpBlock, p.samples);
     for (uint j = j0; j < j1; ++j) {
-      uint base = (r * p.samples + j) * p.width;
-      table2 c[kOpCols];
+      uint base = (r * p.samples + j) * packs;
       // Tiles may overhang the grid: clamped reads stay inside the table, and their results are not stored.
-      for (uint t = 0u; t < kOpCols; ++t) c[t] = colTable[base + min(p.colStart + col0 + t * kLanes, p.width - 1u)];
-      for (uint s = 0u; s < kOpRows; ++s) {
-        table2 b = rowTable[base + min(p.rowStart + row0 + s, p.width - 1u)];
-        for (uint t = 0u; t < kOpCols; ++t)
-          block[s][t] += table2(b.x * c[t].x - b.y * c[t].y, b.x * c[t].y + b.y * c[t].x);
+      table2 b[kOpRows], c[kOpCols];
+      for (uint q = 0u; q < kOpRows / kTablePack; ++q) {
+        tablePack v = rowTable[base + min(rowPack0 + q, packs - 1u)];
+        for (uint i = 0u; i < kTablePack; ++i) b[q * kTablePack + i] = unpackTable(v, i);
       }
+      for (uint q = 0u; q < kOpCols / kTablePack; ++q) {
+        tablePack v = colTable[base + min(colPack0 + q, packs - 1u)];
+        for (uint i = 0u; i < kTablePack; ++i) c[q * kTablePack + i] = unpackTable(v, i);
+      }
+      for (uint s = 0u; s < kOpRows; ++s)
+        for (uint t = 0u; t < kOpCols; ++t)
+          block[s][t] += table2(b[s].x * c[t].x - b[s].y * c[t].y, b[s].x * c[t].y + b[s].y * c[t].x);
     }
     for (uint s = 0u; s < kOpRows; ++s)
       for (uint t = 0u; t < kOpCols; ++t) chunk[s][t] += block[s][t];
@@ -46,7 +70,7 @@ void main() {
   for (uint s = 0u; s < kOpRows; ++s) {
     uint row = row0 + s;
     for (uint t = 0u; t < kOpCols; ++t) {
-      uint col = col0 + t * kLanes;
+      uint col = col0 + t - p.colSkip;  // wraps to a huge value left of the region
       if (row < p.rows && col < p.cols) {
         uint i = (r * p.rows + row) * p.cols + col;
         spec2 value = spec2(chunk[s][t]) / spec_t(p.n);
