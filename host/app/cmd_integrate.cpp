@@ -6,9 +6,7 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
-#include <sys/wait.h>
 #include <toml++/toml.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -19,6 +17,7 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/plot_script.h"
 #include "common/error.h"
 #include "integrate/convergence.h"
 #include "integrate/gpu_integrate.h"
@@ -184,19 +183,8 @@ nlohmann::json manifestJson(vk::Context& ctx, const Config& c, double wallMs, do
 
 void runPlot(const Config& c, const std::filesystem::path& outDir, const std::string& what) {
   if (c.plotScript.empty()) return;
-  const char* env = std::getenv("STOCHSPEC_PYTHON");
-  const std::string python = env && *env ? env : access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-  auto quoted = [](const std::string& s) {
-    std::string q = "'";
-    for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-    return q + "'";
-  };
   const std::string png = (outDir / (c.name + ".png")).string();
-  const std::string command = quoted(python) + " " + quoted(c.plotScript.string()) + " " + what + " " + quoted(png) +
-                              " " + quoted((outDir / (c.name + ".csv")).string()) + " --title " + quoted(c.plotTitle);
-  const int status = std::system(command.c_str());
-  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw Error(Exit::plot, "plot script failed (" + command + "); the data files are written");
+  runPlotScript(c.plotScript, {what, png, (outDir / (c.name + ".csv")).string(), "--title", c.plotTitle});
   std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
 }
 
