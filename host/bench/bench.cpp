@@ -96,16 +96,19 @@ std::vector<BenchWorkload> benchWorkloads(bool quick) {
 
 double measurePeakGflops(vk::Context& ctx) {
   vk::Program program = vk::createProgram(ctx, "fma_peak", 1, sizeof(gpu::PeakPush), {});
-  const std::uint32_t groups = 256;
+  std::uint32_t groups = 256;
   vk::Buffer sink = vk::createBuffer(ctx, groups * 64 * 16, vk::Memory::device);
   ScopeExit release([&] {
     vk::destroyBuffer(ctx, sink);
     vk::destroyProgram(ctx, program);
   });
+  // llvmpipe silently ends an invocation's loops after 65 535 back-edges in all (README, "Renderer"): past
+  // this many iterations (4 per trip) the work grows by more workgroups instead, or the peak would be inflated.
+  constexpr std::uint32_t kMaxIterations = 4 * 16384;
   double best = 0;
   gpu::PeakPush push{64};
   // Scale the work until one dispatch takes ≥ 300 ms (vkpeak's rule), then keep the best of three.
-  for (int attempt = 0; attempt < 16; ++attempt) {
+  for (int attempt = 0; attempt < 24; ++attempt) {
     vk::GpuTimer t(ctx, 4);
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
       t.reset(cmd);
@@ -118,8 +121,12 @@ double measurePeakGflops(vk::Context& ctx) {
     if (ms >= 300) {
       best = std::max(best, gflops);
       if (attempt >= 2 && best > 0) break;
-    } else {
+    } else if (push.iterations < kMaxIterations) {
       push.iterations *= 2;
+    } else {
+      groups *= 2;
+      vk::destroyBuffer(ctx, sink);
+      sink = vk::createBuffer(ctx, std::uint64_t(groups) * 64 * 16, vk::Memory::device);
     }
   }
   return best;
