@@ -89,7 +89,10 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
                                  " needs buffers larger than the device's storage-buffer range for one realization");
 
   Stage st{vk::createProgram(ctx, mode.phasors, 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
-           vk::createProgram(ctx, mode.outerProduct, 3, sizeof(gpu::OuterProductPush), {lanes}),
+           vk::createProgram(ctx, mode.outerProduct,
+                             {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER,
+                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                             sizeof(gpu::OuterProductPush), {lanes}),
            vk::createProgram(ctx, mode.accumulate, 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
   Buffer points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
   Buffer tableX = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
@@ -110,6 +113,8 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
     vk::destroyProgram(ctx, st.phasors), vk::destroyProgram(ctx, st.outerProduct),
         vk::destroyProgram(ctx, st.accumulate);
   });
+  // The outer product reads the tables as texels (see shaders/spectrum/outer_product.comp).
+  vk::createTexelView(ctx, tableX), vk::createTexelView(ctx, tableY);
   {
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
       for (Region& g : regions) vkCmdFillBuffer(cmd, g.state.buffer, 0, VK_WHOLE_SIZE, 0);

@@ -27,7 +27,8 @@ Buffer createBuffer(Context& ctx, VkDeviceSize size, Memory memory) {
   b.size = size;
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   info.size = size;
-  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT |
+               VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   check(vkCreateBuffer(ctx.device, &info, nullptr, &b.buffer), "vkCreateBuffer");
 
@@ -52,9 +53,26 @@ Buffer createBuffer(Context& ctx, VkDeviceSize size, Memory memory) {
 }
 
 void destroyBuffer(Context& ctx, Buffer& b) {
+  if (b.texel) vkDestroyBufferView(ctx.device, b.texel, nullptr);
   if (b.buffer) vkDestroyBuffer(ctx.device, b.buffer, nullptr);
   if (b.memory) vkFreeMemory(ctx.device, b.memory, nullptr);
   b = Buffer{};
+}
+
+void createTexelView(Context& ctx, Buffer& b) {
+  VkFormatProperties format;
+  vkGetPhysicalDeviceFormatProperties(ctx.physical, VK_FORMAT_R32G32B32A32_UINT, &format);
+  if (!(format.bufferFeatures & VK_FORMAT_FEATURE_STORAGE_TEXEL_BUFFER_BIT))
+    throw Error(Exit::noDevice, "device lacks rgba32ui storage texel buffers");
+  if (b.size / 16 > ctx.properties.limits.maxTexelBufferElements)
+    throw Error(Exit::usage, "a texel buffer of " + std::to_string(b.size / 16) +
+                                 " texels exceeds the device's limit (" +
+                                 std::to_string(ctx.properties.limits.maxTexelBufferElements) + ")");
+  VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  info.buffer = b.buffer;
+  info.format = VK_FORMAT_R32G32B32A32_UINT;
+  info.range = b.size / 16 * 16;
+  check(vkCreateBufferView(ctx.device, &info, nullptr, &b.texel), "vkCreateBufferView");
 }
 
 void computeBarrier(VkCommandBuffer cmd) {

@@ -9,13 +9,20 @@ namespace stochspec::vk {
 
 Program createProgram(Context& ctx, std::string_view shader, uint32_t bindings, uint32_t pushSize,
                       const std::vector<uint32_t>& specialization) {
+  return createProgram(ctx, shader, std::vector<VkDescriptorType>(bindings, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER),
+                       pushSize, specialization);
+}
+
+Program createProgram(Context& ctx, std::string_view shader, const std::vector<VkDescriptorType>& types,
+                      uint32_t pushSize, const std::vector<uint32_t>& specialization) {
+  const auto bindings = uint32_t(types.size());
   const EmbeddedShader* code = nullptr;
   for (const auto& s : embeddedShaders())
     if (s.name == shader) code = &s;
   if (!code) throw Error(Exit::internal, "shader '" + std::string(shader) + "' is not embedded");
 
   Program p;
-  p.bindings = bindings;
+  p.types = types;
   p.pushSize = pushSize;
   VkShaderModuleCreateInfo moduleInfo{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
   moduleInfo.codeSize = code->count * sizeof(uint32_t);
@@ -24,7 +31,7 @@ Program createProgram(Context& ctx, std::string_view shader, uint32_t bindings, 
 
   std::vector<VkDescriptorSetLayoutBinding> slots(bindings);
   for (uint32_t i = 0; i < bindings; ++i)
-    slots[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    slots[i] = {i, types[i], 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
   VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   setInfo.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
   setInfo.bindingCount = bindings;
@@ -65,15 +72,23 @@ void destroyProgram(Context& ctx, Program& p) {
 
 void dispatch(Context& ctx, VkCommandBuffer cmd, const Program& p, std::initializer_list<const Buffer*> buffers,
               const void* push, uint32_t groupsX, uint32_t groupsY, uint32_t groupsZ) {
+  if (buffers.size() > p.types.size()) throw Error(Exit::internal, "dispatch: more buffers than bindings");
   std::vector<VkDescriptorBufferInfo> infos;
-  for (const Buffer* b : buffers) infos.push_back({b->buffer, 0, VK_WHOLE_SIZE});
+  std::vector<const Buffer*> list(buffers);
+  for (const Buffer* b : list) infos.push_back({b->buffer, 0, VK_WHOLE_SIZE});
   std::vector<VkWriteDescriptorSet> writes(infos.size());
   for (uint32_t i = 0; i < writes.size(); ++i) {
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstBinding = i;
     writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[i].pBufferInfo = &infos[i];
+    writes[i].descriptorType = p.types[i];
+    if (p.types[i] == VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER) {
+      if (!list[i]->texel)
+        throw Error(Exit::internal, "dispatch: binding " + std::to_string(i) + " needs a texel view");
+      writes[i].pTexelBufferView = &list[i]->texel;
+    } else {
+      writes[i].pBufferInfo = &infos[i];
+    }
   }
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
   ctx.cmdPushDescriptorSet(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, uint32_t(writes.size()), writes.data());

@@ -1,5 +1,5 @@
-// A compute program: an embedded SPIR-V module, its storage-buffer bindings (push descriptors), a push-constant
-// block and specialization constants fixed at creation.
+// A compute program: an embedded SPIR-V module, its bindings (push descriptors: storage buffers, or storage texel
+// buffers through Buffer::texel), a push-constant block and specialization constants fixed at creation.
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -18,13 +18,16 @@ struct Program {
   VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
   VkPipeline pipeline = VK_NULL_HANDLE;
-  uint32_t bindings = 0;
+  std::vector<VkDescriptorType> types;  // per binding
   uint32_t pushSize = 0;
 };
 
 // specialization: values for constant_id 0, 1, … (uint32 each).
 Program createProgram(Context& ctx, std::string_view shader, uint32_t bindings, uint32_t pushSize,
                       const std::vector<uint32_t>& specialization);
+// Bindings of the given types: VK_DESCRIPTOR_TYPE_STORAGE_BUFFER or VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER.
+Program createProgram(Context& ctx, std::string_view shader, const std::vector<VkDescriptorType>& types,
+                      uint32_t pushSize, const std::vector<uint32_t>& specialization);
 void destroyProgram(Context& ctx, Program& program);
 
 // Binds the program, pushes `buffers` to bindings 0…, pushes the constants and dispatches.

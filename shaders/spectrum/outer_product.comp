@@ -5,28 +5,29 @@
 // outer-product sum. A workgroup owns kOpRows rows × (lanes·kOpCols) columns; each lane owns kOpCols adjacent
 // columns.
 //
-// Loads come in packs of 32 bytes (4 fp32 or 2 fp64 phasors): lavapipe (Mesa 22.3) turns every storage-buffer
-// load inside a loop into a scalar loop over the SIMD invocations, with a bounds check per invocation, even
-// where the address is uniform (rows here). One trip of that loop per 4 phasors instead of per phasor, and
-// 8 × 8 tiles, halved the outer product's time there; the loads are still most of it (README, "Measured speed").
+// The tables are read as storage texel buffers (rgba32ui: 2 fp32 or 1 fp64 phasor per texel), in packs of 32
+// bytes (2 texels: 4 fp32 or 2 fp64 phasors). lavapipe (Mesa 22.3) turns every storage-buffer load inside a loop
+// into a scalar loop over the SIMD invocations, with a bounds check per invocation, even where the address is
+// uniform (rows here); its texel loads fetch one 16-byte texel per invocation without that loop, about half the
+// cost (README, "Measured speed"). The phasor stage writes the same memory as storage buffers.
 #include "shared.h"
 #include "precision.glsl"
 
+// texelPhasor(t, i): phasor i of texel t (bit-exact reinterpretation of the stored words).
 #ifdef SS_TABLE64
-#define tablePack f64vec4
 const uint kTablePack = 2u;
-#define unpackTable(v, i) ((i) == 0u ? (v).xy : (v).zw)
+#define texelPhasor(t, i) f64vec2(packDouble2x32((t).xy), packDouble2x32((t).zw))
 #else
-#define tablePack u64vec4
 const uint kTablePack = 4u;
-#define unpackTable(v, i) uintBitsToFloat(unpackUint2x32((v)[i]))
+#define texelPhasor(t, i) ((i) == 0u ? uintBitsToFloat((t).xy) : uintBitsToFloat((t).zw))
 #endif
+const uint kTexelPhasors = kTablePack / 2u;
 
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint kLanes = kOpLanes;
 layout(push_constant) uniform Push { OuterProductPush p; };
-layout(std430, binding = 0) readonly buffer RowTable { tablePack rowTable[]; };
-layout(std430, binding = 1) readonly buffer ColTable { tablePack colTable[]; };
+layout(binding = 0, rgba32ui) uniform readonly uimageBuffer rowTable;
+layout(binding = 1, rgba32ui) uniform readonly uimageBuffer colTable;
 layout(std430, binding = 2) buffer Spectrum { spec2 spectrum[]; };
 
 void main() {
@@ -52,12 +53,16 @@ void main() {
       // Tiles may overhang the grid: clamped reads stay inside the table, and their results are not stored.
       table2 b[kOpRows], c[kOpCols];
       for (uint q = 0u; q < kOpRows / kTablePack; ++q) {
-        tablePack v = rowTable[base + min(rowPack0 + q, packs - 1u)];
-        for (uint i = 0u; i < kTablePack; ++i) b[q * kTablePack + i] = unpackTable(v, i);
+        int t = int(2u * (base + min(rowPack0 + q, packs - 1u)));
+        uvec4 v[2] = {imageLoad(rowTable, t), imageLoad(rowTable, t + 1)};
+        for (uint i = 0u; i < kTablePack; ++i)
+          b[q * kTablePack + i] = texelPhasor(v[i / kTexelPhasors], i % kTexelPhasors);
       }
       for (uint q = 0u; q < kOpCols / kTablePack; ++q) {
-        tablePack v = colTable[base + min(colPack0 + q, packs - 1u)];
-        for (uint i = 0u; i < kTablePack; ++i) c[q * kTablePack + i] = unpackTable(v, i);
+        int t = int(2u * (base + min(colPack0 + q, packs - 1u)));
+        uvec4 v[2] = {imageLoad(colTable, t), imageLoad(colTable, t + 1)};
+        for (uint i = 0u; i < kTablePack; ++i)
+          c[q * kTablePack + i] = texelPhasor(v[i / kTexelPhasors], i % kTexelPhasors);
       }
       for (uint s = 0u; s < kOpRows; ++s)
         for (uint t = 0u; t < kOpCols; ++t)
