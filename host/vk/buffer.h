@@ -15,7 +15,7 @@ struct Buffer {
   VkBuffer buffer = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
   VkDeviceSize size = 0;
-  void* mapped = nullptr;  // only for Memory::host
+  void* mapped = nullptr;               // only for Memory::host
   VkBufferView texel = VK_NULL_HANDLE;  // rgba32ui storage texel view, from createTexelView
 };
 
