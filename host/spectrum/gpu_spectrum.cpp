@@ -77,16 +77,19 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
   std::vector<Region> regions = {{false, 0, k / 2 + 1, 0, k, {}, {}}};
   if (k > 2) regions.push_back({true, 0, 1, k / 2 + 1, k / 2 - 1, {}, {}});
 
-  // Realizations per submission: every buffer must fit the device's storage-buffer range (capped at 64 MiB).
+  // Realizations per submission: every buffer must fit the device's storage-buffer range (capped at 64 MiB), and
+  // the tables its texel-buffer limit (16-byte texels; Vulkan guarantees only 65 536 of them).
   const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
+  const std::uint64_t texelLimit = 16 * std::uint64_t(ctx.properties.limits.maxTexelBufferElements);
   const std::uint64_t tableBytes = std::uint64_t(chunk) * width * mode.tableElement, pointBytes = std::uint64_t(n) * 8;
   const std::uint64_t spectrumBytes = std::uint64_t(regions[0].elements()) * mode.spectrumElement;
-  std::uint64_t fit = limit / std::max({tableBytes, pointBytes, spectrumBytes});
+  std::uint64_t fit = std::min(limit / std::max({tableBytes, pointBytes, spectrumBytes}), texelLimit / tableBytes);
   std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
   if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
   if (batch == 0)
-    throw Error(Exit::usage, "N = " + std::to_string(n) + ", K = " + std::to_string(k) +
-                                 " needs buffers larger than the device's storage-buffer range for one realization");
+    throw Error(Exit::usage,
+                "N = " + std::to_string(n) + ", K = " + std::to_string(k) +
+                    " needs buffers larger than the device's storage- or texel-buffer limits for one realization");
 
   Stage st{vk::createProgram(ctx, mode.phasors, 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
            vk::createProgram(ctx, mode.outerProduct,
