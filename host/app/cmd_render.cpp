@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 
 #include "app/commands.h"
@@ -92,7 +93,8 @@ struct Reference {
 };
 
 // The same scene with the same effects, rendered once at high spp and cached under <out>/reference/.
-Reference referenceImage(vk::Context& ctx, const Scene& scene, const RenderRequest& r, int spp, const fs::path& out) {
+Reference referenceImage(GpuRenderer& renderer, const Scene& scene, const RenderRequest& r, int spp,
+                         const fs::path& out) {
   Reference ref;
   ref.spp = spp;
   ref.file = out / "reference" / (scene.name + "-" + referenceKey(scene, r, spp) + ".exr");
@@ -109,7 +111,7 @@ Reference referenceImage(vk::Context& ctx, const Scene& scene, const RenderReque
   rr.spp = spp;
   rr.seed = r.seed + kReferenceSeedOffset;
   const RenderSetup setup = makeSetup(scene, rr);
-  ref.image = renderOnGpu(ctx, setup).image;
+  ref.image = renderer.render(setup).image;
   // Every MSE rests on it: the reference is checked against the twin too (a 4×4 lattice of pixels).
   if (!compareWithTwin(setup, ref.image, 4).passed())
     throw Error(Exit::checkFailed, "the reference image disagrees with its CPU twin");
@@ -136,21 +138,20 @@ struct RenderResult {
   nlohmann::json manifest;
 };
 
-// Renders, checks the twin, compares with the reference (when refSpp > 0) and writes <stem>.exr, .png, .json
-// (and .npy when `npy`).
-RenderResult renderJob(vk::Context& ctx, const Scene& scene, const RenderRequest& r, int refSpp, const fs::path& out,
-                       const std::string& stem, bool npy) {
+// Renders, checks the twin, compares with the reference (unless null) and writes <stem>.exr, .png, .json (and
+// .npy when `npy`).
+RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& scene, const RenderRequest& r,
+                       const Reference* ref, const fs::path& out, const std::string& stem, bool npy) {
   const RenderSetup setup = makeSetup(scene, r);
   RenderResult res;
-  res.gpu = renderOnGpu(ctx, setup);
+  res.gpu = renderer.render(setup);
   res.check = compareWithTwin(setup, res.gpu.image, 8);
   const Image& img = res.gpu.image;
   nlohmann::json reference = nullptr;
-  if (refSpp > 0) {
-    const Reference ref = referenceImage(ctx, scene, r, refSpp, out);
-    res.mse = meanSquaredError(img, ref.image);
+  if (ref) {
+    res.mse = meanSquaredError(img, ref->image);
     reference = {
-        {"strategy", kReferenceStrategy}, {"spp", ref.spp}, {"file", ref.file.string()}, {"cached", ref.cached}};
+        {"strategy", kReferenceStrategy}, {"spp", ref->spp}, {"file", ref->file.string()}, {"cached", ref->cached}};
   }
   writeImageExr(out / (stem + ".exr"), img);
   writePng(out / (stem + ".png"), img.width, img.height, img.rgb);
@@ -172,7 +173,7 @@ RenderResult renderJob(vk::Context& ctx, const Scene& scene, const RenderRequest
                   {"render_ms", res.gpu.milliseconds},
                   {"render_ms_source", ctx.timestamps ? "device timestamps" : "unavailable"},
                   {"reference", reference},
-                  {"mse", refSpp > 0 ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
+                  {"mse", ref ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
                   {"check",
                    {{"against", "CPU twin (fp64), 8x8 pixels"},
                     {"pixels", res.check.pixels},
@@ -253,13 +254,16 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
   bool passed = true;
   RenderRequest base;
   base.seed = sheet.seed;
+  GpuRenderer renderer(ctx);
+  // Every render of the sheet has the scene's own effects, so one reference serves them all.
+  const Reference ref = referenceImage(renderer, scene, base, sheet.referenceSpp, out / "renders");
   for (int spp : sheet.spps)
     for (const std::string& key : sheet.strategies) {
       RenderRequest r = base;
       r.strategy = key, r.spp = spp;
       const std::string stem = fileStem(parseSamplerKey(key).key) + "-" + std::to_string(spp) + "spp";
       std::fprintf(stderr, "render %s: %s at %d spp\n", sheet.name.c_str(), key.c_str(), spp);
-      const RenderResult res = renderJob(ctx, scene, r, sheet.referenceSpp, out / "renders", stem, true);
+      const RenderResult res = renderJob(ctx, renderer, scene, r, &ref, out / "renders", stem, true);
       passed = passed && res.check.passed();
       rows.push_back({{"strategy", res.manifest["strategy"]},
                       {"spp", spp},
@@ -272,13 +276,20 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
   nlohmann::json costs = nlohmann::json::array();
   RenderRequest c = base;
   c.strategy = sheet.costStrategy, c.spp = sheet.spps.back();
-  const double all = renderOnGpu(ctx, makeSetup(scene, c)).milliseconds;
+  // One render's time varies by tens of ms on a shared CPU device: each side is the fastest of three.
+  auto fastest = [&](const RenderRequest& r) {
+    const RenderSetup setup = makeSetup(scene, r);
+    double best = renderer.render(setup).milliseconds;
+    for (int i = 0; i < 2; ++i) best = std::min(best, renderer.render(setup).milliseconds);
+    return best;
+  };
+  const double all = fastest(c);
   const Effects effects = deriveEffects(scene);
   for (int i = 0; i < kEffects; ++i) {
     if (!effects.state[i].on) continue;
     RenderRequest off = c;
     off.forced[Effect(i)] = false;
-    const double without = renderOnGpu(ctx, makeSetup(scene, off)).milliseconds;
+    const double without = fastest(off);
     costs.push_back(
         {{"effect", effectName(Effect(i))}, {"ms_with", all}, {"ms_without", without}, {"cost_ms", all - without}});
   }
@@ -312,7 +323,8 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
     md << line;
   }
   md << "\nWhat each effect costs (" << parseSamplerKey(c.strategy).key << ", " << c.spp
-     << " spp; the same render with the effect compiled out):\n\n| effect | ms with | ms without | cost ms |\n"
+     << " spp; the same render with the effect compiled out, fastest of three each):\n\n| effect | ms with | ms "
+        "without | cost ms |\n"
      << "|---|---|---|---|\n";
   for (const auto& e : costs) {
     char line[160];
@@ -381,7 +393,10 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
     return withContext(global, [&](vk::Context& ctx) {
       const std::string stem =
           scene.name + "-" + fileStem(parseSamplerKey(r.strategy).key) + "-" + std::to_string(r.spp) + "spp";
-      const RenderResult res = renderJob(ctx, scene, r, *noReference ? 0 : *referenceSpp, outDir, stem, false);
+      GpuRenderer renderer(ctx);
+      std::optional<Reference> ref;
+      if (!*noReference) ref = referenceImage(renderer, scene, r, *referenceSpp, outDir);
+      const RenderResult res = renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem, false);
       std::printf("%s: %.2f ms", (outDir / (stem + ".exr")).c_str(), res.gpu.milliseconds);
       if (res.mse >= 0) std::printf(", MSE %.3e against %d spp", res.mse, *referenceSpp);
       std::printf("%s\n", res.check.passed() ? "" : " (CPU twin check FAILED)");

@@ -39,17 +39,17 @@ std::array<double, 2> sample(const Context& c, std::uint32_t id, std::uint32_t r
 }
 
 Vec3 shapeOrigin(const Context& c, const Shape& s, double dt) {
-  return c.motion ? add(s.center, scale(s.velocity, dt)) : s.center;
+  return c.motion ? s.center + s.velocity * dt : s.center;
 }
 
 double planeHit(const Vec3& p, const Vec3& n, const Vec3& o, const Vec3& d) {
-  const double denom = dot(n, d);
-  return denom == 0 ? -1 : dot(n, sub(p, o)) / denom;
+  const double denom = glm::dot(n, d);
+  return denom == 0 ? -1 : glm::dot(n, p - o) / denom;
 }
 
 bool inParallelogram(const Vec3& q, const Vec3& a, const Vec3& b) {
-  const Vec3 m = cross(a, b);
-  const double mm = dot(m, m), u = dot(cross(q, b), m) / mm, v = dot(cross(a, q), m) / mm;
+  const Vec3 m = glm::cross(a, b);
+  const double mm = glm::dot(m, m), u = glm::dot(glm::cross(q, b), m) / mm, v = glm::dot(glm::cross(a, q), m) / mm;
   return u >= 0 && u <= 1 && v >= 0 && v <= 1;
 }
 
@@ -57,29 +57,29 @@ bool inParallelogram(const Vec3& q, const Vec3& a, const Vec3& b) {
 double hitShape(const Context& c, const Shape& s, double dt, const Vec3& o, const Vec3& d, double tMax, Vec3& n) {
   const Vec3 p = shapeOrigin(c, s, dt);
   if (s.kind == ShapeKind::sphere) {
-    const Vec3 oc = sub(o, p);
-    const double b = dot(oc, d), disc = b * b - (dot(oc, oc) - s.radius * s.radius);
+    const Vec3 oc = o - p;
+    const double b = glm::dot(oc, d), disc = b * b - (glm::dot(oc, oc) - s.radius * s.radius);
     if (disc < 0) return tMax;
     const double root = std::sqrt(disc);
     double t = -b - root;
     if (t <= c.epsilon) t = -b + root;
     if (t <= c.epsilon || t >= tMax) return tMax;
-    n = scale(sub(add(o, scale(d, t)), p), 1 / s.radius);
+    n = (o + d * t - p) * (1 / s.radius);
     return t;
   }
-  n = s.kind == ShapeKind::quad ? cross(s.edge1, s.edge2) : s.normal;
+  n = s.kind == ShapeKind::quad ? glm::cross(s.edge1, s.edge2) : s.normal;
   const double t = planeHit(p, n, o, d);
   if (t <= c.epsilon || t >= tMax) return tMax;
-  const Vec3 q = sub(add(o, scale(d, t)), p);
-  if (s.kind == ShapeKind::disc) return dot(q, q) <= s.radius * s.radius ? t : tMax;
+  const Vec3 q = o + d * t - p;
+  if (s.kind == ShapeKind::disc) return glm::dot(q, q) <= s.radius * s.radius ? t : tMax;
   return inParallelogram(q, s.edge1, s.edge2) ? t : tMax;
 }
 
 double hitLight(const Context& c, const Light& l, const Vec3& o, const Vec3& d, double tMax) {
   const double t = planeHit(l.position, lightNormal(l), o, d);
   if (t <= c.epsilon || t >= tMax) return tMax;
-  const Vec3 q = sub(add(o, scale(d, t)), l.position);
-  if (l.kind == LightKind::disc) return dot(q, q) <= l.radius * l.radius ? t : tMax;
+  const Vec3 q = o + d * t - l.position;
+  if (l.kind == LightKind::disc) return glm::dot(q, q) <= l.radius * l.radius ? t : tMax;
   return inParallelogram(q, l.edge1, l.edge2) ? t : tMax;
 }
 
@@ -91,12 +91,12 @@ bool occluded(const Context& c, const Vec3& o, const Vec3& d, double tMax, doubl
 }
 
 double lightTerm(const Context& c, const Vec3& x, const Vec3& n, const Vec3& y, const Vec3& ny, double dt) {
-  Vec3 w = sub(y, x);
-  const double dist2 = dot(w, w), dist = std::sqrt(dist2);
-  w = scale(w, 1 / dist);
-  const double cosX = dot(n, w), cosY = -dot(ny, w);
+  Vec3 w = y - x;
+  const double dist2 = glm::dot(w, w), dist = std::sqrt(dist2);
+  w = w * (1 / dist);
+  const double cosX = glm::dot(n, w), cosY = -glm::dot(ny, w);
   if (cosX <= 0 || cosY <= 0) return 0;
-  if (occluded(c, add(x, scale(n, c.epsilon)), w, dist - 2 * c.epsilon, dt)) return 0;
+  if (occluded(c, x + n * c.epsilon, w, dist - 2 * c.epsilon, dt)) return 0;
   return cosX * cosY / dist2;
 }
 
@@ -104,12 +104,11 @@ Vec3 direct(const Context& c, const Vec3& x, const Vec3& n, double dt, std::uint
   Vec3 sum{0, 0, 0};
   for (const Light& l : c.scene.lights) {
     if (l.kind == LightKind::point) {
-      Vec3 w = sub(l.position, x);
-      const double dist2 = dot(w, w), dist = std::sqrt(dist2);
-      w = scale(w, 1 / dist);
-      const double cosX = dot(n, w);
-      if (cosX > 0 && !occluded(c, add(x, scale(n, c.epsilon)), w, dist - 2 * c.epsilon, dt))
-        sum = add(sum, scale(l.intensity, cosX / dist2));
+      Vec3 w = l.position - x;
+      const double dist2 = glm::dot(w, w), dist = std::sqrt(dist2);
+      w = w * (1 / dist);
+      const double cosX = glm::dot(n, w);
+      if (cosX > 0 && !occluded(c, x + n * c.epsilon, w, dist - 2 * c.epsilon, dt)) sum += l.intensity * (cosX / dist2);
       continue;
     }
     const auto [a, b] = lightAxes(l);
@@ -121,18 +120,18 @@ Vec3 direct(const Context& c, const Vec3& x, const Vec3& n, double dt, std::uint
         Vec3 y;
         if (l.kind == LightKind::disc) {
           const auto q = concentric(u);
-          y = add(l.position, add(scale(a, l.radius * q[0]), scale(b, l.radius * q[1])));
+          y = l.position + (a * (l.radius * q[0]) + b * (l.radius * q[1]));
         } else {
-          y = add(l.position, add(scale(a, u[0]), scale(b, u[1])));
+          y = l.position + (a * u[0] + b * u[1]);
         }
         estimate += lightTerm(c, x, n, y, ny, dt);
       }
       estimate /= c.scene.lightSamples;
     } else {  // soft shadows off: a point emitter at the light's centre
-      const Vec3 y = l.kind == LightKind::disc ? l.position : add(l.position, scale(add(a, b), 0.5));
+      const Vec3 y = l.kind == LightKind::disc ? l.position : l.position + (a + b) * 0.5;
       estimate = lightTerm(c, x, n, y, ny, dt);
     }
-    sum = add(sum, scale(l.intensity, lightArea(l) * estimate));
+    sum += l.intensity * (lightArea(l) * estimate);
   }
   return sum;
 }
@@ -151,14 +150,13 @@ Vec3 radiance(const Context& c, const Vec3& o, const Vec3& d, double dt, std::ui
     const double t = hitLight(c, l, o, d, tMax);
     if (t < tMax) tMax = t, light = &l;
   }
-  if (light) return dot(lightNormal(*light), d) < 0 ? light->intensity : Vec3{0, 0, 0};
+  if (light) return glm::dot(lightNormal(*light), d) < 0 ? light->intensity : Vec3{0, 0, 0};
   if (!nearest) return c.scene.background;
-  const Vec3 x = add(o, scale(d, tMax));
-  n = normalized(hitN);
-  if (dot(n, d) > 0) n = scale(n, -1);
+  const Vec3 x = o + d * tMax;
+  n = glm::normalize(hitN);
+  if (glm::dot(n, d) > 0) n = -n;
   const Vec3 e = direct(c, x, n, dt, lightRealization);
-  const Vec3& albedo = nearest->albedo;
-  return add(nearest->emission, {albedo[0] / kPi * e[0], albedo[1] / kPi * e[1], albedo[2] / kPi * e[2]});
+  return nearest->emission + nearest->albedo / kPi * e;
 }
 
 }  // namespace
@@ -180,16 +178,16 @@ std::array<double, 3> renderPixelOnCpu(const RenderSetup& setup, int x, int y) {
     const auto film = setup.effects.on(Effect::antialiasing) ? sample(c, gpu::kDomainPixel, pixel, e)
                                                              : std::array<double, 2>{0.5, 0.5};
     const double sx = 2 * (x + film[0]) / w - 1, sy = 1 - 2 * (y + film[1]) / h;
-    Vec3 dir = add(f.forward, add(scale(f.right, sx), scale(f.up, sy)));
+    Vec3 dir = f.forward + (f.right * sx + f.up * sy);
     Vec3 origin = f.position;
     if (c.defocus) {
       const auto l = concentric(sample(c, gpu::kDomainLens, pixel, e));
       const double a = scene.camera.apertureRadius;
-      origin = add(f.position, add(scale(normalized(f.right), a * l[0]), scale(normalized(f.up), a * l[1])));
-      dir = sub(add(f.position, scale(dir, scene.camera.focusDistance)), origin);
+      origin = f.position + (glm::normalize(f.right) * (a * l[0]) + glm::normalize(f.up) * (a * l[1]));
+      dir = f.position + dir * scene.camera.focusDistance - origin;
     }
     const double dt = c.motion ? shutter * sample(c, gpu::kDomainTime, pixel, e)[0] : 0;
-    sum = add(sum, radiance(c, origin, normalized(dir), dt, pixel * std::uint32_t(setup.spp) + e));
+    sum += radiance(c, origin, glm::normalize(dir), dt, pixel * std::uint32_t(setup.spp) + e);
   }
   return {sum[0] / setup.spp, sum[1] / setup.spp, sum[2] / setup.spp};
 }

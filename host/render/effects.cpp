@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <iomanip>
 #include <sstream>
 
@@ -12,7 +13,6 @@
 namespace stochspec {
 namespace {
 
-constexpr std::uint32_t kRealizationDraw = 0xffffffffu;
 constexpr const char* kDomainNames[gpu::kDomains] = {"pixel", "lens", "light", "time"};
 
 std::string number(double x) {
@@ -20,8 +20,6 @@ std::string number(double x) {
   s << std::setprecision(6) << x;
   return s.str();
 }
-
-double length(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 EffectState antialiasing(const Scene& s) {
   if (s.camera.antialias) return {true, "estimates spread over each pixel's footprint"};
@@ -47,10 +45,11 @@ EffectState softShadows(const Scene& s) {
 EffectState motionBlur(const Scene& s) {
   const double shutter = s.camera.shutterClose - s.camera.shutterOpen;
   for (const Shape& shape : s.shapes)
-    if (length(shape.velocity) > 0) {
+    if (glm::length(shape.velocity) > 0) {
       if (shutter <= 0) return {false, "shutter interval is zero ('" + shape.name + "' has a velocity)"};
-      return {true, "'" + shape.name + "' moves " + number(length(shape.velocity) * shutter) + " during the shutter [" +
-                        number(s.camera.shutterOpen) + ", " + number(s.camera.shutterClose) + "]"};
+      return {true, "'" + shape.name + "' moves " + number(glm::length(shape.velocity) * shutter) +
+                        " during the shutter [" + number(s.camera.shutterOpen) + ", " + number(s.camera.shutterClose) +
+                        "]"};
     }
   return {false, "nothing moves"};
 }
@@ -62,7 +61,7 @@ void poissonLine(int n, double r, std::uint32_t seed, std::uint32_t realization,
   double total = 0;
   for (int j = 0; j < n; ++j)
     total += gaps[std::size_t(j)] = -std::log(openUnit(randomWords(seed, realization, std::uint32_t(j), 0)[0]));
-  double x = openUnit(randomWords(seed, realization, kRealizationDraw, 0)[0]);
+  double x = openUnit(randomWords(seed, realization, gpu::kRealizationDraw, 0)[0]);
   for (int j = 0; j < n; ++j) {
     out[2 * j] = std::uint32_t(std::llrint(std::fmod(x, 1.0) * 0x1p32) & 0xffffffffll);
     out[2 * j + 1] = 0;
@@ -179,7 +178,8 @@ std::string explain(const Effects& effects, const std::vector<Domain>& domains) 
 
 std::array<std::uint32_t, 2> domainPoint(const Domain& d, std::uint32_t realization, std::uint32_t e) {
   const auto n = std::uint32_t(d.n);
-  const std::uint32_t j = d.shuffle ? permuteIndex(e, n, randomWords(d.seed, realization, kRealizationDraw, 8)[0]) : e;
+  const std::uint32_t j =
+      d.shuffle ? permuteIndex(e, n, randomWords(d.seed, realization, gpu::kRealizationDraw, 8)[0]) : e;
   switch (d.points) {
     case gpu::kPointsRandom: {
       const auto w = randomWords(d.seed, realization, j, 0);
@@ -191,7 +191,8 @@ std::array<std::uint32_t, 2> domainPoint(const Domain& d, std::uint32_t realizat
       return {sequenceCoord(d.spec, d.seed, n, realization, j, std::uint32_t(d.first)),
               sequenceCoord(d.spec, d.seed, n, realization, j, std::uint32_t(d.first + 1))};
     default: {
-      const std::uint32_t set = randomWords(d.seed, realization, kRealizationDraw, 9)[0] % std::uint32_t(d.poolSets);
+      const std::uint32_t set =
+          randomWords(d.seed, realization, gpu::kRealizationDraw, 9)[0] % std::uint32_t(d.poolSets);
       const std::size_t i = 2 * (std::size_t(set) * n + j);
       return {d.pool[i], d.pool[i + 1]};
     }

@@ -6,26 +6,16 @@
 
 namespace stochspec {
 
-Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 normalized(const Vec3& a) { return scale(a, 1 / std::sqrt(dot(a, a))); }
-
 CameraFrame cameraFrame(const Camera& c) {
-  const Vec3 forward = normalized(sub(c.target, c.position));
-  const Vec3 right = normalized(cross(forward, c.up));
-  const Vec3 up = cross(right, forward);
+  const Vec3 forward = glm::normalize(c.target - c.position);
+  const Vec3 right = glm::normalize(glm::cross(forward, c.up));
+  const Vec3 up = glm::cross(right, forward);
   const double t = std::tan(c.fovY * std::numbers::pi / 360);
-  return {c.position, scale(right, t * c.width / c.height), scale(up, t), forward};
+  return {c.position, right * (t * c.width / c.height), up * t, forward};
 }
 
 double rayEpsilon(const Scene& scene) {
-  return 1e-4 * std::max(1.0, std::sqrt(dot(sub(scene.camera.target, scene.camera.position),
-                                            sub(scene.camera.target, scene.camera.position))));
+  return 1e-4 * std::max(1.0, glm::length(scene.camera.target - scene.camera.position));
 }
 
 std::array<Vec3, 2> basisAround(const Vec3& n) {
@@ -37,13 +27,14 @@ std::array<Vec3, 2> basisAround(const Vec3& n) {
 double lightArea(const Light& l) {
   if (l.kind == LightKind::disc) return std::numbers::pi * l.radius * l.radius;
   if (l.kind == LightKind::quad) {
-    const Vec3 m = cross(l.edge1, l.edge2);
-    return std::sqrt(dot(m, m));
+    return glm::length(glm::cross(l.edge1, l.edge2));
   }
   return 0;
 }
 
-Vec3 lightNormal(const Light& l) { return l.kind == LightKind::quad ? normalized(cross(l.edge1, l.edge2)) : l.normal; }
+Vec3 lightNormal(const Light& l) {
+  return l.kind == LightKind::quad ? glm::normalize(glm::cross(l.edge1, l.edge2)) : l.normal;
+}
 
 std::array<Vec3, 2> lightAxes(const Light& l) {
   return l.kind == LightKind::quad ? std::array<Vec3, 2>{l.edge1, l.edge2} : basisAround(l.normal);

@@ -2,17 +2,11 @@
 #pragma once
 
 #include <array>
+#include <glm/geometric.hpp>
 
 #include "render/scene.h"
 
 namespace stochspec {
-
-Vec3 add(const Vec3& a, const Vec3& b);
-Vec3 sub(const Vec3& a, const Vec3& b);
-Vec3 scale(const Vec3& a, double s);
-double dot(const Vec3& a, const Vec3& b);
-Vec3 cross(const Vec3& a, const Vec3& b);
-Vec3 normalized(const Vec3& a);
 
 // The camera's image-plane axes: a ray through film point (sx, sy) ∈ [−1, 1]² leaves along
 // forward + sx·right + sy·up, right and up scaled by tan(fov/2) (right also by the aspect ratio).

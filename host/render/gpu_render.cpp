@@ -89,7 +89,14 @@ vk::Buffer upload(vk::Context& ctx, const T* data, std::size_t count) {
 
 }  // namespace
 
-GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup) {
+GpuRenderer::~GpuRenderer() {
+  for (auto& [mask, program] : programs_) vk::destroyProgram(ctx_, program);
+}
+
+GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup) { return GpuRenderer(ctx).render(setup); }
+
+GpuRender GpuRenderer::render(const RenderSetup& setup) {
+  vk::Context& ctx = ctx_;
   const Scene& scene = setup.scene;
   const gpu::RenderParams params = renderParams(setup);
   std::vector<gpu::DomainParams> domains(gpu::kDomains);
@@ -103,10 +110,15 @@ GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup) {
   std::vector<gpu::GpuLight> lights;
   for (const Light& l : scene.lights) lights.push_back(gpuLight(l));
 
-  const auto& e = setup.effects;
-  vk::Program program = vk::createProgram(
-      ctx, "render", 6, sizeof(gpu::RenderPush),
-      {e.on(Effect::antialiasing), e.on(Effect::defocus), e.on(Effect::softShadows), e.on(Effect::motionBlur)});
+  std::uint32_t mask = 0;
+  std::vector<std::uint32_t> specialization;
+  for (int i = 0; i < kEffects; ++i) {
+    specialization.push_back(setup.effects.state[i].on);
+    mask |= std::uint32_t(setup.effects.state[i].on) << i;
+  }
+  const bool created = !programs_.count(mask);
+  if (created) programs_[mask] = vk::createProgram(ctx, "render", 6, sizeof(gpu::RenderPush), specialization);
+  const vk::Program& program = programs_.at(mask);
   vk::Buffer paramBuffer = upload(ctx, &params, 1), domainBuffer = upload(ctx, domains.data(), domains.size());
   vk::Buffer shapeBuffer = upload(ctx, shapes.data(), shapes.size());
   vk::Buffer lightBuffer = upload(ctx, lights.data(), lights.size());
@@ -116,7 +128,6 @@ GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup) {
   ScopeExit release([&] {
     for (vk::Buffer* b : {&paramBuffer, &domainBuffer, &shapeBuffer, &lightBuffer, &poolBuffer, &imageBuffer})
       vk::destroyBuffer(ctx, *b);
-    vk::destroyProgram(ctx, program);
   });
   // Every estimate of a band of rows, in order, each dispatch adding to the sums of the one before.
   auto band = [&](VkCommandBuffer cmd, std::uint32_t row0, std::uint32_t rows, std::uint32_t estimates) {
@@ -129,7 +140,7 @@ GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup) {
     }
   };
   // lavapipe compiles a pipeline at its first dispatch: an empty band first keeps that out of the timing.
-  vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) { band(cmd, 0, 0, 1); });
+  if (created) vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) { band(cmd, 0, 0, 1); });
 
   vk::GpuTimer timer(ctx, 2);
   for (std::uint32_t row0 = 0; row0 < params.height; row0 += kBandRows) {

@@ -21,7 +21,6 @@
 namespace stochspec {
 namespace {
 
-double length(const Vec3& a) { return std::hypot(a[0], a[1], a[2]); }
 bool finite(const Vec3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 
 // Below this relative cross-product size two directions count as parallel (the renderer divides by it).
@@ -91,9 +90,10 @@ class Fields {
     const toml::array* a = t_.get(key)->as_array();
     if (!a || a->size() != 3) fail(key, "'" + key + "' must be an array of 3 numbers");
     Vec3 v;
-    for (std::size_t i = 0; i < 3; ++i) {
-      if (!(*a)[i].is_number()) fail(key, "'" + key + "' must be an array of 3 numbers");
-      v[i] = *(*a)[i].value<double>();
+    for (int i = 0; i < 3; ++i) {
+      const toml::node& x = (*a)[std::size_t(i)];
+      if (!x.is_number()) fail(key, "'" + key + "' must be an array of 3 numbers");
+      v[i] = *x.value<double>();
     }
     if (!finite(v)) fail(key, "'" + key + "' must be finite");
     return v;
@@ -109,18 +109,19 @@ class Fields {
 
   Vec3 unit(const std::string& key) const {
     const Vec3 v = vec(key);
-    const double n = length(v);
+    const double n = glm::length(v);
     if (!(n > 0) || !std::isfinite(n)) fail(key, "'" + key + "' must be a nonzero vector");
-    return scale(v, 1 / n);
+    return v * (1 / n);
   }
 
   void edges(Vec3& edge1, Vec3& edge2) const {
     edge1 = vec("edge1");
     edge2 = vec("edge2");
-    const double n1 = length(edge1), n2 = length(edge2);
+    const double n1 = glm::length(edge1), n2 = glm::length(edge2);
     if (!(n1 > 0) || !std::isfinite(n1)) fail("edge1", "'edge1' must be a nonzero vector");
     if (!(n2 > 0) || !std::isfinite(n2)) fail("edge2", "'edge2' must be a nonzero vector");
-    if (!(length(cross(edge1, edge2)) > kParallel * n1 * n2)) fail("edge2", "'edge1' and 'edge2' are parallel");
+    if (!(glm::length(glm::cross(edge1, edge2)) > kParallel * n1 * n2))
+      fail("edge2", "'edge1' and 'edge2' are parallel");
   }
 
   const toml::node* node(const std::string& key) const { return t_.get(key); }
@@ -142,7 +143,7 @@ Vec3 motion(const Fields& f, const Vec3& start, const Camera& camera) {
     if (end != start) f.fail("end", "'end' needs a shutter interval ([camera] shutter = [open, close], close > open)");
     return {0, 0, 0};
   }
-  const Vec3 velocity = scale(sub(end, start), 1 / interval);
+  const Vec3 velocity = (end - start) * (1 / interval);
   if (!finite(velocity)) f.fail("end", "'end' gives an infinite velocity over the shutter interval");
   return velocity;
 }
@@ -152,13 +153,13 @@ Camera loadCamera(const Fields& f) {
   Camera c;
   c.position = f.vec("position");
   c.target = f.vec("target");
-  const Vec3 view = sub(c.target, c.position);
-  const double distance = length(view);
+  const Vec3 view = c.target - c.position;
+  const double distance = glm::length(view);
   if (!(distance > 0) || !std::isfinite(distance)) f.fail("target", "'target' must differ from 'position'");
   c.up = f.vec("up", c.up);
-  const double up = length(c.up);
+  const double up = glm::length(c.up);
   if (!(up > 0) || !std::isfinite(up)) f.fail("up", "'up' must be a nonzero vector");
-  if (!(length(cross(view, c.up)) > kParallel * distance * up))
+  if (!(glm::length(glm::cross(view, c.up)) > kParallel * distance * up))
     f.fail("up", "'up' must not be parallel to the view direction");
   c.fovY = f.number("fov");
   if (!(c.fovY > 0 && c.fovY < 180)) f.fail("fov", "'fov' must be in (0, 180) degrees (got " + show(c.fovY) + ")");

@@ -2,13 +2,13 @@
 // quads and discs with diffuse albedo and emission, point and area lights, and linear motion per shape.
 #pragma once
 
-#include <array>
+#include <glm/vec3.hpp>
 #include <string>
 #include <vector>
 
 namespace stochspec {
 
-using Vec3 = std::array<double, 3>;
+using Vec3 = glm::dvec3;  // fp64: the scene as the CPU twin sees it (the device gets fp32 copies)
 
 struct Camera {
   Vec3 position{0, 0, 0}, target{0, 0, -1}, up{0, 1, 0};

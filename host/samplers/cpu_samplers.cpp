@@ -6,11 +6,12 @@
 
 #include "common/rng.h"
 #include "samplers/poisson.h"
+#include "shared.h"
 
 namespace stochspec {
 namespace {
 
-constexpr std::uint32_t kRealizationDraw = 0xffffffffu;  // sample index of once-per-realization draws
+using gpu::kRealizationDraw;  // sample index of once-per-realization draws
 
 // A point at x = (i + t·2⁻³²)/strata of the unit interval, as fixed point floor(x·2³²): exact in 64 bits.
 std::uint32_t inStratum(std::uint32_t i, std::uint32_t t, std::uint32_t strata) {
