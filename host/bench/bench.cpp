@@ -219,7 +219,10 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
       }
       const double ms = median(times);
       const double k2 = double(options.k) * options.k;
-      const double gflops = 8.0 * w.n * (k2 / 2) / (ms * 1e6);  // the half plane Hermitian symmetry needs
+      // Nominal: the direct complex sum over the half plane Hermitian symmetry needs. Executed: what the outer
+      // product does, which gets each ±ωx pair from one pair of real × complex sums (half the nominal).
+      const double gflops = 8.0 * w.n * (k2 / 2) / (ms * 1e6);
+      const double executedGflops = outerProductFlops(w.n, options.k) / (ms * 1e6);
       rows.push_back({{"name", std::string("spectrum/") + precisionName(precision) + "/" + w.name},
                       {"status", "ok"},
                       {"run_type", "iteration"},
@@ -236,6 +239,8 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
                       {"throughput_terms_per_s", w.n * k2 / (ms * 1e-3)},
                       {"gflops", gflops},
                       {"peak_fraction", peak > 0 ? gflops / peak : 0.0},
+                      {"executed_gflops", executedGflops},
+                      {"executed_peak_fraction", peak > 0 ? executedGflops / peak : 0.0},
                       {"max_error", maxErr},
                       {"rms_error", std::sqrt(sumSq / double(ref->omegas.size()))},
                       {"worst_frequency", worst},
@@ -270,7 +275,9 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
             {"peak_gflops", peak},
             {"peak_method", "fma_peak.comp: 8 independent vec4 a*b+c chains, best of 3 dispatches >= 300 ms"},
             {"error_reference", "fp64 direct sum on the CPU at 512 frequencies (DC, corners, edges, seeded random)"},
-            {"flops_counted", "8 N flops per frequency on the half plane (K^2/2), over the spectrum stage time"},
+            {"flops_counted",
+             "gflops: 8 N flops per frequency on the half plane (K^2/2), the direct complex sum; executed_gflops: the "
+             "8 N (K/2+1)^2 multiplies and adds the outer product executes; both over the spectrum stage time"},
             {"quick", options.quick}}},
           {"benchmarks", rows},
           {"hard_cases", hard}};
@@ -285,8 +292,8 @@ std::string benchMarkdown(const nlohmann::json& bench) {
         " threads. Device peak (same run): " + std::to_string(int(std::lround(c["peak_gflops"].get<double>()))) +
         " GFLOP/s.\n\n";
   md +=
-      "| workload | mode | N | M | ms / realization | GFLOP/s | % of peak | max error ⟨S⟩ | rms error | worst ω | "
-      "periodogram rel | variance rel |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "| workload | mode | N | M | ms / realization | GFLOP/s | % of peak | executed % of peak | max error ⟨S⟩ | rms "
+      "error | worst ω | periodogram rel | variance rel |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const auto& r : bench["benchmarks"]) {
     if (r["status"] != "ok") {
@@ -294,12 +301,13 @@ std::string benchMarkdown(const nlohmann::json& bench) {
             r["reason"].get<std::string>() + " |\n";
       continue;
     }
-    std::snprintf(line, sizeof line, "| %s | %s | %d | %d | %.2f | %.1f | %.1f | %.1e | %.1e | %s | %.1e | %.1e |\n",
-                  r["workload"].get<std::string>().c_str(), r["mode"].get<std::string>().c_str(), r["n"].get<int>(),
-                  r["realizations"].get<int>(), r["time_per_realization_ms"].get<double>(), r["gflops"].get<double>(),
-                  100 * r["peak_fraction"].get<double>(), r["max_error"].get<double>(), r["rms_error"].get<double>(),
-                  r["worst_frequency"].get<std::string>().c_str(), r["periodogram_max_rel_error"].get<double>(),
-                  r["variance_max_rel_error"].get<double>());
+    std::snprintf(
+        line, sizeof line, "| %s | %s | %d | %d | %.2f | %.1f | %.1f | %.1f | %.1e | %.1e | %s | %.1e | %.1e |\n",
+        r["workload"].get<std::string>().c_str(), r["mode"].get<std::string>().c_str(), r["n"].get<int>(),
+        r["realizations"].get<int>(), r["time_per_realization_ms"].get<double>(), r["gflops"].get<double>(),
+        100 * r["peak_fraction"].get<double>(), 100 * r["executed_peak_fraction"].get<double>(),
+        r["max_error"].get<double>(), r["rms_error"].get<double>(), r["worst_frequency"].get<std::string>().c_str(),
+        r["periodogram_max_rel_error"].get<double>(), r["variance_max_rel_error"].get<double>());
     md += line;
   }
   md +=

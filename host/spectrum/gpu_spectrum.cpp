@@ -18,15 +18,6 @@ namespace {
 using vk::Buffer;
 using vk::Memory;
 
-// A rectangle of ω computed directly: rows index the row table, columns the column table.
-// main: ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2); edge: ωx = −K/2 × ωy ∈ [1, K/2). Everything else is a mirror.
-struct Region {
-  bool transposed;  // rows are ωx (row table = x phasors)
-  std::uint32_t rowStart, rows, colStart, cols;
-  Buffer spectrum, state;
-  std::uint32_t elements() const { return rows * cols; }
-};
-
 struct Stage {
   vk::Program phasors, outerProduct, accumulate;
 };
@@ -65,24 +56,24 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
   const ModeShaders mode = shadersFor(options.precision);
   const auto k = std::uint32_t(options.k), n = std::uint32_t(pointCount);
   static_assert(gpu::kOpRows % gpu::kOpAlign == 0 && gpu::kOpCols % gpu::kOpAlign == 0);
-  // Table rows padded to whole packs of the outer product's loads; it clamps its reads, so tiles may overhang.
-  const std::uint32_t width = (k + gpu::kOpAlign - 1) / gpu::kOpAlign * gpu::kOpAlign;
-  // Lanes per workgroup: kOpLanes, fewer for small grids so that a tile does not dwarf the grid.
-  std::uint32_t lanes = gpu::kOpLanes;
-  while (lanes > 1 && lanes * gpu::kOpCols / 2 >= k) lanes /= 2;
-  if (options.lanes > 0) lanes = std::uint32_t(options.lanes);
-  const std::uint32_t tileCols = lanes * gpu::kOpCols;
+  // The device computes ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2] (outer_product.comp) from tables of ω ∈ [−K/2, 0],
+  // padded to whole packs of the outer product's loads; everything else is the mirror S(−ω) = conj S(ω).
+  const std::uint32_t half = k / 2, rows = half + 1, cols = 2 * half + 1;
+  const std::uint32_t width = (half + gpu::kOpAlign) / gpu::kOpAlign * gpu::kOpAlign;
+  const std::uint32_t elements = rows * cols;
+  const std::uint32_t tiles = ceilDiv(rows, gpu::kOpRows) * ceilDiv(half + 1, gpu::kOpCols);
+  const std::uint32_t lanes = options.lanes > 0 ? std::uint32_t(options.lanes) : gpu::kOpLanes;
   const std::uint32_t chunk = std::min(n, gpu::kSampleChunk);
-  // Both start their rows at table column 0, a pack boundary of the outer product's loads (columns may not).
-  std::vector<Region> regions = {{false, 0, k / 2 + 1, 0, k, {}, {}}};
-  if (k > 2) regions.push_back({true, 0, 1, k / 2 + 1, k / 2 - 1, {}, {}});
+  static_assert(gpu::kSampleChunk % gpu::kOpBlock == 0 && gpu::kOpBlock % gpu::kOpUnroll == 0);
+  auto wholeBlocks = [](std::uint32_t samples) { return ceilDiv(samples, gpu::kOpBlock) * gpu::kOpBlock; };
 
   // Realizations per submission: every buffer must fit the device's storage-buffer range (capped at 64 MiB), and
   // the tables its texel-buffer limit (16-byte texels; Vulkan guarantees only 65 536 of them).
   const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
   const std::uint64_t texelLimit = 16 * std::uint64_t(ctx.properties.limits.maxTexelBufferElements);
-  const std::uint64_t tableBytes = std::uint64_t(chunk) * width * mode.tableElement, pointBytes = std::uint64_t(n) * 8;
-  const std::uint64_t spectrumBytes = std::uint64_t(regions[0].elements()) * mode.spectrumElement;
+  const std::uint64_t tableBytes = std::uint64_t(wholeBlocks(chunk)) * width * mode.tableElement,
+                      pointBytes = std::uint64_t(n) * 8;
+  const std::uint64_t spectrumBytes = std::uint64_t(elements) * mode.spectrumElement;
   std::uint64_t fit = std::min(limit / std::max({tableBytes, pointBytes, spectrumBytes}), texelLimit / tableBytes);
   std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
   if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
@@ -100,10 +91,8 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
   Buffer points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
   Buffer tableX = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
   Buffer tableY = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
-  for (Region& g : regions) {
-    g.spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * g.elements() * mode.spectrumElement, Memory::device);
-    g.state = vk::createBuffer(ctx, std::uint64_t(g.elements()) * mode.stateElement, Memory::device);
-  }
+  Buffer spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * elements * mode.spectrumElement, Memory::device);
+  Buffer state = vk::createBuffer(ctx, std::uint64_t(elements) * mode.stateElement, Memory::device);
   vk::GpuTimer timer(ctx, 4 + 2 * ceilDiv(n, chunk));
 
   SpectrumResult result;
@@ -111,7 +100,7 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
   result.points.n = pointCount;
   const int total = options.realizations;
   ScopeExit release([&] {
-    for (Region& g : regions) vk::destroyBuffer(ctx, g.spectrum), vk::destroyBuffer(ctx, g.state);
+    vk::destroyBuffer(ctx, spectrum), vk::destroyBuffer(ctx, state);
     vk::destroyBuffer(ctx, points), vk::destroyBuffer(ctx, tableX), vk::destroyBuffer(ctx, tableY);
     vk::destroyProgram(ctx, st.phasors), vk::destroyProgram(ctx, st.outerProduct),
         vk::destroyProgram(ctx, st.accumulate);
@@ -120,14 +109,14 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
   vk::createTexelView(ctx, tableX), vk::createTexelView(ctx, tableY);
   {
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
-      for (Region& g : regions) vkCmdFillBuffer(cmd, g.state.buffer, 0, VK_WHOLE_SIZE, 0);
+      vkCmdFillBuffer(cmd, state.buffer, 0, VK_WHOLE_SIZE, 0);
       warmUp(cmd, points);
       gpu::PhasorPush phasorPush{};
       gpu::OuterProductPush opPush{};
       gpu::AccumulatePush accPush{};
       vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, 1);
-      vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &regions[0].spectrum}, &opPush, 1);
-      vk::dispatch(ctx, cmd, st.accumulate, {&regions[0].spectrum, &regions[0].state}, &accPush, 1);
+      vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &opPush, 1);
+      vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &accPush, 1);
       vk::computeBarrier(cmd);
     });
     for (int done = 0; done < total;) {
@@ -140,32 +129,24 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
 
         // One pass per sample chunk: phasor tables of the chunk, then its outer product added into S (fp64).
         for (std::uint32_t sample0 = 0; sample0 < n; sample0 += chunk) {
-          const std::uint32_t samples = std::min(chunk, n - sample0);
-          gpu::PhasorPush phasorPush{n, sample0, samples, width, -int(k / 2), count};
-          const std::uint32_t rows = count * samples;
-          const std::uint32_t ySplit = std::min<std::uint32_t>(rows, 65535);
-          vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush,
-                       ceilDiv(width, gpu::kPhasorGroup), ySplit, ceilDiv(rows, ySplit));
+          const std::uint32_t chunkPoints = std::min(chunk, n - sample0), samples = wholeBlocks(chunkPoints);
+          gpu::PhasorPush phasorPush{n, sample0, samples, chunkPoints, width, -int(k / 2), count};
+          const std::uint32_t phasorGroups = ceilDiv(count * samples * width / 2, gpu::kPhasorGroup);
+          const std::uint32_t xSplit = std::min<std::uint32_t>(phasorGroups, 65535);
+          vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, xSplit,
+                       ceilDiv(phasorGroups, xSplit), 1);
           vk::computeBarrier(cmd);
           timer.mark(cmd, "phasors");
-          for (Region& g : regions) {
-            const std::uint32_t skip = g.colStart % gpu::kOpAlign;
-            gpu::OuterProductPush push{
-                samples, sample0 > 0 ? 1u : 0u, width, g.rowStart, g.colStart, g.rows, g.cols, count, n, skip};
-            const Buffer& rowTable = g.transposed ? tableX : tableY;
-            const Buffer& colTable = g.transposed ? tableY : tableX;
-            vk::dispatch(ctx, cmd, st.outerProduct, {&rowTable, &colTable, &g.spectrum}, &push,
-                         ceilDiv(g.cols + skip, tileCols), ceilDiv(g.rows, gpu::kOpRows), count);
-          }
+          gpu::OuterProductPush push{samples, sample0 > 0 ? 1u : 0u, width, rows, half + 1, count, n};
+          const std::uint32_t groups = ceilDiv(count * tiles, lanes), split = std::min<std::uint32_t>(groups, 65535);
+          vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &push, split, ceilDiv(groups, split),
+                       1);
           vk::computeBarrier(cmd);
           timer.mark(cmd, "outer_product");
         }
 
-        for (Region& g : regions) {
-          gpu::AccumulatePush push{std::uint32_t(done), g.elements(), count};
-          vk::dispatch(ctx, cmd, st.accumulate, {&g.spectrum, &g.state}, &push,
-                       ceilDiv(g.elements(), gpu::kAccumulateGroup));
-        }
+        gpu::AccumulatePush push{std::uint32_t(done), elements, count};
+        vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &push, ceilDiv(elements, gpu::kAccumulateGroup));
         vk::computeBarrier(cmd);
         timer.mark(cmd, "accumulate");
       });
@@ -178,34 +159,32 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
       if (options.progress) options.progress(done, total);
     }
 
-    // Read back the regions' states and fill the whole grid, mirroring through S(−ω) = conj S(ω).
+    // Read back the state and fill the whole grid, mirroring through S(−ω) = conj S(ω).
     std::vector<Welford> grid(std::size_t(k) * k);
-    const int half = int(k / 2);
-    auto at = [&](int wx, int wy) -> Welford& { return grid[std::size_t(wy + half) * k + std::size_t(wx + half)]; };
-    for (Region& g : regions) {
-      Buffer readback = vk::createBuffer(ctx, g.state.size, Memory::host);
-      vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
-        VkBufferCopy copy{0, 0, g.state.size};
-        vkCmdCopyBuffer(cmd, g.state.buffer, readback.buffer, 1, &copy);
-        vk::computeBarrier(cmd);
-      });
-      // Welford state (mean.re, mean.im, m2.re, m2.im) per element, fp32 or fp64 by mode.
-      auto state = [&](std::size_t i, int c) {
-        return mode.stateElement == 32 ? static_cast<const double*>(readback.mapped)[4 * i + c]
-                                       : double(static_cast<const float*>(readback.mapped)[4 * i + c]);
-      };
-      for (std::uint32_t row = 0; row < g.rows; ++row)
-        for (std::uint32_t col = 0; col < g.cols; ++col) {
-          const std::size_t i = std::size_t(row) * g.cols + col;
-          const double e[4] = {state(i, 0), state(i, 1), state(i, 2), state(i, 3)};
-          int a = int(g.rowStart + row) - half, b = int(g.colStart + col) - half;  // ω along rows, columns
-          int wx = g.transposed ? a : b, wy = g.transposed ? b : a;
-          at(wx, wy) = {double(total), e[0], e[1], e[2], e[3]};
-          if (!g.transposed && wy < 0 && wy > -half && wx > -half)
-            at(-wx, -wy) = {double(total), e[0], -e[1], e[2], e[3]};
-        }
-      vk::destroyBuffer(ctx, readback);
-    }
+    auto at = [&](int wx, int wy) -> Welford& {
+      return grid[std::size_t(wy + int(half)) * k + std::size_t(wx + int(half))];
+    };
+    Buffer readback = vk::createBuffer(ctx, state.size, Memory::host);
+    ScopeExit releaseReadback([&] { vk::destroyBuffer(ctx, readback); });
+    vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+      VkBufferCopy copy{0, 0, state.size};
+      vkCmdCopyBuffer(cmd, state.buffer, readback.buffer, 1, &copy);
+      vk::computeBarrier(cmd);
+    });
+    // Welford state (mean.re, mean.im, m2.re, m2.im) per element, fp32 or fp64 by mode.
+    auto value = [&](std::size_t i, int c) {
+      return mode.stateElement == 32 ? static_cast<const double*>(readback.mapped)[4 * i + c]
+                                     : double(static_cast<const float*>(readback.mapped)[4 * i + c]);
+    };
+    const int h = int(half);
+    for (std::uint32_t row = 0; row < rows; ++row)
+      for (std::uint32_t col = 0; col < cols; ++col) {
+        const std::size_t i = std::size_t(row) * cols + col;
+        const double e[4] = {value(i, 0), value(i, 1), value(i, 2), value(i, 3)};
+        const int wx = int(col) - h, wy = int(row) - h;  // wy ≤ 0, wx ∈ [−K/2, K/2]
+        if (wx < h) at(wx, wy) = {double(total), e[0], e[1], e[2], e[3]};
+        if (wy < 0 && wy > -h && wx > -h) at(-wx, -wy) = {double(total), e[0], -e[1], e[2], e[3]};
+      }
     result.stats = finalize(options.k, pointCount, grid);
   }
   result.gpuMs = timer.totalsMs();
@@ -235,6 +214,11 @@ Precision parsePrecision(const std::string& name) {
     known += std::string(known.empty() ? "" : ", ") + precisionName(p);
   }
   throw Error(Exit::usage, "unknown precision mode '" + name + "' (known: " + known + ")");
+}
+
+double outerProductFlops(int n, int k) {
+  const double half = k / 2 + 1;
+  return 8.0 * n * half * half;
 }
 
 bool needsFloat64(Precision p) { return p == Precision::exact32acc64 || p == Precision::fp64; }

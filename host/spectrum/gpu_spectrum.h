@@ -49,6 +49,10 @@ SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const Sp
 // The same pipeline on the user's own points (all realizations of `points`, uploaded batch by batch).
 SpectrumResult computeSpectrumOfPoints(vk::Context& ctx, const PointSet& points, const SpectrumOptions& options);
 
+// Multiplies and adds the outer product executes per realization (tiles' overhang not counted): two real ×
+// complex multiply–adds per point, ωy ∈ [−K/2, 0] and ωx ∈ [−K/2, 0], each giving S at ±ωx.
+double outerProductFlops(int n, int k);
+
 // Stages that make up the spectrum computation proper (the per-realization time reported everywhere).
 inline const char* const kSpectrumStages[] = {"phasors", "outer_product", "accumulate"};
 

@@ -40,16 +40,20 @@ SS_CONST uint kAccumulateGroup = 64u;
 // chunks' partial spectra are added in fp64.
 SS_CONST uint kSampleChunk = 256u;
 // Inside a chunk, fp32 sums run over blocks of kOpBlock samples before joining the chunk's sum: rounding grows
-// with the length of a sum of equal terms (a lattice alias), so two short levels keep it near 1e-7.
+// with the length of a sum of equal terms (a lattice alias), so two short levels keep it near 1e-7. Tables are
+// padded with zero phasors to whole blocks, so a block's loop has a fixed trip count.
 SS_CONST uint kOpBlock = 16u;
+// Samples summed per trip of that loop: each trip writes its loop-carried sums once (on CPU drivers a masked
+// blend, a store and a load per write), so several samples share one write.
+SS_CONST uint kOpUnroll = 2u;
 
-// Outer-product tiling: one workgroup covers lanes·kOpCols columns × kOpRows rows of ω (lanes = kOpLanes, or
-// fewer for small K: a specialization constant).
+// Outer-product tiling: each lane owns kOpRows × kOpCols frequencies (ωx ≤ 0; their mirrors −ωx come with them);
+// kOpLanes lanes per workgroup (a specialization constant).
 SS_CONST uint kOpLanes = 64u;
 SS_CONST uint kOpCols = 8u;
-SS_CONST uint kOpRows = 8u;
+SS_CONST uint kOpRows = 4u;
 // Phasor tables are read in packs of 4 fp32 (2 fp64) phasors: the table width is padded to a multiple of
-// kOpAlign, rows and columns of a tile start on a pack boundary, and kOpRows and kOpCols are multiples of it.
+// kOpAlign, and kOpRows and kOpCols are multiples of it, so every tile starts on a pack boundary.
 SS_CONST uint kOpAlign = 4u;
 
 // Scales are doubles computed once on the host (passed as two 32-bit halves), so that the device and its CPU
@@ -67,29 +71,29 @@ struct SamplerPush {
 };
 
 // Phasor tables of one sample chunk: table[(r·samples + i)·width + f] = exp(−2πi (f + freq0)·u·2⁻³²) for the
-// point j = sample0 + i of realization r, one table for x and one for y.
+// point j = sample0 + i of realization r (i < points; 0 for the padding i ≥ points), one table for x and one
+// for y.
 struct PhasorPush {
   uint n;        // points per realization (stride of the points buffer)
   uint sample0;  // first point of the chunk
-  uint samples;  // points in the chunk
-  uint width;    // frequencies per table row (K; the outer product clamps its reads to it)
+  uint samples;  // table rows per realization: points rounded up to whole kOpBlocks
+  uint points;   // points in the chunk
+  uint width;    // frequencies per table row: ω ∈ [−K/2, 0], padded to kOpAlign
   int freq0;     // ω of column 0 (−K/2)
   uint realizations;
 };
 
-// S over a rectangle of ω for every realization of the batch: S[r][row][col] (fp64), rows and columns
-// relative to the region's origin in table coordinates. Chunk 0 stores, later chunks add.
+// S for ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2] for every realization of the batch (outer_product.comp), from tables
+// of ω ∈ [−K/2, 0]: S[r][row][c] with ωy = row − K/2, ωx = c − K/2 (2·cols − 1 columns). Chunk 0 stores, later
+// chunks add.
 struct OuterProductPush {
-  uint samples;     // points in this chunk
+  uint samples;     // table rows per realization, a multiple of kOpBlock
   uint accumulate;  // 0: S = chunk sum / N; 1: S += chunk sum / N
-  uint width;       // phasor table row width
-  uint rowStart;    // first row, as a table column index (ωy − freq0)
-  uint colStart;    // first column, as a table column index (ωx − freq0)
-  uint rows;
-  uint cols;  // S is stored rows × cols per realization
+  uint width;       // phasor table row width (≥ cols, a multiple of kOpAlign)
+  uint rows;        // ωy ∈ [−K/2, 0]: K/2 + 1
+  uint cols;        // ωx ∈ [−K/2, 0]: K/2 + 1
   uint realizations;
-  uint n;        // points per realization: S is normalized by 1/N
-  uint colSkip;  // colStart mod kOpAlign: tiles start that many columns left of the region
+  uint n;  // points per realization: S is normalized by 1/N
 };
 
 // Welford update of the per-frequency state with `realizations` new spectra, in order.

@@ -1,15 +1,19 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
-// S[row][col] (+)= (1/N) Σ_j R_j(row)·C_j(col) over one sample chunk: the separable DFT as a complex
-// outer-product sum. A workgroup owns kOpRows rows × (lanes·kOpCols) columns; each lane owns kOpCols adjacent
-// columns.
+#extension GL_EXT_control_flow_attributes : require
+// The separable DFT over one sample chunk, for ωy ∈ [−K/2, 0] and ωx ∈ [−K/2, K/2], from tables that hold only
+// ω ∈ [−K/2, 0]. Real points make every x phasor Hermitian, X(−ω) = conj X(ω), so with X = a + ib:
+//   S(ω, ωy) = Σ X·Y = P + iQ   and   S(−ω, ωy) = Σ conj(X)·Y = P − iQ,   P = Σ a·Y, Q = Σ b·Y.
+// Two real × complex multiply–adds (8 flops) give two frequencies where a complex one (8 flops) gives one, and
+// the tables are half as long.
+// Each lane owns a tile of kOpRows rows (ωy) × kOpCols columns (ωx ≤ 0); tiles of all realizations of the
+// batch are numbered consecutively, so only the last workgroup of a dispatch idles.
 //
 // The tables are read as storage texel buffers (rgba32ui: 2 fp32 or 1 fp64 phasor per texel), in packs of 32
 // bytes (2 texels: 4 fp32 or 2 fp64 phasors). lavapipe (Mesa 22.3) turns every storage-buffer load inside a loop
-// into a scalar loop over the SIMD invocations, with a bounds check per invocation, even where the address is
-// uniform (rows here); its texel loads fetch one 16-byte texel per invocation without that loop, about half the
-// cost (README, "Measured speed"). The phasor stage writes the same memory as storage buffers.
+// into a scalar loop over the SIMD invocations, with a bounds check per invocation; its texel loads fetch one
+// 16-byte texel per invocation without that loop, about half the cost (README, "Measured speed"). The phasor
+// stage writes the same memory as storage buffers.
 #include "shared.h"
 #include "precision.glsl"
 
@@ -26,60 +30,66 @@ const uint kTexelPhasors = kTablePack / 2u;
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint kLanes = kOpLanes;
 layout(push_constant) uniform Push { OuterProductPush p; };
-layout(binding = 0, rgba32ui) uniform readonly uimageBuffer rowTable;
-layout(binding = 1, rgba32ui) uniform readonly uimageBuffer colTable;
+layout(binding = 0, rgba32ui) uniform readonly uimageBuffer yTable;
+layout(binding = 1, rgba32ui) uniform readonly uimageBuffer xTable;
 layout(std430, binding = 2) buffer Spectrum { spec2 spectrum[]; };
 
-void main() {
-  uint lane = gl_LocalInvocationID.x;
-  uint row0 = gl_WorkGroupID.y * kOpRows;
-  // Columns are counted from the pack boundary p.colSkip columns before the region's first column.
-  uint col0 = (gl_WorkGroupID.x * kLanes + lane) * kOpCols;
-  uint r = gl_WorkGroupID.z;
-  uint packs = p.width / kTablePack;  // per table row (the host pads the width to kOpAlign)
-  uint rowPack0 = (p.rowStart + row0) / kTablePack, colPack0 = (p.colStart - p.colSkip + col0) / kTablePack;
-
-  table2 chunk[kOpRows][kOpCols];
-  for (uint s = 0u; s < kOpRows; ++s)
-    for (uint t = 0u; t < kOpCols; ++t) chunk[s][t] = table2(0.0);
-
-  for (uint j0 = 0u; j0 < p.samples; j0 += kOpBlock) {
-    table2 block[kOpRows][kOpCols];
-    for (uint s = 0u; s < kOpRows; ++s)
-      for (uint t = 0u; t < kOpCols; ++t) block[s][t] = table2(0.0);
-    uint j1 = min(j0 + kOpBlock, p.samples);
-    for (uint j = j0; j < j1; ++j) {
-      uint base = (r * p.samples + j) * packs;
-      // Tiles may overhang the grid: clamped reads stay inside the table, and their results are not stored.
-      table2 b[kOpRows], c[kOpCols];
-      for (uint q = 0u; q < kOpRows / kTablePack; ++q) {
-        int t = int(2u * (base + min(rowPack0 + q, packs - 1u)));
-        uvec4 v[2] = {imageLoad(rowTable, t), imageLoad(rowTable, t + 1)};
-        for (uint i = 0u; i < kTablePack; ++i)
-          b[q * kTablePack + i] = texelPhasor(v[i / kTexelPhasors], i % kTexelPhasors);
-      }
-      for (uint q = 0u; q < kOpCols / kTablePack; ++q) {
-        int t = int(2u * (base + min(colPack0 + q, packs - 1u)));
-        uvec4 v[2] = {imageLoad(colTable, t), imageLoad(colTable, t + 1)};
-        for (uint i = 0u; i < kTablePack; ++i)
-          c[q * kTablePack + i] = texelPhasor(v[i / kTexelPhasors], i % kTexelPhasors);
-      }
-      for (uint s = 0u; s < kOpRows; ++s)
-        for (uint t = 0u; t < kOpCols; ++t)
-          block[s][t] += table2(b[s].x * c[t].x - b[s].y * c[t].y, b[s].x * c[t].y + b[s].y * c[t].x);
-    }
-    for (uint s = 0u; s < kOpRows; ++s)
-      for (uint t = 0u; t < kOpCols; ++t) chunk[s][t] += block[s][t];
+// dst[0 .. count) = phasors of table row `row` (in packs) from pack `pack0` on, clamped to the row: tiles may
+// overhang the grid, and their results are not stored.
+#define loadPhasors(dst, count, table, row, pack0)                                     \
+  for (uint q = 0u; q < count / kTablePack; ++q) {                                      \
+    int t = int(2u * (row + min(pack0 + q, packs - 1u)));                               \
+    uvec4 v[2] = {imageLoad(table, t), imageLoad(table, t + 1)};                        \
+    for (uint i = 0u; i < kTablePack; ++i)                                              \
+      dst[q * kTablePack + i] = texelPhasor(v[i / kTexelPhasors], i % kTexelPhasors);   \
   }
 
+void main() {
+  uint lane = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * kLanes + gl_LocalInvocationID.x;
+  uint tilesX = (p.cols + kOpCols - 1u) / kOpCols;
+  uint tiles = tilesX * ((p.rows + kOpRows - 1u) / kOpRows);
+  if (lane >= p.realizations * tiles) return;
+  uint r = lane / tiles, tile = lane - r * tiles;
+  uint row0 = tile / tilesX * kOpRows, col0 = (tile % tilesX) * kOpCols;
+  uint packs = p.width / kTablePack;  // per table row (the host pads the width to kOpAlign)
+
+  table2 chunkP[kOpRows][kOpCols], chunkQ[kOpRows][kOpCols];
+  for (uint s = 0u; s < kOpRows; ++s)
+    for (uint t = 0u; t < kOpCols; ++t) chunkP[s][t] = chunkQ[s][t] = table2(0.0);
+
+  for (uint j0 = 0u; j0 < p.samples; j0 += kOpBlock) {
+    table2 blockP[kOpRows][kOpCols], blockQ[kOpRows][kOpCols];
+    for (uint s = 0u; s < kOpRows; ++s)
+      for (uint t = 0u; t < kOpCols; ++t) blockP[s][t] = blockQ[s][t] = table2(0.0);
+    for (uint j = j0; j < j0 + kOpBlock; j += kOpUnroll) {
+      [[unroll]] for (uint u = 0u; u < kOpUnroll; ++u) {
+        uint base = (r * p.samples + j + u) * packs;
+        table2 y[kOpRows], x[kOpCols];
+        loadPhasors(y, kOpRows, yTable, base, row0 / kTablePack);
+        loadPhasors(x, kOpCols, xTable, base, col0 / kTablePack);
+        for (uint s = 0u; s < kOpRows; ++s)
+          for (uint t = 0u; t < kOpCols; ++t) {
+            blockP[s][t] += x[t].x * y[s];
+            blockQ[s][t] += x[t].y * y[s];
+          }
+      }
+    }
+    for (uint s = 0u; s < kOpRows; ++s)
+      for (uint t = 0u; t < kOpCols; ++t) chunkP[s][t] += blockP[s][t], chunkQ[s][t] += blockQ[s][t];
+  }
+
+  uint outCols = 2u * p.cols - 1u;  // ωx ∈ [−K/2, K/2]: column c is ωx = c − K/2
   for (uint s = 0u; s < kOpRows; ++s) {
     uint row = row0 + s;
     for (uint t = 0u; t < kOpCols; ++t) {
-      uint col = col0 + t - p.colSkip;  // wraps to a huge value left of the region
+      uint col = col0 + t;
       if (row < p.rows && col < p.cols) {
-        uint i = (r * p.rows + row) * p.cols + col;
-        spec2 value = spec2(chunk[s][t]) / spec_t(p.n);
-        spectrum[i] = p.accumulate != 0u ? spectrum[i] + value : value;
+        spec2 P = spec2(chunkP[s][t]), Q = spec2(chunkQ[s][t]);
+        uint i = (r * p.rows + row) * outCols;
+        spec2 plus = spec2(P.x - Q.y, P.y + Q.x) / spec_t(p.n), minus = spec2(P.x + Q.y, P.y - Q.x) / spec_t(p.n);
+        uint c = i + col, m = i + outCols - 1u - col;  // ω and −ω (the same column at ω = 0)
+        spectrum[c] = p.accumulate != 0u ? spectrum[c] + plus : plus;
+        if (m != c) spectrum[m] = p.accumulate != 0u ? spectrum[m] + minus : minus;
       }
     }
   }
