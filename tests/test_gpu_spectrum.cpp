@@ -166,8 +166,9 @@ INSTANTIATE_TEST_SUITE_P(Samplers, GpuVsReference,
                                            "halton", "hammersley", "lhs"),
                          testNameOf);
 
-// Grid sizes around the tiling (128 columns per workgroup) and the Hermitian mirror (K = 2 has no edge
-// region), with a non-power-of-two stratum count so the device's 64-bit stratum arithmetic is exercised.
+// Grid sizes around the tiling (tiles of 4 × 8 over K/2 + 1 rows and columns) and the mirrors (±ωx from one
+// sum, then S(−ω) = conj S(ω)), with N = 100: not a whole number of 16-sample blocks (the tables are padded with
+// zero phasors) and a non-power-of-two stratum count, so the device's 64-bit stratum arithmetic is exercised.
 class GpuGridSizes : public Gpu, public ::testing::WithParamInterface<int> {};
 
 TEST_P(GpuGridSizes, MatchTheReferenceAtEveryFrequency) {
@@ -183,6 +184,15 @@ TEST_P(GpuGridSizes, MatchTheReferenceAtEveryFrequency) {
 }
 
 INSTANTIATE_TEST_SUITE_P(K, GpuGridSizes, ::testing::Values(2, 4, 6, 130, 258));
+
+// N = 300 is one full chunk of 256 points and one of 44, whose tables are padded to 48 rows of zero phasors: the
+// padding must add nothing, and the second chunk's sums must join the first's.
+TEST_F(Gpu, ChunksThatEndInsideABlockMatchTheReference) {
+  const int k = 64, n = 300, m = 3;
+  const SpectrumResult res = compute(makeRun("random", n, 37), k, m, 0, true);
+  expectWellFormed(res.stats, k, n, m);
+  expectMatchesReference(res.stats, referenceStats(res.points, k), kMeanTolerance, kMomentTolerance);
+}
 
 // Each frequency's sum runs over the samples in the same order whatever the workgroup shape, so the width of the
 // outer product's workgroups (a specialization constant) cannot change a single bit.
