@@ -127,7 +127,8 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
         vk::computeBarrier(cmd);
         timer.mark(cmd, "sampler");
 
-        // One pass per sample chunk: phasor tables of the chunk, then its outer product added into S (fp64).
+        // One pass per sample chunk: phasor tables of the chunk, then its outer product added into S (fp32 or fp64
+        // by mode).
         for (std::uint32_t sample0 = 0; sample0 < n; sample0 += chunk) {
           const std::uint32_t chunkPoints = std::min(chunk, n - sample0), samples = wholeBlocks(chunkPoints);
           gpu::PhasorPush phasorPush{n, sample0, samples, chunkPoints, width, -int(k / 2), count};
