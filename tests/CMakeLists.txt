@@ -13,7 +13,8 @@ target_link_libraries(stochspec_gpu_tests PRIVATE stochspec_core GTest::gtest_ma
 stochspec_warnings(stochspec_gpu_tests)
 gtest_discover_tests(stochspec_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT STOCHSPEC_VALIDATION=1 DISCOVERY_TIMEOUT 60)
 
-add_executable(stochspec_cli_tests test_cli.cpp test_cli_points.cpp test_theory_cli.cpp test_render_cli.cpp)
+add_executable(stochspec_cli_tests test_cli.cpp test_cli_points.cpp test_theory_cli.cpp test_render_cli.cpp
+                                  test_bench_cli.cpp)
 target_link_libraries(stochspec_cli_tests PRIVATE stochspec_core GTest::gtest_main)
 target_compile_definitions(stochspec_cli_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>"
                            STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
