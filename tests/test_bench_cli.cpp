@@ -48,6 +48,12 @@ TEST_F(BenchCli, QuickBenchReportsEveryModeWithConsistentCountsAndErrors) {
     const double maxError = row.at("max_error").get<double>(), rms = row.at("rms_error").get<double>();
     EXPECT_GE(maxError, rms);
     EXPECT_GE(rms, 0);
+    for (const char* stat : {"periodogram", "variance"}) {
+      const std::string s = stat;
+      EXPECT_GE(row.at(s + "_max_rel_error").get<double>(), row.at(s + "_rms_rel_error").get<double>()) << s;
+      EXPECT_LE(row.at(s + "_max_rel_error").get<double>(), 1e-3) << s << ": rounding, not a wrong statistic";
+      EXPECT_EQ(row.at(s + "_worst_frequency").get<std::string>().front(), '(') << s;
+    }
     if (mode != "naive32") {
       EXPECT_LE(maxError, 1e-6) << "an exact-phase mode is within 1e-6 of the fp64 reference";
     }

@@ -25,6 +25,18 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+// Largest and RMS error over the error frequencies, and the frequency of the largest.
+struct ErrorStat {
+  double max = 0, sumSq = 0;
+  int count = 0;
+  std::string worst;
+  void add(double e, int wx, int wy) {
+    sumSq += e * e, ++count;
+    if (e > max) max = e, worst = "(" + std::to_string(wx) + ", " + std::to_string(wy) + ")";
+  }
+  double rms() const { return count > 0 ? std::sqrt(sumSq / count) : 0.0; }
+};
+
 double spectrumMsPerRealization(const SpectrumResult& r, int m) {
   double ms = 0;
   for (const char* stage : kSpectrumStages) ms += r.gpuMs.count(stage) ? r.gpuMs.at(stage) : 0;
@@ -204,18 +216,16 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
         if (!ref) ref = referenceAt(last.points, options.k, options.seed, 512);
         o.keepAllPoints = false;
       }
-      double maxErr = 0, sumSq = 0, perErr = 0, varErr = 0;
-      std::string worst;
+      // ⟨S⟩ absolute; periodogram and variance relative to max(1, reference).
+      ErrorStat mean, periodogram, variance;
       for (std::size_t i = 0; i < ref->omegas.size(); ++i) {
         const auto [wx, wy] = ref->omegas[i];
         const SpectrumStats& r = ref->stats[i];
         const std::size_t j = last.stats.index(wx, wy);
-        const double e = std::hypot(last.stats.meanRe[j] - r.meanRe[0], last.stats.meanIm[j] - r.meanIm[0]);
-        sumSq += e * e;
-        if (e > maxErr) maxErr = e, worst = "(" + std::to_string(wx) + ", " + std::to_string(wy) + ")";
-        perErr =
-            std::max(perErr, std::abs(last.stats.periodogram[j] - r.periodogram[0]) / std::max(1.0, r.periodogram[0]));
-        varErr = std::max(varErr, std::abs(last.stats.variance[j] - r.variance[0]) / std::max(1.0, r.variance[0]));
+        mean.add(std::hypot(last.stats.meanRe[j] - r.meanRe[0], last.stats.meanIm[j] - r.meanIm[0]), wx, wy);
+        periodogram.add(std::abs(last.stats.periodogram[j] - r.periodogram[0]) / std::max(1.0, r.periodogram[0]), wx,
+                        wy);
+        variance.add(std::abs(last.stats.variance[j] - r.variance[0]) / std::max(1.0, r.variance[0]), wx, wy);
       }
       const double ms = median(times);
       const double k2 = double(options.k) * options.k;
@@ -241,15 +251,19 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
                       {"peak_fraction", peak > 0 ? gflops / peak : 0.0},
                       {"executed_gflops", executedGflops},
                       {"executed_peak_fraction", peak > 0 ? executedGflops / peak : 0.0},
-                      {"max_error", maxErr},
-                      {"rms_error", std::sqrt(sumSq / double(ref->omegas.size()))},
-                      {"worst_frequency", worst},
-                      {"periodogram_max_rel_error", perErr},
-                      {"variance_max_rel_error", varErr},
+                      {"max_error", mean.max},
+                      {"rms_error", mean.rms()},
+                      {"worst_frequency", mean.worst},
+                      {"periodogram_max_rel_error", periodogram.max},
+                      {"periodogram_rms_rel_error", periodogram.rms()},
+                      {"periodogram_worst_frequency", periodogram.worst},
+                      {"variance_max_rel_error", variance.max},
+                      {"variance_rms_rel_error", variance.rms()},
+                      {"variance_worst_frequency", variance.worst},
                       {"error_frequencies", ref->omegas.size()},
                       {"device", ctx.info.name}});
       std::fprintf(stderr, "stochspec: bench: %-14s %s  %8.2f ms/realization  max error %.2e\n",
-                   precisionName(precision), w.name.c_str(), ms, maxErr);
+                   precisionName(precision), w.name.c_str(), ms, mean.max);
     }
   }
   nlohmann::json hard = nlohmann::json::array();
@@ -293,7 +307,8 @@ std::string benchMarkdown(const nlohmann::json& bench) {
         " GFLOP/s.\n\n";
   md +=
       "| workload | mode | N | M | ms / realization | GFLOP/s | % of peak | executed % of peak | max error ⟨S⟩ | rms "
-      "error | worst ω | periodogram rel | variance rel |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "error | worst ω | periodogram rel. max / rms | variance rel. max / rms "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const auto& r : bench["benchmarks"]) {
     if (r["status"] != "ok") {
@@ -301,13 +316,15 @@ std::string benchMarkdown(const nlohmann::json& bench) {
             r["reason"].get<std::string>() + " |\n";
       continue;
     }
-    std::snprintf(
-        line, sizeof line, "| %s | %s | %d | %d | %.2f | %.1f | %.1f | %.1f | %.1e | %.1e | %s | %.1e | %.1e |\n",
-        r["workload"].get<std::string>().c_str(), r["mode"].get<std::string>().c_str(), r["n"].get<int>(),
-        r["realizations"].get<int>(), r["time_per_realization_ms"].get<double>(), r["gflops"].get<double>(),
-        100 * r["peak_fraction"].get<double>(), 100 * r["executed_peak_fraction"].get<double>(),
-        r["max_error"].get<double>(), r["rms_error"].get<double>(), r["worst_frequency"].get<std::string>().c_str(),
-        r["periodogram_max_rel_error"].get<double>(), r["variance_max_rel_error"].get<double>());
+    std::snprintf(line, sizeof line,
+                  "| %s | %s | %d | %d | %.2f | %.1f | %.1f | %.1f | %.1e | %.1e | %s | %.1e / %.1e | %.1e / %.1e |\n",
+                  r["workload"].get<std::string>().c_str(), r["mode"].get<std::string>().c_str(), r["n"].get<int>(),
+                  r["realizations"].get<int>(), r["time_per_realization_ms"].get<double>(), r["gflops"].get<double>(),
+                  100 * r["peak_fraction"].get<double>(), 100 * r["executed_peak_fraction"].get<double>(),
+                  r["max_error"].get<double>(), r["rms_error"].get<double>(),
+                  r["worst_frequency"].get<std::string>().c_str(), r["periodogram_max_rel_error"].get<double>(),
+                  r["periodogram_rms_rel_error"].get<double>(), r["variance_max_rel_error"].get<double>(),
+                  r["variance_rms_rel_error"].get<double>());
     md += line;
   }
   md +=
