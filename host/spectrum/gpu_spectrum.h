@@ -30,7 +30,7 @@ struct SpectrumOptions {
   int realizations = 1;  // M
   int batch = 0;         // realizations per submission; 0 = as many as the buffer limits allow (≤ 64)
   Precision precision = Precision::exact32acc64;
-  int lanes = 0;               // outer-product workgroup width; 0 = automatic (kOpLanes, narrower for small K)
+  int lanes = 0;               // outer-product workgroup size; 0 = kOpLanes (results do not depend on it)
   bool keepAllPoints = false;  // keep every realization's points (for --dump-points); realization 0 is always kept
   std::function<void(int done, int total)> progress;
 };
