@@ -401,6 +401,27 @@ TEST_F(Gpu, SameSeedIsBitwiseIdenticalAndBatchingDoesNotChangeTheResult) {
   }
 }
 
+// A dimension of a dispatch holds at most 65 535 workgroups; beyond that the host splits the workgroups over two
+// dimensions and the shader numbers them back consecutively. K = 1024 in exact32 fits 15 realizations in a batch
+// (64 MiB of fp32 spectra), and with one lane per workgroup the outer product then needs 15·129·65 = 125 775
+// workgroups: split. In batches of 2 with 64 lanes it needs 262. Same bits either way.
+TEST_F(Gpu, OuterProductSplitBeyond65535WorkgroupsGivesTheSameBits) {
+  const int n = 64, k = 1024, m = 15;
+  const SamplerRun run = makeRun("random", n, 131);
+  SpectrumOptions o;
+  o.k = k;
+  o.realizations = m;
+  o.precision = Precision::exact32;
+  o.lanes = 1;
+  const SpectrumResult split = computeSpectrum(*ctx_, run, o);
+  ASSERT_EQ(split.batch, m);
+  o.lanes = 0;
+  o.batch = 2;
+  const SpectrumResult unsplit = computeSpectrum(*ctx_, run, o);
+  expectWellFormed(split.stats, k, n, m);
+  expectBitwiseEqual(split.stats, unsplit.stats);
+}
+
 TEST_F(Gpu, MoreRealizationsThanOneBatchHolds) {
   // 70 > 64, the largest automatic batch: the Welford state must carry across submissions.
   const int n = 16, k = 16, m = 70;
