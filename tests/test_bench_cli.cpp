@@ -52,7 +52,7 @@ TEST_F(BenchCli, QuickBenchReportsEveryModeWithConsistentCountsAndErrors) {
       const std::string s = stat;
       EXPECT_GE(row.at(s + "_max_rel_error").get<double>(), row.at(s + "_rms_rel_error").get<double>()) << s;
       EXPECT_LE(row.at(s + "_max_rel_error").get<double>(), 1e-3) << s << ": rounding, not a wrong statistic";
-      EXPECT_EQ(row.at(s + "_worst_frequency").get<std::string>().front(), '(') << s;
+      EXPECT_EQ(row.at(s + "_worst_frequency").get<std::string>().substr(0, 1), "(") << s;
     }
     if (mode != "naive32") {
       EXPECT_LE(maxError, 1e-6) << "an exact-phase mode is within 1e-6 of the fp64 reference";

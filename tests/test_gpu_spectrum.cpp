@@ -174,12 +174,21 @@ class GpuGridSizes : public Gpu, public ::testing::WithParamInterface<int> {};
 TEST_P(GpuGridSizes, MatchTheReferenceAtEveryFrequency) {
   const int k = GetParam(), n = 100, m = 3;
   for (const char* key : {"jitter", "random"}) {
-    SCOPED_TRACE(key);
     const SamplerRun run = makeRun(key, n, 31);
-    const SpectrumResult res = compute(run, k, m, 0, true);
-    expectWellFormed(res.stats, k, n, m);
-    EXPECT_TRUE(res.points.xy == generatePoints(run, 0, m).xy);
-    expectMatchesReference(res.stats, referenceStats(res.points, k), kMeanTolerance, kMomentTolerance);
+    // Every mode with an exact phase: fp64 is the one with 2 phasors per table pack and fp64 stores.
+    for (Precision precision : {Precision::exact32, Precision::exact32acc64, Precision::fp64}) {
+      if (needsFloat64(precision) && !ctx_->info.float64) continue;
+      SCOPED_TRACE(std::string(key) + " " + precisionName(precision));
+      SpectrumOptions o;
+      o.k = k;
+      o.realizations = m;
+      o.precision = precision;
+      o.keepAllPoints = true;
+      const SpectrumResult res = computeSpectrum(*ctx_, run, o);
+      expectWellFormed(res.stats, k, n, m);
+      EXPECT_TRUE(res.points.xy == generatePoints(run, 0, m).xy);
+      expectMatchesReference(res.stats, referenceStats(res.points, k), kMeanTolerance, kMomentTolerance);
+    }
   }
 }
 
@@ -202,7 +211,7 @@ TEST_F(Gpu, WorkgroupWidthDoesNotChangeTheResult) {
   o.k = 128;
   o.realizations = 3;
   const SpectrumStats automatic = computeSpectrum(*ctx_, run, o).stats;
-  for (int lanes : {1, 8, 32, 64}) {
+  for (int lanes : {1, 8, 32, 128}) {  // automatic is 64
     o.lanes = lanes;
     const SpectrumStats s = computeSpectrum(*ctx_, run, o).stats;
     EXPECT_EQ(s.meanRe, automatic.meanRe) << lanes << " lanes";
@@ -404,7 +413,7 @@ TEST_F(Gpu, SameSeedIsBitwiseIdenticalAndBatchingDoesNotChangeTheResult) {
 // A dimension of a dispatch holds at most 65 535 workgroups; beyond that the host splits the workgroups over two
 // dimensions and the shader numbers them back consecutively. K = 1024 in exact32 fits 15 realizations in a batch
 // (64 MiB of fp32 spectra), and with one lane per workgroup the outer product then needs 15·129·65 = 125 775
-// workgroups: split. In batches of 2 with 64 lanes it needs 262. Same bits either way.
+// workgroups: split. In batches of 2 with 64 lanes it needs 263. Same bits either way.
 TEST_F(Gpu, OuterProductSplitBeyond65535WorkgroupsGivesTheSameBits) {
   const int n = 64, k = 1024, m = 15;
   const SamplerRun run = makeRun("random", n, 131);

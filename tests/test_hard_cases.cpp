@@ -195,14 +195,16 @@ TEST_P(HardCase, C08_WhiteNoise) {
   EXPECT_NEAR(sum / count, 1.0, 6 / std::sqrt(double(m) * count));
 }
 
-// 9: Hermitian symmetry where both ω and −ω are computed directly (the row ωy = 0; elsewhere the half plane is
-// mirrored by construction).
+// 9: Hermitian symmetry over the whole grid. The device gets ±ωx from one pair of sums (P ± iQ) for ωy ≤ 0 and
+// the host mirrors the rest, so it holds by construction: a wrong sign or a misplaced mirror would break it.
 TEST_P(HardCase, C09_HermitianSymmetry) {
-  const SpectrumStats s = ofSampler("random", 256, 1, 512).stats;
+  const int k = 512;
+  const SpectrumStats s = ofSampler("random", 256, 1, k).stats;
   double worst = 0;
-  for (int wx = -255; wx < 256; ++wx)
-    worst = std::max(worst, std::hypot(s.meanRe[s.index(wx, 0)] - s.meanRe[s.index(-wx, 0)],
-                                       s.meanIm[s.index(wx, 0)] + s.meanIm[s.index(-wx, 0)]));
+  for (int wy = -k / 2 + 1; wy < k / 2; ++wy)
+    for (int wx = -k / 2 + 1; wx < k / 2; ++wx)
+      worst = std::max(worst, std::hypot(s.meanRe[s.index(wx, wy)] - s.meanRe[s.index(-wx, -wy)],
+                                         s.meanIm[s.index(wx, wy)] + s.meanIm[s.index(-wx, -wy)]));
   EXPECT_LE(worst, 2e-7);
 }
 

@@ -32,7 +32,7 @@ struct ErrorStat {
   std::string worst;
   void add(double e, int wx, int wy) {
     sumSq += e * e, ++count;
-    if (e > max) max = e, worst = "(" + std::to_string(wx) + ", " + std::to_string(wy) + ")";
+    if (e > max || worst.empty()) max = e, worst = "(" + std::to_string(wx) + ", " + std::to_string(wy) + ")";
   }
   double rms() const { return count > 0 ? std::sqrt(sumSq / count) : 0.0; }
 };

@@ -47,6 +47,16 @@ ModeShaders shadersFor(Precision p) {
 
 std::uint32_t ceilDiv(std::uint32_t a, std::uint32_t b) { return (a + b - 1) / b; }
 
+// Workgroup counts over 65 535 (the count Vulkan guarantees per dimension) go over two dimensions, balanced so
+// that fewer than one row of groups idles; the shaders number the groups back consecutively.
+struct Groups {
+  std::uint32_t x, y;
+};
+Groups splitGroups(std::uint32_t groups) {
+  const std::uint32_t rows = ceilDiv(groups, 65535);
+  return {ceilDiv(groups, rows), rows};
+}
+
 SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& options, const FillPoints& fill,
                        const std::function<void(VkCommandBuffer, const Buffer&)>& warmUp) {
   auto start = std::chrono::steady_clock::now();
@@ -74,7 +84,10 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
   const std::uint64_t tableBytes = std::uint64_t(wholeBlocks(chunk)) * width * mode.tableElement,
                       pointBytes = std::uint64_t(n) * 8;
   const std::uint64_t spectrumBytes = std::uint64_t(elements) * mode.spectrumElement;
-  std::uint64_t fit = std::min(limit / std::max({tableBytes, pointBytes, spectrumBytes}), texelLimit / tableBytes);
+  const std::uint64_t stateBytes = std::uint64_t(elements) * mode.stateElement;  // one per run, not per realization
+  std::uint64_t fit =
+      stateBytes > limit ? 0
+                         : std::min(limit / std::max({tableBytes, pointBytes, spectrumBytes}), texelLimit / tableBytes);
   std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
   if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
   if (batch == 0)
@@ -92,7 +105,7 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
   Buffer tableX = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
   Buffer tableY = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
   Buffer spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * elements * mode.spectrumElement, Memory::device);
-  Buffer state = vk::createBuffer(ctx, std::uint64_t(elements) * mode.stateElement, Memory::device);
+  Buffer state = vk::createBuffer(ctx, stateBytes, Memory::device);
   vk::GpuTimer timer(ctx, 4 + 2 * ceilDiv(n, chunk));
 
   SpectrumResult result;
@@ -132,22 +145,21 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
         for (std::uint32_t sample0 = 0; sample0 < n; sample0 += chunk) {
           const std::uint32_t chunkPoints = std::min(chunk, n - sample0), samples = wholeBlocks(chunkPoints);
           gpu::PhasorPush phasorPush{n, sample0, samples, chunkPoints, width, -int(k / 2), count};
-          const std::uint32_t phasorGroups = ceilDiv(count * samples * width / 2, gpu::kPhasorGroup);
-          const std::uint32_t xSplit = std::min<std::uint32_t>(phasorGroups, 65535);
-          vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, xSplit,
-                       ceilDiv(phasorGroups, xSplit), 1);
+          const Groups phasorGroups = splitGroups(ceilDiv(count * samples * width / 2, gpu::kPhasorGroup));
+          vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, phasorGroups.x, phasorGroups.y,
+                       1);
           vk::computeBarrier(cmd);
           timer.mark(cmd, "phasors");
           gpu::OuterProductPush push{samples, sample0 > 0 ? 1u : 0u, width, rows, half + 1, count, n};
-          const std::uint32_t groups = ceilDiv(count * tiles, lanes), split = std::min<std::uint32_t>(groups, 65535);
-          vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &push, split, ceilDiv(groups, split),
-                       1);
+          const Groups groups = splitGroups(ceilDiv(count * tiles, lanes));
+          vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &push, groups.x, groups.y, 1);
           vk::computeBarrier(cmd);
           timer.mark(cmd, "outer_product");
         }
 
         gpu::AccumulatePush push{std::uint32_t(done), elements, count};
-        vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &push, ceilDiv(elements, gpu::kAccumulateGroup));
+        const Groups groups = splitGroups(ceilDiv(elements, gpu::kAccumulateGroup));
+        vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &push, groups.x, groups.y, 1);
         vk::computeBarrier(cmd);
         timer.mark(cmd, "accumulate");
       });

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // Device peak for `stochspec bench`: independent chains of a·b + c on vec4s, enough of them to hide latency.
 // 64 flops per iteration per invocation (8 chains × 4 lanes × multiply and add), the same counting as the
-// spectrum kernels' complex multiply–adds.
+// spectrum kernels' multiply–adds (a multiply and an add are 2 flops and 2 instructions here: no contraction).
 #include "shared.h"
 
 layout(local_size_x = 64) in;

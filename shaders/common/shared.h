@@ -36,8 +36,8 @@ SS_CONST uint kSamplerGroup = 64u;
 SS_CONST uint kPhasorGroup = 64u;
 SS_CONST uint kAccumulateGroup = 64u;
 
-// Samples per outer-product pass: phasor tables hold one chunk, so their size does not grow with N, and the
-// chunks' partial spectra are added in fp64.
+// Samples per outer-product pass: phasor tables hold one chunk, so their size does not grow with N; the chunks'
+// partial spectra are added in the spectrum's precision (fp64 in exact32-acc64 and fp64).
 SS_CONST uint kSampleChunk = 256u;
 // Inside a chunk, fp32 sums run over blocks of kOpBlock samples before joining the chunk's sum: rounding grows
 // with the length of a sum of equal terms (a lattice alias), so two short levels keep it near 1e-7. Tables are

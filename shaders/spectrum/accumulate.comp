@@ -13,7 +13,7 @@ layout(std430, binding = 0) readonly buffer Spectrum { spec2 spectrum[]; };
 layout(std430, binding = 1) buffer State { spec4 state[]; };
 
 void main() {
-  uint e = gl_GlobalInvocationID.x;
+  uint e = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * kGroup + gl_LocalInvocationID.x;
   if (e >= p.elements) return;
   spec4 st = state[e];
   precise spec2 mean = st.xy;

@@ -7,7 +7,7 @@
 // Two real × complex multiply–adds (8 flops) give two frequencies where a complex one (8 flops) gives one, and
 // the tables are half as long.
 // Each lane owns a tile of kOpRows rows (ωy) × kOpCols columns (ωx ≤ 0); tiles of all realizations of the
-// batch are numbered consecutively, so only the last workgroup of a dispatch idles.
+// batch are numbered consecutively, so only the workgroups past the last tile idle.
 //
 // The tables are read as storage texel buffers (rgba32ui: 2 fp32 or 1 fp64 phasor per texel), in packs of 32
 // bytes (2 texels: 4 fp32 or 2 fp64 phasors). lavapipe (Mesa 22.3) turns every storage-buffer load inside a loop

@@ -41,8 +41,9 @@ void main() {
   // numbered consecutively (row = r·samples + i), so no workgroup idles because the table width is not a
   // multiple of its size.
   uint e = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * kGroup + gl_LocalInvocationID.x;
-  uint pairs = p.width / 2u, row = e / pairs, f = 2u * (e - row * pairs);
-  if (row >= p.realizations * p.samples) return;
+  uint pairs = p.width / 2u;
+  if (e >= p.realizations * p.samples * pairs) return;
+  uint row = e / pairs, f = 2u * (e - row * pairs);
   uint r = row / p.samples, i = row - r * p.samples;
   uint at = row * pairs + f / 2u;
   if (i >= p.points) {  // padding up to whole blocks of the outer product: adds exactly nothing
