@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -13,7 +12,7 @@
 #include <string>
 #include <utility>
 
-namespace fs = std::filesystem;
+#include "temp_dir.h"
 
 namespace stochspec {
 
@@ -36,19 +35,15 @@ struct Outcome {
   std::string out, err;
 };
 
-class CliTest : public ::testing::Test {
+class CliTest : public TempDirTest {
  protected:
-  // The temporary folder is `<prefix><test name>-<pid>` under the system's temporary directory.
-  explicit CliTest(std::string prefix = "stochspec-test-") : prefix_(std::move(prefix)) {}
+  explicit CliTest(std::string prefix = "stochspec-test-") : TempDirTest(std::move(prefix)) {}
 
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (prefix_ + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    TempDirTest::SetUp();
     fs::create_directories(dir_ / "logs");
     out_ = dir_ / "out";
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Runs `stochspec ARGS` with stdout and stderr captured in files outside the output folder.
   Outcome run(const std::string& args) const {
@@ -56,11 +51,6 @@ class CliTest : public ::testing::Test {
     const std::string command = quoted(STOCHSPEC_BINARY) + " " + args + " >" + quoted(o) + " 2>" + quoted(e);
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readAll(o), readAll(e)};
-  }
-
-  fs::path write(const std::string& name, const std::string& bytes) const {
-    std::ofstream(dir_ / name, std::ios::binary) << bytes;
-    return dir_ / name;
   }
 
   // Files (recursively) in the output folder; 0 when it does not exist.
@@ -88,10 +78,7 @@ class CliTest : public ::testing::Test {
   std::string outArg() const { return " --out " + quoted(out_); }
   std::string outArg(const std::string& sub) const { return " --out " + quoted(out_ / sub); }
 
-  fs::path dir_, out_;
-
- private:
-  std::string prefix_;
+  fs::path out_;
 };
 
 }  // namespace stochspec

@@ -2,7 +2,6 @@
 // that points the user at the offending line. (experiments/fig2.toml is checked in test_cli.cpp, which knows
 // the source folder.)
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,29 +9,13 @@
 
 #include "common/error.h"
 #include "io/experiment.h"
-
-namespace fs = std::filesystem;
+#include "temp_dir.h"
 
 namespace stochspec {
 namespace {
 
-class ExperimentTest : public ::testing::Test {
+class ExperimentTest : public TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ =
-        fs::temp_directory_path() / ("stochspec-test-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path;
-  }
-
   // Loads `text` and expects Error(code) whose message starts with "<file>:<line>:" for one of `lines`.
   std::string expectError(const std::string& text, Exit code, std::initializer_list<long> lines) const {
     const fs::path path = write("e.toml", text);
@@ -50,8 +33,6 @@ class ExperimentTest : public ::testing::Test {
     }
     return "";
   }
-
-  fs::path dir_;
 };
 
 TEST_F(ExperimentTest, ValidFile) {

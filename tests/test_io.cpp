@@ -4,7 +4,6 @@
 #include <ImfInputFile.h>
 #include <ImfStringAttribute.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -15,24 +14,13 @@
 #include "io/atomic_file.h"
 #include "io/points_file.h"
 #include "io/spectrum_files.h"
-
-namespace fs = std::filesystem;
+#include "temp_dir.h"
 
 namespace stochspec {
 namespace {
 
-// A fresh folder per test, removed afterwards.
-class IoTest : public ::testing::Test {
+class IoTest : public TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("stochspec-test-" + std::to_string(::getpid()) + "-" + info->test_suite_name() + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // Entries of the test folder, so a test can assert that a failure left nothing behind.
   std::size_t entries() const { return std::size_t(std::distance(fs::directory_iterator(dir_), {})); }
 
@@ -42,8 +30,6 @@ class IoTest : public ::testing::Test {
     std::ofstream(file) << "not a folder\n";
     return file;
   }
-
-  fs::path dir_;
 };
 
 std::string readAll(const fs::path& path) {

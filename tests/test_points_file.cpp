@@ -1,7 +1,6 @@
 // Point-set readers and writers: every format's round trip (bit for bit against the fixed point), the text
 // grammar, the wrap policy, several files, and each malformed file rejected with its exact file:position.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <array>
 #include <bit>
@@ -15,29 +14,12 @@
 
 #include "common/error.h"
 #include "io/points_file.h"
-
-namespace fs = std::filesystem;
+#include "temp_dir.h"
 
 namespace stochspec {
 namespace {
 
-class PointsFile : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("stochspec-test-" + std::to_string(::getpid()) + "-PointsFile-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& bytes) const {
-    std::ofstream(dir_ / name, std::ios::binary) << bytes;
-    return dir_ / name;
-  }
-
-  fs::path dir_;
-};
+using PointsFile = TempDirTest;
 
 // Little-endian bytes of a value, for hand-made binary files.
 template <class T>

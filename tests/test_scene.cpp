@@ -14,27 +14,15 @@
 #include "common/error.h"
 #include "io/png_file.h"
 #include "render/scene.h"
-
-namespace fs = std::filesystem;
+#include "temp_dir.h"
 
 namespace stochspec {
 namespace {
 
-class SceneTest : public ::testing::Test {
+class SceneTest : public TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ =
-        fs::temp_directory_path() / ("stochspec-scene-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string write(const std::string& name, const std::string& text) const {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
+    return TempDirTest::write(name, text).string();
   }
 
   // Loads `text` and expects Error(code) whose message starts with "<file>:<line>: " and contains `part`.
@@ -51,8 +39,6 @@ class SceneTest : public ::testing::Test {
       EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     }
   }
-
-  fs::path dir_;
 };
 
 // A minimal valid scene to which each bad case appends or prepends one mistake.

@@ -14,10 +14,9 @@
 
 #include "common/error.h"
 #include "io/spectrum_files.h"
+#include "temp_dir.h"
 #include "theory/jitter_theory.h"
 #include "theory/theory_experiment.h"
-
-namespace fs = std::filesystem;
 
 namespace stochspec {
 namespace {
@@ -233,18 +232,9 @@ TEST(JitterTheory, RadialTheoryColumnsAreRingMeansAndAppearInTheCsv) {
 
 // ---- experiment files ---------------------------------------------------------------------------------------
 
-class TheoryFiles : public ::testing::Test {
+class TheoryFiles : public TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("stochspec-theory-files-" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& text) const {
-    const fs::path p = dir_ / "t.toml";
-    std::ofstream(p) << text;
-    return p;
-  }
+  fs::path write(const std::string& text) const { return TempDirTest::write("t.toml", text); }
   // The message of the Error that loading `text` throws, or "" if it loads.
   std::string errorOf(const std::string& text, Exit expected) const {
     try {
@@ -255,7 +245,6 @@ class TheoryFiles : public ::testing::Test {
     }
     return "";
   }
-  fs::path dir_;
 };
 
 TEST_F(TheoryFiles, BadValuesAreUsageErrorsNamingTheLine) {
