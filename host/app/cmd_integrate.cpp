@@ -160,25 +160,21 @@ std::string csvHeader(vk::Context& ctx, const Config& c) {
 nlohmann::json manifestJson(vk::Context& ctx, const Config& c, double wallMs, double gpuMs, nlohmann::json outputs) {
   std::vector<std::string> integrands;
   for (IntegrandFamily f : c.integrands) integrands.push_back(integrandName(f));
-  return {{"tool", toolJson()},
-          {"command", commandLine()},
-          {"device", deviceJson(ctx.info)},
-          {"host", hostJson()},
-          {"experiment", c.name},
-          {"description", c.description},
-          {"config",
-           {{"kind", c.kind},
-            {"strategies", c.strategies},
-            {"integrands", integrands},
-            {"n", c.ns},
-            {"realizations_per_instance", c.m},
-            {"instances", c.instances},
-            {"seed", c.seed},
-            {"zone_k", c.params.zoneK},
-            {"betas", c.betas},
-            {"sigmas", c.sigmas}}},
-          {"timings", {{"wall_ms", wallMs}, {"device_submissions_ms", gpuMs}}},
-          {"outputs", outputs}};
+  return provenanceJson(&ctx.info, {{"experiment", c.name},
+                                    {"description", c.description},
+                                    {"config",
+                                     {{"kind", c.kind},
+                                      {"strategies", c.strategies},
+                                      {"integrands", integrands},
+                                      {"n", c.ns},
+                                      {"realizations_per_instance", c.m},
+                                      {"instances", c.instances},
+                                      {"seed", c.seed},
+                                      {"zone_k", c.params.zoneK},
+                                      {"betas", c.betas},
+                                      {"sigmas", c.sigmas}}},
+                                    {"timings", {{"wall_ms", wallMs}, {"device_submissions_ms", gpuMs}}},
+                                    {"outputs", outputs}});
 }
 
 void runPlot(const Config& c, const std::filesystem::path& outDir, const std::string& what) {

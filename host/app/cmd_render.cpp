@@ -156,32 +156,28 @@ RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& sce
   writeImageExr(out / (stem + ".exr"), img);
   writePng(out / (stem + ".png"), img.width, img.height, img.rgb);
   if (npy) writeNpyFloat32(out / (stem + ".npy"), img.rgb, {img.height, img.width, 3});
-  res.manifest = {{"tool", toolJson()},
-                  {"command", commandLine()},
-                  {"device", deviceJson(ctx.info)},
-                  {"host", hostJson()},
-                  {"scene",
-                   {{"file", scene.file},
-                    {"name", scene.name},
-                    {"width", img.width},
-                    {"height", img.height},
-                    {"light_samples", scene.lightSamples}}},
-                  {"strategy", parseSamplerKey(r.strategy).key},
-                  {"spp", r.spp},
-                  {"seed", r.seed},
-                  {"sampling", effectsJson(setup)},
-                  {"render_ms", res.gpu.milliseconds},
-                  {"render_ms_source", ctx.timestamps ? "device timestamps" : "unavailable"},
-                  {"reference", reference},
-                  {"mse", ref ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
-                  {"check",
-                   {{"against", "CPU twin (fp64), 8x8 pixels"},
-                    {"pixels", res.check.pixels},
-                    {"edge_flips", res.check.flips},
-                    {"mismatches", res.check.mismatches},
-                    {"max_abs_diff", res.check.maxDiff},
-                    {"passed", res.check.passed()}}},
-                  {"outputs", {stem + ".exr", stem + ".png"}}};
+  res.manifest = provenanceJson(&ctx.info, {{"scene",
+                                             {{"file", scene.file},
+                                              {"name", scene.name},
+                                              {"width", img.width},
+                                              {"height", img.height},
+                                              {"light_samples", scene.lightSamples}}},
+                                            {"strategy", parseSamplerKey(r.strategy).key},
+                                            {"spp", r.spp},
+                                            {"seed", r.seed},
+                                            {"sampling", effectsJson(setup)},
+                                            {"render_ms", res.gpu.milliseconds},
+                                            {"render_ms_source", ctx.timestamps ? "device timestamps" : "unavailable"},
+                                            {"reference", reference},
+                                            {"mse", ref ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
+                                            {"check",
+                                             {{"against", "CPU twin (fp64), 8x8 pixels"},
+                                              {"pixels", res.check.pixels},
+                                              {"edge_flips", res.check.flips},
+                                              {"mismatches", res.check.mismatches},
+                                              {"max_abs_diff", res.check.maxDiff},
+                                              {"passed", res.check.passed()}}},
+                                            {"outputs", {stem + ".exr", stem + ".png"}}});
   writeJsonFile(out / (stem + ".json"), res.manifest);
   return res;
 }
@@ -294,21 +290,17 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
         {{"effect", effectName(Effect(i))}, {"ms_with", all}, {"ms_without", without}, {"cost_ms", all - without}});
   }
   const RenderSetup setup = makeSetup(scene, base);
-  nlohmann::json summary = {
-      {"tool", toolJson()},
-      {"command", commandLine()},
-      {"device", deviceJson(ctx.info)},
-      {"host", hostJson()},
-      {"sheet", sheet.name},
-      {"title", sheet.title},
-      {"scene", scene.file},
-      {"resolution", {scene.camera.width, scene.camera.height}},
-      {"light_samples", scene.lightSamples},
-      {"sampling", effectsJson(setup)},
-      {"reference", {{"strategy", kReferenceStrategy}, {"spp", sheet.referenceSpp}}},
-      {"renders", rows},
-      {"effect_costs", {{"strategy", parseSamplerKey(c.strategy).key}, {"spp", c.spp}, {"effects", costs}}},
-      {"checks_passed", passed}};
+  nlohmann::json summary = provenanceJson(
+      &ctx.info, {{"sheet", sheet.name},
+                  {"title", sheet.title},
+                  {"scene", scene.file},
+                  {"resolution", {scene.camera.width, scene.camera.height}},
+                  {"light_samples", scene.lightSamples},
+                  {"sampling", effectsJson(setup)},
+                  {"reference", {{"strategy", kReferenceStrategy}, {"spp", sheet.referenceSpp}}},
+                  {"renders", rows},
+                  {"effect_costs", {{"strategy", parseSamplerKey(c.strategy).key}, {"spp", c.spp}, {"effects", costs}}},
+                  {"checks_passed", passed}});
   writeJsonFile(out / "summary.json", summary);
 
   std::ostringstream md;

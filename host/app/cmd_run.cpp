@@ -42,13 +42,9 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
                         {"spectrum_ms_per_realization", manifest["timings"]["spectrum_ms_per_realization"]},
                         {"check_passed", manifest["check"]["passed"]}});
       }
-      writeJsonFile(outDir / "experiment.json", {{"tool", toolJson()},
-                                                 {"command", commandLine()},
-                                                 {"experiment", ex.name},
-                                                 {"description", ex.description},
-                                                 {"device", deviceJson(ctx.info)},
-                                                 {"host", hostJson()},
-                                                 {"runs", runs}});
+      writeJsonFile(
+          outDir / "experiment.json",
+          provenanceJson(&ctx.info, {{"experiment", ex.name}, {"description", ex.description}, {"runs", runs}}));
       return passed ? 0 : int(Exit::checkFailed);
     });
     if (code != 0 || ex.plotScript.empty() || *noPlot) return code;

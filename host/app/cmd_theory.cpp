@@ -37,11 +37,10 @@ std::vector<std::string> csvComments(const TheoryExperiment& ex, const std::stri
 }
 
 nlohmann::json baseManifest(const TheoryExperiment& ex) {
-  return {{"tool", toolJson()},
-          {"command", commandLine()},
-          {"host", hostJson()},
-          {"experiment", {{"name", ex.name}, {"kind", ex.kind}, {"description", ex.description}, {"file", ex.file}}},
-          {"conventions", kConventions}};
+  return provenanceJson(
+      nullptr,
+      {{"experiment", {{"name", ex.name}, {"kind", ex.kind}, {"description", ex.description}, {"file", ex.file}}},
+       {"conventions", kConventions}});
 }
 
 // A float EXR of `width`×`height` pixels holding the named channels (row-major, one value per pixel).
@@ -83,10 +82,8 @@ int runFig4(vk::Context& ctx, const TheoryExperiment& ex, const fs::path& outDir
     passed = passed && check.passed;
     const std::vector<Fig4Ring> these = fig4Rings(result.stats, *jitterModel(run.spec, run.n), sigma);
     rings.insert(rings.end(), these.begin(), these.end());
-    double spectrumMs = 0;
-    for (const char* stage : kSpectrumStages) spectrumMs += result.gpuMs.count(stage) ? result.gpuMs.at(stage) : 0;
     runs.push_back({{"sampler", run.spec.key},
-                    {"spectrum_ms_per_realization", spectrumMs / ex.realizations},
+                    {"spectrum_ms_per_realization", result.spectrumMs() / ex.realizations},
                     {"check",
                      {{"passed", check.passed},
                       {"frequencies", check.frequencies},

@@ -37,12 +37,6 @@ struct ErrorStat {
   double rms() const { return count > 0 ? std::sqrt(sumSq / count) : 0.0; }
 };
 
-double spectrumMsPerRealization(const SpectrumResult& r, int m) {
-  double ms = 0;
-  for (const char* stage : kSpectrumStages) ms += r.gpuMs.count(stage) ? r.gpuMs.at(stage) : 0;
-  return ms / m;
-}
-
 // Frequencies for the error measurement: DC, the corners and edges (where a rounded phase is worst) and
 // seeded random ones; the fp64 direct sum over all of them costs F·N·M sin/cos pairs.
 std::vector<std::pair<int, int>> errorFrequencies(int k, std::uint32_t seed, int count) {
@@ -210,7 +204,7 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
       SpectrumResult last;
       for (int rep = 0; rep < options.repetitions; ++rep) {
         last = computeSpectrum(ctx, run, o);
-        times.push_back(spectrumMsPerRealization(last, w.realizations));
+        times.push_back(last.spectrumMs() / w.realizations);
         // Every mode and repetition draws the same points (same seed): the reference is computed once, from
         // all realizations of the first run that kept them.
         if (!ref) ref = referenceAt(last.points, options.k, options.seed, 512);
@@ -279,22 +273,21 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
   char date[32];
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return {{"context",
+  return {
+      {"context",
+       provenanceJson(
+           &ctx.info,
            {{"date", date},
-            {"command", commandLine()},
-            {"tool", toolJson()},
-            {"host", hostJson()},
             {"num_cpus", hostJson()["threads"]},
-            {"device", deviceJson(ctx.info)},
             {"peak_gflops", peak},
             {"peak_method", "fma_peak.comp: 8 independent vec4 a*b+c chains, best of 3 dispatches >= 300 ms"},
             {"error_reference", "fp64 direct sum on the CPU at 512 frequencies (DC, corners, edges, seeded random)"},
             {"flops_counted",
              "gflops: 8 N flops per frequency on the half plane (K^2/2), the direct complex sum; executed_gflops: the "
              "8 N (K/2+1)^2 multiplies and adds the outer product executes; both over the spectrum stage time"},
-            {"quick", options.quick}}},
-          {"benchmarks", rows},
-          {"hard_cases", hard}};
+            {"quick", options.quick}})},
+      {"benchmarks", rows},
+      {"hard_cases", hard}};
 }
 
 std::string benchMarkdown(const nlohmann::json& bench) {

@@ -28,6 +28,14 @@ nlohmann::json hostJson() {
   return {{"cpu", cpu}, {"threads", std::thread::hardware_concurrency()}};
 }
 
+nlohmann::json provenanceJson(const vk::DeviceInfo* device, nlohmann::json fields) {
+  fields["tool"] = toolJson();
+  fields["command"] = commandLine();
+  fields["host"] = hostJson();
+  if (device) fields["device"] = deviceJson(*device);
+  return fields;
+}
+
 void writeJsonFile(const std::filesystem::path& path, const nlohmann::json& json) {
   writeTextFile(path, json.dump(2) + "\n");
 }

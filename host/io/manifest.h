@@ -18,6 +18,9 @@ nlohmann::json toolJson();
 nlohmann::json deviceJson(const vk::DeviceInfo& device);
 // {"cpu", "threads"}: the machine the host ran on (for lavapipe, also the device's silicon).
 nlohmann::json hostJson();
+// `fields` plus what every results file records of where it came from: "tool", "command", "host" and, when a
+// device ran (device not null), "device".
+nlohmann::json provenanceJson(const vk::DeviceInfo* device, nlohmann::json fields);
 // "llvmpipe (LLVM 15.0.6, 256 bits)" → "llvmpipe-llvm-15.0.6-256-bits": a folder name per device.
 std::string deviceSlug(const std::string& name);
 // Pretty-printed, written atomically.

@@ -229,6 +229,12 @@ Precision parsePrecision(const std::string& name) {
   throw Error(Exit::usage, "unknown precision mode '" + name + "' (known: " + known + ")");
 }
 
+double SpectrumResult::spectrumMs() const {
+  double ms = 0;
+  for (const char* stage : kSpectrumStages) ms += gpuMs.count(stage) ? gpuMs.at(stage) : 0;
+  return ms;
+}
+
 double outerProductFlops(int n, int k) {
   const double half = k / 2 + 1;
   return 8.0 * n * half * half;

@@ -35,12 +35,18 @@ struct SpectrumOptions {
   std::function<void(int done, int total)> progress;
 };
 
+// Stages that make up the spectrum computation proper (the per-realization time reported everywhere).
+inline const char* const kSpectrumStages[] = {"phasors", "outer_product", "accumulate"};
+
 struct SpectrumResult {
   SpectrumStats stats;
   PointSet points;                      // realization 0, or all realizations with keepAllPoints
   std::map<std::string, double> gpuMs;  // per stage, summed over batches (timestamps)
   int batch = 0;
   double wallMs = 0;
+  // The spectrum computation proper (kSpectrumStages: not the sampler), over all realizations: the time
+  // reported everywhere, per realization.
+  double spectrumMs() const;
 };
 
 // Throws Error(Exit::usage) if the workload cannot be batched within the device limits.
@@ -52,8 +58,5 @@ SpectrumResult computeSpectrumOfPoints(vk::Context& ctx, const PointSet& points,
 // Multiplies and adds the outer product executes per realization (tiles' overhang not counted): two real ×
 // complex multiply–adds per point, ωy ∈ [−K/2, 0] and ωx ∈ [−K/2, 0], each giving S at ±ωx.
 double outerProductFlops(int n, int k);
-
-// Stages that make up the spectrum computation proper (the per-realization time reported everywhere).
-inline const char* const kSpectrumStages[] = {"phasors", "outer_product", "accumulate"};
 
 }  // namespace stochspec
