@@ -24,6 +24,13 @@ target_compile_definitions(stochspec_cli_tests PRIVATE STOCHSPEC_BINARY="$<TARGE
                            STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(stochspec_cli_tests stochspec)
 
+# Hostile input and interrupted runs, end to end through the binary: each case asserts the exit code, the
+# one-line message and that the output folder holds nothing new.
+stochspec_test(stochspec_robustness_tests "robustness;cli" test_robustness_input.cpp test_robustness_output.cpp)
+target_compile_definitions(stochspec_robustness_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>"
+                           STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(stochspec_robustness_tests stochspec)
+
 # Integration experiments (host/integrate): CPU twins and statistics, then the device stage.
 stochspec_test(stochspec_integrate_tests unit test_integrate.cpp)
 stochspec_test(stochspec_integrate_gpu_tests gpu test_integrate_gpu.cpp)

@@ -1,0 +1,2 @@
+// Robustness (input side): see tests/CMakeLists.txt.
+#include "cli_harness.h"

@@ -1,0 +1,2 @@
+// Robustness (output side): see tests/CMakeLists.txt.
+#include "cli_harness.h"
