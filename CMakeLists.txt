@@ -12,6 +12,9 @@ endif()
 option(STOCHSPEC_WERROR "Treat compiler warnings as errors" ON)
 option(STOCHSPEC_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
+# The CPU twins round every fp64 operation as the shaders do (host/common/exact_math.h): no fused multiply-adds.
+add_compile_options(-ffp-contract=off)
+
 include(cmake/warnings.cmake)
 include(cmake/shaders.cmake)
 
@@ -52,6 +55,7 @@ stochspec_add_shaders(stochspec_shaders
 
 add_library(stochspec_core STATIC
   host/common/rng.cpp
+  host/common/exact_math.cpp
   host/vk/context.cpp
   host/vk/buffer.cpp
   host/vk/program.cpp

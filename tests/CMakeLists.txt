@@ -16,13 +16,20 @@ function(stochspec_test name labels)
 endfunction()
 
 stochspec_test(stochspec_unit_tests unit test_stats.cpp test_io.cpp test_samplers.cpp test_reference.cpp
-               test_experiment.cpp test_sampler_properties.cpp test_points_file.cpp test_theory.cpp)
+               test_experiment.cpp test_sampler_properties.cpp test_points_file.cpp test_theory.cpp
+               test_exact_math.cpp)
 stochspec_test(stochspec_gpu_tests gpu test_gpu_spectrum.cpp test_theory_gpu.cpp)
 stochspec_test(stochspec_cli_tests cli test_cli.cpp test_cli_points.cpp test_theory_cli.cpp test_render_cli.cpp
                test_bench_cli.cpp)
 target_compile_definitions(stochspec_cli_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>"
                            STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(stochspec_cli_tests stochspec)
+
+# The same results on every llvmpipe code path (native, 128-bit vectors, SSE4.1 without AVX or FMA).
+stochspec_test(stochspec_cross_path_tests "gpu;cli;crosspath" test_cross_path.cpp)
+target_compile_definitions(stochspec_cross_path_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>"
+                           STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(stochspec_cross_path_tests stochspec)
 
 # Hostile input and interrupted runs, end to end through the binary: each case asserts the exit code, the
 # one-line message and that the output folder holds nothing new.

@@ -45,10 +45,11 @@ class CliTest : public TempDirTest {
     out_ = dir_ / "out";
   }
 
-  // Runs `stochspec ARGS` with stdout and stderr captured in files outside the output folder.
-  Outcome run(const std::string& args) const {
+  // Runs `stochspec ARGS` with stdout and stderr captured in files outside the output folder; `prefix` goes
+  // before the binary (e.g. "env VAR=value ").
+  Outcome run(const std::string& args, const std::string& prefix = "") const {
     const fs::path o = dir_ / "logs" / "stdout", e = dir_ / "logs" / "stderr";
-    const std::string command = quoted(STOCHSPEC_BINARY) + " " + args + " >" + quoted(o) + " 2>" + quoted(e);
+    const std::string command = prefix + quoted(STOCHSPEC_BINARY) + " " + args + " >" + quoted(o) + " 2>" + quoted(e);
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readAll(o), readAll(e)};
   }

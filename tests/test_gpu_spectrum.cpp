@@ -105,20 +105,6 @@ double maxPointDistance(const PointSet& a, const PointSet& b) {
   return worst;
 }
 
-// The tolerances host/spectrum/check.cpp allows samplers that use fp32 transcendentals on the device (Box–Muller,
-// the rotation of rotgrid); every other twin must agree bit for bit.
-double pointTolerance(const SamplerRun& run) {
-  switch (run.spec.family) {
-    case Family::gjitter:
-    case Family::ugjitter:
-      return 1e-5 * run.spec.sigma / std::max(1, gridSide(run.n)) + 0x1p-31;
-    case Family::rotgrid:
-      return 1e-6;
-    default:
-      return 0;
-  }
-}
-
 bool isAlias(int wx, int wy, int side) { return wx % side == 0 && wy % side == 0; }
 
 // ---- the device against the fp64 reference at every frequency ---------------------------------------------
@@ -143,11 +129,8 @@ TEST_P(GpuVsReference, PointsAndEveryFrequencyOfA512GridMatchTheFp64Reference) {
   ASSERT_EQ(res.points.realizations, m);
   const PointSet twin = generatePoints(run, 0, m);
   ASSERT_EQ(res.points.xy.size(), twin.xy.size());
-  if (pointTolerance(run) > 0)
-    EXPECT_LE(maxPointDistance(res.points, twin), pointTolerance(run));
-  else
-    EXPECT_TRUE(res.points.xy == twin.xy)
-        << "device points differ from the CPU twin (max distance " << maxPointDistance(res.points, twin) << ")";
+  EXPECT_TRUE(res.points.xy == twin.xy) << "device points differ from the CPU twin (max distance "
+                                        << maxPointDistance(res.points, twin) << ")";
 
   // The reference spectrum of the points the device used: this isolates the spectrum stage.
   const SpectrumStats ref = referenceStats(res.points, k);

@@ -56,7 +56,6 @@ nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out
                                  {"check",
                                   {{"passed", check.passed},
                                    {"points_max_diff", check.pointsMaxDiff},
-                                   {"points_tolerance", check.pointsTolerance},
                                    {"frequencies", check.frequencies},
                                    {"mean_max_abs_error", check.meanMaxError},
                                    {"periodogram_max_rel_error", check.periodogramMaxError},

@@ -2,8 +2,8 @@
 
 #include <bit>
 #include <cmath>
-#include <numbers>
 
+#include "common/exact_math.h"
 #include "common/rng.h"
 #include "samplers/poisson.h"
 #include "shared.h"
@@ -22,13 +22,6 @@ std::uint32_t centre(std::uint32_t i, std::uint32_t k) { return std::uint32_t((s
 
 // x + d on the torus, d rounded to fixed point (modulo 2³² is the wrap).
 std::uint32_t wrapAdd(std::uint32_t u, double d) { return std::uint32_t(std::int64_t(u) + std::llrint(d * 0x1p32)); }
-
-// Two independent N(0, 1) numbers from two uniform words (Box–Muller).
-std::pair<double, double> gaussianPair(std::uint32_t w0, std::uint32_t w1) {
-  const double radius = std::sqrt(-2.0 * std::log(openUnit(w0)));
-  const double angle = 2 * std::numbers::pi * double(std::int32_t(w1)) * 0x1p-32;
-  return {radius * std::cos(angle), radius * std::sin(angle)};
-}
 
 // Base-2 nested uniform (Owen) scramble by hashing (Burley 2020): on the bit-reversed value every step changes
 // a bit only as a function of less significant bits there, i.e. of the more significant digits of the value.
@@ -133,7 +126,7 @@ std::array<std::uint32_t, 2> stratifiedPoint(const SamplerSpec& spec, std::uint3
     case Family::jitter:
       return {inStratum(cx, w[0], k), inStratum(cy, w[1], k)};
     case Family::gjitter: {
-      const auto [gx, gy] = gaussianPair(w[0], w[1]);
+      const auto [gx, gy] = gaussianPair64(w[0], w[1]);
       return {wrapAdd(centre(cx, k), gx * g.jitter), wrapAdd(centre(cy, k), gy * g.jitter)};
     }
     case Family::bjitter: {  // uniform offset (2t − 1)·σ/k per axis, t = w·2⁻³²
@@ -142,15 +135,15 @@ std::array<std::uint32_t, 2> stratifiedPoint(const SamplerSpec& spec, std::uint3
               wrapAdd(centre(cy, k), double(2 * std::int64_t(w[1]) - (std::int64_t(1) << 32)) * scale)};
     }
     case Family::ugjitter: {  // β × one shift in [0, 1/k)² per realization, then Gaussian σ per sample
-      const auto [gx, gy] = gaussianPair(w[0], w[1]);
+      const auto [gx, gy] = gaussianPair64(w[0], w[1]);
       const double s = g.shift * 0x1p-32;
       return {wrapAdd(centre(cx, k), double(once[0]) * s + gx * g.jitter),
               wrapAdd(centre(cy, k), double(once[1]) * s + gy * g.jitter)};
     }
     default: {  // rotgrid: the grid centred on (½, ½), rotated by θ = 2π·once[2]·2⁻³², then shifted
-      const double theta = 2 * std::numbers::pi * double(std::int32_t(once[2])) * 0x1p-32;
-      const double a = (cx + 0.5) / k - 0.5, b = (cy + 0.5) / k - 0.5;
-      const double c = std::cos(theta), s = std::sin(theta);
+      const double a = double(std::int32_t(centre(cx, k) - 0x80000000u)) * 0x1p-32;  // relative to (½, ½)
+      const double b = double(std::int32_t(centre(cy, k) - 0x80000000u)) * 0x1p-32;
+      const auto [c, s] = cosSinTurns64(once[2]);
       return {wrapAdd(once[0] + 0x80000000u, c * a - s * b), wrapAdd(once[1] + 0x80000000u, s * a + c * b)};
     }
   }

@@ -12,24 +12,12 @@ namespace {
 
 double toroidalDistance(std::uint32_t a, std::uint32_t b) { return std::abs(double(std::int32_t(a - b))) * 0x1p-32; }
 
-// Realization 0 of the device's points against the twin's: integer and fp64 twins agree bit for bit.
+// Realization 0 of the device's points against the twin's: they agree bit for bit, every family on every device
+// (the device's fp64 offsets use only exactly rounded operations, shaders/common/exact_math.glsl).
 void checkPoints(const SamplerRun& run, const PointSet& twin, const PointSet& device, CheckResult& c) {
-  const int side = std::max(1, gridSide(run.n));
-  // Box–Muller (gjitter, ugjitter) and the rotation angle (rotgrid) use fp32 transcendentals on the device.
-  switch (run.spec.family) {
-    case Family::gjitter:
-    case Family::ugjitter:
-      c.pointsTolerance = 1e-5 * run.spec.sigma / side + 0x1p-31;
-      break;
-    case Family::rotgrid:
-      c.pointsTolerance = 1e-6;
-      break;
-    default:
-      c.pointsTolerance = 0;
-  }
   for (std::size_t i = 0; i < 2 * std::size_t(run.n); ++i)
     c.pointsMaxDiff = std::max(c.pointsMaxDiff, toroidalDistance(twin.xy[i], device.xy[i]));
-  if (c.pointsMaxDiff > c.pointsTolerance) c.failures.push_back("points differ from the CPU twin");
+  if (c.pointsMaxDiff > 0) c.failures.push_back("points differ from the CPU twin");
   c.passed = c.failures.empty();
 }
 

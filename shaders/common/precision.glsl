@@ -9,6 +9,9 @@
 #if defined(SS_TABLE64) || defined(SS_SPECTRUM64)
 #extension GL_EXT_shader_explicit_arithmetic_types_float64 : require
 #endif
+#ifdef SS_TABLE64
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#endif
 
 #ifdef SS_TABLE64
 #define table2 f64vec2

@@ -4,6 +4,7 @@
 // evaluate: f at the N points of each realization, summed in fp64 inside the workgroup; only the sums leave.
 // GLSL has no fp64 sin/cos/exp, so they are polynomials here after an exact or fp64 argument reduction.
 #include "integrate_shared.h"
+#include "exact_math.glsl"
 
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint kGroup = kIntegrateGroup;
@@ -20,7 +21,7 @@ const double kTwoPi = 6.283185307179586476925LF;
 // (cos 2πt, sin 2πt) for |t| ≤ ½: reduced to the nearest quarter turn, then Taylor series on |θ| ≤ π/4
 // (truncation < 1e-17).
 dvec2 cosSin2Pi(double t) {
-  double q = round(4.0LF * t);
+  double q = double(roundHalfEven(4.0LF * t));
   double theta = kTwoPi * (t - 0.25LF * q);
   double t2 = theta * theta;
   double c = 1.0LF, s = 1.0LF, term = 1.0LF;
@@ -44,7 +45,7 @@ dvec2 cosSin2Pi(double t) {
 // exp(x) for x ≤ 0: x = k ln 2 + r with |r| ≤ ln 2 / 2 (Cody–Waite split of ln 2), Taylor series on r.
 double expNegative(double x) {
   if (x < -700.0LF) return 0.0LF;
-  double k = round(x * 1.4426950408889634074LF);
+  double k = double(roundHalfEven(x * 1.4426950408889634074LF));
   double r = (x - k * 6.93147180369123816490e-01LF) - k * 1.90821492927058770002e-10LF;
   double sum = 1.0LF, term = 1.0LF;
   for (int i = 1; i <= 14; ++i) {
@@ -89,7 +90,7 @@ double evaluate(uvec2 u, uint base, inout uint covered) {
   if (p.family == kIntegrandZonePlate) {
     dvec2 d = x - dvec2(params[base + 1u], params[base + 2u]);
     double t = params[base] * dot(d, d);
-    return 0.5LF * (1.0LF + cosSin2Pi(t - round(t)).x);
+    return 0.5LF * (1.0LF + cosSin2Pi(t - double(roundHalfEven(t))).x);
   }
   if (p.family == kIntegrandTrig) {
     uint terms = uint(params[base]);

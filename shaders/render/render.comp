@@ -10,6 +10,7 @@
 #include "rng.glsl"
 #include "fixed_point.glsl"
 #include "phase.glsl"
+#include "exact_math.glsl"
 #include "owen.glsl"
 #include "../samplers/stratified_point.glsl"
 #include "../samplers/sequence_point.glsl"
@@ -43,21 +44,20 @@ uvec2 domainPoint(uint d, uint realization, uint e) {
   return pool[D.poolFirst + set * D.strategy.n + j];
 }
 
+// v/|v| from a correctly rounded sqrt and division: the driver's normalize (an approximate reciprocal square
+// root and a Newton step on llvmpipe) gives different last bits on different CPUs.
+vec3 unitVector(vec3 v) { return v / sqrt(dot(v, v)); }
+
 vec2 unit2(uvec2 u) { return vec2(u) * 2.3283064365386963e-10; }
 
 // Shirley–Chiu concentric map of the unit square onto the unit disc: keeps strata compact.
 vec2 concentric(vec2 u) {
   vec2 o = 2.0 * u - 1.0;
   if (o.x == 0.0 && o.y == 0.0) return vec2(0.0);
-  float r, theta;
-  if (abs(o.x) > abs(o.y)) {
-    r = o.x;
-    theta = 0.25 * kPi * (o.y / o.x);
-  } else {
-    r = o.y;
-    theta = 0.5 * kPi - 0.25 * kPi * (o.x / o.y);
-  }
-  return r * vec2(cos(theta), sin(theta));
+  // θ = π/4·(o.y/o.x), or π/2 − π/4·(o.x/o.y): our own polynomial on |θ| ≤ π/4, since the driver's cos and sin
+  // differ between CPUs in the last bits.
+  if (abs(o.x) > abs(o.y)) return o.x * cosSinQuarter(0.25 * kPi * (o.y / o.x));
+  return o.y * cosSinQuarter(0.25 * kPi * (o.x / o.y)).yx;
 }
 
 vec3 shapeOrigin(GpuShape s, float dt) {
@@ -191,7 +191,7 @@ vec3 radiance(vec3 o, vec3 d, float dt, uint lightRealization) {
   }
   GpuShape s = shapes[nearest];
   vec3 x = o + tMax * d;
-  n = normalize(hitN);
+  n = unitVector(hitN);
   if (dot(n, d) > 0.0) n = -n;
   vec3 albedo = vec3(s.albedoR, s.albedoG, s.albedoB);
   return vec3(s.emitR, s.emitG, s.emitB) + albedo / kPi * direct(x, n, dt, lightRealization);
@@ -211,10 +211,10 @@ void main() {
   vec3 origin = pos;
   if (kDefocus) {
     vec2 l = p.aperture * concentric(unit2(domainPoint(kDomainLens, pixel, e)));
-    origin = pos + l.x * normalize(right) + l.y * normalize(up);
+    origin = pos + l.x * unitVector(right) + l.y * unitVector(up);
     dir = pos + p.focusDistance * dir - origin;
   }
   float dt = kMotion ? p.shutterLength * unit2(domainPoint(kDomainTime, pixel, e)).x : 0.0;
-  vec3 value = radiance(origin, normalize(dir), dt, pixel * p.spp + e);
+  vec3 value = radiance(origin, unitVector(dir), dt, pixel * p.spp + e);
   for (uint c = 0u; c < 3u; ++c) image[3u * pixel + c] = (e == 0u ? 0.0 : image[3u * pixel + c]) + value[c];
 }

@@ -6,7 +6,7 @@
 #include "shared.h"
 #include "rng.glsl"
 #include "fixed_point.glsl"
-#include "phase.glsl"
+#include "exact_math.glsl"
 #include "stratified_point.glsl"
 
 layout(local_size_x_id = 0) in;
