@@ -95,6 +95,41 @@ TEST_F(IoTest, AtomicFileTempNamesAreUnique) {
   EXPECT_NE(a.tempPath(), b.tempPath());
 }
 
+// The files of an open set appear only at commit; a commit that fails part way puts back what it had replaced;
+// closing without a commit removes the set's files and the folders it created.
+TEST_F(IoTest, OutputSetCommitsAllOrNothing) {
+  const fs::path a = dir_ / "a.txt", b = dir_ / "b.txt";
+  std::ofstream(a) << "old";
+  {
+    OutputSet set;
+    writeTextFile(a, "new");
+    writeTextFile(b, "new");
+    EXPECT_EQ(readAll(a), "old");
+    EXPECT_FALSE(fs::exists(b));
+    fs::create_directory(b);  // after b was written: the commit replaces a, then fails on b
+    expectError(Exit::output, [] { commitOutputs(); });
+    EXPECT_EQ(readAll(a), "old");
+  }
+  EXPECT_EQ(entries(), 2u);  // a and the folder b: no temporary, no kept copy
+  fs::remove(b);
+  {
+    OutputSet set;
+    ensureWritableDir(dir_ / "new" / "sub");
+    writeTextFile(dir_ / "new" / "sub" / "c.txt", "new");
+    writeTextFile(a, "new");
+  }
+  EXPECT_EQ(readAll(a), "old");
+  EXPECT_EQ(entries(), 1u);
+  {
+    OutputSet set;
+    writeTextFile(a, "first");
+    writeTextFile(a, "second");  // the last write of a target wins
+    commitOutputs();
+  }
+  EXPECT_EQ(readAll(a), "second");
+  EXPECT_EQ(entries(), 1u);
+}
+
 TEST_F(IoTest, WriteTextFile) {
   writeTextFile(dir_ / "a.txt", "hello\n");
   EXPECT_EQ(readAll(dir_ / "a.txt"), "hello\n");

@@ -117,6 +117,7 @@ Reference referenceImage(GpuRenderer& renderer, const Scene& scene, const Render
     throw Error(Exit::checkFailed, "the reference image disagrees with its CPU twin");
   ensureWritableDir(ref.file.parent_path());
   writeImageExr(ref.file, ref.image);
+  commitOutputs();  // a cache, valid whatever becomes of this run (nothing else is written yet)
   return ref;
 }
 

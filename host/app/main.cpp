@@ -4,10 +4,12 @@
 
 #include "app/commands.h"
 #include "common/error.h"
+#include "io/atomic_file.h"
 #include "io/manifest.h"
 
 int main(int argc, char** argv) {
   using namespace stochspec;
+  installSignalCleanup();
   setCommandLine(argc, argv);
   CLI::App app{"stochspec " STOCHSPEC_VERSION ": spectral statistics of stochastic sampling (Subr & Kautz 2013)"};
   app.require_subcommand(1);
@@ -37,7 +39,13 @@ int main(int argc, char** argv) {
   }
   try {
     for (const auto& [sub, run] : commands)
-      if (sub->parsed()) return run();
+      if (sub->parsed()) {
+        OutputSet outputs;  // what the verb writes appears when it is done, all of it, or not at all
+        const int code = run();
+        // A failed check keeps its outputs: the manifests say what failed.
+        if (code == int(Exit::ok) || code == int(Exit::checkFailed)) commitOutputs();
+        return code;
+      }
   } catch (const Error& e) {
     std::fprintf(stderr, "stochspec: %s\n", e.what());
     return int(e.code());

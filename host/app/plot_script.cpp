@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "common/error.h"
+#include "io/atomic_file.h"
 
 namespace stochspec {
 namespace {
@@ -24,6 +25,7 @@ std::string pythonInterpreter() {
 }  // namespace
 
 void runPlotScript(const std::filesystem::path& script, const std::vector<std::string>& args) {
+  commitOutputs();  // the script reads the data files, and exit code 7 means that they are written
   std::string command = quoted(pythonInterpreter()) + " " + quoted(script.string());
   for (const std::string& a : args) command += " " + quoted(a);
   const int status = std::system(command.c_str());
