@@ -5,6 +5,7 @@ Usage: plot_pareto.py OUT.png BENCH.json
 """
 import json
 import os
+import signal
 import sys
 
 import matplotlib
@@ -39,8 +40,15 @@ def main():
     fig.text(0.01, 0.01, f'command: {c["command"]}  ({c["date"]})', fontsize=6, family="monospace")
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     tmp = f"{out}.tmp-{os.getpid()}"
-    fig.savefig(tmp, format="png", dpi=120)
-    os.replace(tmp, out)
+    for sig in (signal.SIGTERM, signal.SIGHUP):  # exit through `finally` rather than on the spot (SIGINT already does)
+        if signal.getsignal(sig) is not signal.SIG_IGN:
+            signal.signal(sig, lambda number, frame: sys.exit(128 + number))
+    try:
+        fig.savefig(tmp, format="png", dpi=120)
+        os.replace(tmp, out)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
 
 
 if __name__ == "__main__":

@@ -9,7 +9,6 @@ RUN_DIR holds, per run, <stem>.points.txt (UTK text, realization 0) and <stem>.s
 """
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 
@@ -18,6 +17,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import plot_radial  # noqa: E402  (its atomic save_figure; lives beside this script)
 
 # log10 colour ranges: white noise is 1 (0 in log10) for the periodogram and the variance; the expected
 # spectrum's amplitude of M realizations of noise sits near 1/sqrt(N M), aliases of a lattice at 1.
@@ -90,13 +92,7 @@ def main():
     fig.text(0.01, 0.003, footer, fontsize=6, family="monospace", va="bottom")
     fig.tight_layout(rect=(0, 0.02, 1, 0.985))
 
-    tmp = args.out.with_name(f"{args.out.name}.tmp-{os.getpid()}")
-    try:
-        fig.savefig(tmp, format="png", dpi=80)
-        os.replace(tmp, args.out)
-    except (OSError, ValueError) as e:
-        tmp.unlink(missing_ok=True)
-        fail(f"cannot write {args.out}: {e}")
+    plot_radial.save_figure(fig, args.out, 80, fail)
 
 
 if __name__ == "__main__":

@@ -12,12 +12,16 @@ fig10  reads fig10.csv (strategy,beta,sigma,bias,bias_se,variance) and draws bia
 
 import argparse
 import sys
+from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")  # headless: CI and the GPU machines have no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import plot_radial  # noqa: E402  (its atomic save_figure; lives beside this script)
 
 PANEL_N = 256
 
@@ -69,7 +73,7 @@ def fig5(rows, out, title):
     axes[0][-1].legend(fontsize=7, loc="best")
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    plot_radial.save_figure(fig, out, 110, fail)
 
 
 def fig10(rows, out, title):
@@ -93,7 +97,7 @@ def fig10(rows, out, title):
         ax.set_title(label + (f" (gray: {ref[0]['strategy']})" if ref else ""))
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    plot_radial.save_figure(fig, out, 110, fail)
 
 
 def main():

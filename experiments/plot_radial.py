@@ -13,6 +13,7 @@ drawn dashed in the run's colour over panels (b) and (c).
 import argparse
 import json
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -76,15 +77,20 @@ def read_radial(path):
 
 def save_figure(fig, out, dpi, fail=fail):
     """Writes `fig` to `out` (format from its suffix, PNG by default), atomically like every stochspec output: a
-    temp name beside the target, then rename."""
+    temp name beside the target, then rename. The temp name goes however the script ends, interrupted included."""
+    out = Path(out)
     tmp = out.with_name(f"{out.name}.tmp-{os.getpid()}")
     fmt = out.suffix[1:].lower() or "png"
+    for sig in (signal.SIGTERM, signal.SIGHUP):  # exit through `finally` rather than on the spot (SIGINT already does)
+        if signal.getsignal(sig) is not signal.SIG_IGN:
+            signal.signal(sig, lambda number, frame: sys.exit(128 + number))
     try:
         fig.savefig(tmp, format=fmt, dpi=dpi)
         os.replace(tmp, out)
     except (OSError, ValueError) as e:
-        tmp.unlink(missing_ok=True)
         fail(f"cannot write {out}: {e}")
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def main():

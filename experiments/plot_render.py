@@ -10,7 +10,6 @@ Writes beside SUMMARY_JSON:
 """
 
 import json
-import os
 import sys
 from pathlib import Path
 
@@ -19,6 +18,9 @@ import matplotlib
 matplotlib.use("Agg")  # headless: CI and the GPU machines have no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import plot_radial  # noqa: E402  (its atomic save_figure; lives beside this script)
 
 MARKERS = ["o", "s", "^", "D", "v", "P", "X"]
 
@@ -33,13 +35,7 @@ def srgb(linear):
 
 
 def save(fig, out, dpi):
-    tmp = out.with_name(f"{out.name}.tmp-{os.getpid()}")
-    try:
-        fig.savefig(tmp, format="png", dpi=dpi)
-        os.replace(tmp, out)
-    except (OSError, ValueError) as e:
-        tmp.unlink(missing_ok=True)
-        fail(f"cannot write {out}: {e}")
+    plot_radial.save_figure(fig, out, dpi, fail)
     plt.close(fig)
 
 

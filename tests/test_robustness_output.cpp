@@ -52,7 +52,8 @@ class RobustnessOutput : public CliTest {
     return quoted((fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / name).string());
   }
 
-  // Starts `stochspec args…` with stdout and stderr in logs/, the cleanup signals at their defaults.
+  // Starts `stochspec args…` with stdout and stderr in logs/, the cleanup signals at their defaults, in a process
+  // group of its own (as a shell's job), so that a signal can reach its plot script too.
   pid_t start(const std::vector<std::string>& args) const {
     std::vector<std::string> argv = {STOCHSPEC_BINARY};
     argv.insert(argv.end(), args.begin(), args.end());
@@ -71,7 +72,8 @@ class RobustnessOutput : public CliTest {
     sigemptyset(&none);
     posix_spawnattr_setsigdefault(&attr, &defaults);  // even under nohup or a shell that ignores SIGINT
     posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+    posix_spawnattr_setpgroup(&attr, 0);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
     pid_t pid = -1;
     const int err = posix_spawn(&pid, STOCHSPEC_BINARY, &files, &attr, cargv.data(), environ);
     posix_spawn_file_actions_destroy(&files);
@@ -191,6 +193,30 @@ TEST_P(InterruptedPoints, LeaveNothingNew) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, InterruptedPoints, ::testing::Values(SIGTERM, SIGINT),
+                         [](const auto& p) { return p.param == SIGTERM ? "SIGTERM" : "SIGINT"; });
+
+// The same while the plot script writes its figure, the signal sent to the job as a terminal or `timeout` does:
+// the data files were written before the script started and stay (as with exit code 7); the figure's temporary
+// goes, and the code is still 128 + signal.
+class InterruptedPlot : public RobustnessOutput, public ::testing::WithParamInterface<int> {};
+
+TEST_P(InterruptedPlot, KeepsTheDataFilesOnly) {
+  const int sig = GetParam();
+  const pid_t pid = start(
+      {"theory", (fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig11.toml").string(), "--out", out_.string()});
+  ASSERT_GT(pid, 0);
+  const bool started = waitFor([&] { return writing(out_ / "fig11.png"); }, 120s);
+  ::kill(-pid, sig);
+  const int code = exitCode(pid, 30s);
+  ASSERT_TRUE(started) << "the plot script never started writing";
+  EXPECT_EQ(code, 128 + sig) << readAll(dir_ / "logs" / "stderr");
+  EXPECT_TRUE(fs::is_regular_file(out_ / "fig11.csv"));
+  EXPECT_TRUE(fs::is_regular_file(out_ / "fig11.json"));
+  EXPECT_TRUE(waitFor([&] { return temporaries().empty(); }, 10s)) << temporaries().front();
+  EXPECT_EQ(outputFiles(), 2u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, InterruptedPlot, ::testing::Values(SIGTERM, SIGINT),
                          [](const auto& p) { return p.param == SIGTERM ? "SIGTERM" : "SIGINT"; });
 
 // SIGHUP while `spectrum` computes (its output folder exists, nothing is written yet): the folder it created goes.

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 
 #include "common/error.h"
@@ -29,6 +30,8 @@ void runPlotScript(const std::filesystem::path& script, const std::vector<std::s
   std::string command = quoted(pythonInterpreter()) + " " + quoted(script.string());
   for (const std::string& a : args) command += " " + quoted(a);
   const int status = std::system(command.c_str());
+  // Ctrl-C reaches the script too, while system() ignores it here: an interrupted run, not a failed plot.
+  if (WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) std::raise(SIGINT);
   if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw Error(Exit::plot, "plot script failed (" + command + "); the data files are written");
 }
