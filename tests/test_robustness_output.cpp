@@ -157,6 +157,17 @@ TEST_F(RobustnessOutput, RerunKeepsOtherFilesAndFailedRerunKeepsOldResults) {
   EXPECT_NE(second.at("jitter.exr"), first.at("jitter.exr"));
 }
 
+// `render`'s reference image is a cache: once finished it stays, though the render after it fails.
+TEST_F(RobustnessOutput, FailedRenderKeepsItsFinishedReference) {
+  fs::create_directories(out_ / "fig7-defocus-jitter-1spp.json");
+  const Outcome r = run("render " + experiment("scenes/fig7-defocus.toml") + " --spp 1 --reference-spp 4" + outArg());
+  EXPECT_EQ(r.code, 4) << r.err;
+  const auto files = snapshot();
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_EQ(files.begin()->first.rfind("reference/fig7-defocus-", 0), 0u) << files.begin()->first;
+  EXPECT_EQ(temporaries(), std::vector<std::string>{});
+}
+
 // Exit code 7 keeps its documented meaning: the data files are written, then the plot script fails.
 TEST_F(RobustnessOutput, PlotFailureKeepsTheDataFiles) {
   ::setenv("STOCHSPEC_PYTHON", "false", 1);

@@ -172,7 +172,7 @@ void commitOutputs() {
     }
     if (err == 0 && ::rename(s.temp.c_str(), s.target.c_str()) != 0) err = errno;
     if (err != 0) {
-      for (std::size_t j = i + 1; j-- > 0;) {  // newest first, so a target written twice gets its first file back
+      for (std::size_t j = i + 1; j-- > 0;) {  // newest first: a target written twice ends as it was
         if (!kept[j].empty())
           ::rename(kept[j].c_str(), staged[j].target.c_str());
         else if (j < i)
