@@ -90,11 +90,12 @@ class RobustnessOutput : public CliTest {
     return ready();
   }
 
-  // The exit code of `pid` within `limit`, else -1 (killed, and reaped); a death by signal is -signal.
+  // The exit code of `pid` within `limit`, else -1 (its process group killed, it reaped); a death by signal is
+  // -signal.
   static int exitCode(pid_t pid, std::chrono::milliseconds limit) {
     int status = 0;
     if (!waitFor([&] { return ::waitpid(pid, &status, WNOHANG) == pid; }, limit)) {
-      ::kill(pid, SIGKILL);
+      ::kill(-pid, SIGKILL);
       ::waitpid(pid, &status, 0);
       return -1;
     }
