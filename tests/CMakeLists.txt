@@ -11,7 +11,12 @@ function(stochspec_test name labels)
   if(labels STREQUAL "unit")
     gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
   else()
-    gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" ENVIRONMENT STOCHSPEC_VALIDATION=1 DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} PROPERTIES ENVIRONMENT STOCHSPEC_VALIDATION=1 DISCOVERY_TIMEOUT 60)
+    # Labels go on after discovery, on the list of tests it names: gtest_discover_tests flattens a list in
+    # PROPERTIES, so "robustness;cli" would become one label and a stray property that swallows ENVIRONMENT.
+    set(script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    file(WRITE "${script}" "set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${script}")
   endif()
 endfunction()
 
