@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -100,6 +101,21 @@ class RobustnessOutput : public CliTest {
       return -1;
     }
     return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  }
+
+  // Starts `stochspec args…`, sends `sig` to its process group (as a terminal or `timeout` does) once `ready`
+  // holds, and returns its exit code; nothing when it ended first, or `ready` did not hold within 120 s.
+  std::optional<int> interrupt(const std::vector<std::string>& args, const std::function<bool()>& ready,
+                               int sig) const {
+    const pid_t pid = start(args);
+    if (pid <= 0) return std::nullopt;
+    int status = 0;
+    bool ended = false;
+    const bool seen = waitFor([&] { return ready() || (ended = ::waitpid(pid, &status, WNOHANG) == pid); }, 120s);
+    if (ended) return std::nullopt;
+    ::kill(-pid, sig);
+    const int code = exitCode(pid, 30s);
+    return seen ? std::optional<int>(code) : std::nullopt;
   }
 
   // A temporary of `target` that has bytes in it: the run is writing.
@@ -192,13 +208,11 @@ TEST_P(InterruptedPoints, LeaveNothingNew) {
   std::ofstream(out_ / "earlier.txt") << "an earlier result";
   const auto before = snapshot();
   const fs::path target = out_ / "x.txt";
-  const pid_t pid = start({"points", "-s", "random", "-n", "65536", "-m", "200", "-o", target.string()});
-  ASSERT_GT(pid, 0);
-  const bool started = waitFor([&] { return writing(target); }, 120s);
-  ::kill(pid, sig);
-  const int code = exitCode(pid, 30s);
-  ASSERT_TRUE(started) << "no temporary of " << target << " appeared";
-  EXPECT_EQ(code, 128 + sig) << readAll(dir_ / "logs" / "stderr");
+  const auto code = interrupt(
+      {"points", "-s", "random", "-n", "65536", "-m", "200", "-o", target.string()}, [&] { return writing(target); },
+      sig);
+  ASSERT_TRUE(code) << "no temporary of " << target << " appeared while it ran";
+  EXPECT_EQ(*code, 128 + sig) << readAll(dir_ / "logs" / "stderr");
   EXPECT_NE(readAll(dir_ / "logs" / "stderr").find("stochspec: interrupted"), std::string::npos);
   EXPECT_TRUE(snapshot() == before);
   EXPECT_EQ(temporaries(), std::vector<std::string>{});
@@ -214,14 +228,15 @@ class InterruptedPlot : public RobustnessOutput, public ::testing::WithParamInte
 
 TEST_P(InterruptedPlot, KeepsTheDataFilesOnly) {
   const int sig = GetParam();
-  const pid_t pid = start(
-      {"theory", (fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig11.toml").string(), "--out", out_.string()});
-  ASSERT_GT(pid, 0);
-  const bool started = waitFor([&] { return writing(out_ / "fig11.png"); }, 120s);
-  ::kill(-pid, sig);
-  const int code = exitCode(pid, 30s);
-  ASSERT_TRUE(started) << "the plot script never started writing";
-  EXPECT_EQ(code, 128 + sig) << readAll(dir_ / "logs" / "stderr");
+  std::optional<int> code;
+  for (int attempt = 0; attempt < 3 && !code; ++attempt) {  // the figure's temporary lives a fraction of a second
+    fs::remove_all(out_);
+    code = interrupt(
+        {"theory", (fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig11.toml").string(), "--out", out_.string()},
+        [&] { return writing(out_ / "fig11.png"); }, sig);
+  }
+  ASSERT_TRUE(code) << "the plot script was never seen writing";
+  EXPECT_EQ(*code, 128 + sig) << readAll(dir_ / "logs" / "stderr");
   EXPECT_TRUE(fs::is_regular_file(out_ / "fig11.csv"));
   EXPECT_TRUE(fs::is_regular_file(out_ / "fig11.json"));
   EXPECT_TRUE(waitFor([&] { return temporaries().empty(); }, 10s)) << temporaries().front();
@@ -233,14 +248,11 @@ INSTANTIATE_TEST_SUITE_P(Signals, InterruptedPlot, ::testing::Values(SIGTERM, SI
 
 // SIGHUP while `spectrum` computes (its output folder exists, nothing is written yet): the folder it created goes.
 TEST_F(RobustnessOutput, InterruptedSpectrumRemovesTheFolderItCreated) {
-  const pid_t pid =
-      start({"spectrum", "-s", "random", "-n", "4096", "-m", "200", "-r", "256", "--out", (out_ / "new").string()});
-  ASSERT_GT(pid, 0);
-  const bool started = waitFor([&] { return fs::exists(out_ / "new"); }, 60s);
-  ::kill(pid, SIGHUP);
-  const int code = exitCode(pid, 30s);
-  ASSERT_TRUE(started) << "the output folder never appeared";
-  EXPECT_EQ(code, 128 + SIGHUP) << readAll(dir_ / "logs" / "stderr");
+  const auto code = interrupt(
+      {"spectrum", "-s", "random", "-n", "4096", "-m", "200", "-r", "256", "--out", (out_ / "new").string()},
+      [&] { return fs::exists(out_ / "new"); }, SIGHUP);
+  ASSERT_TRUE(code) << "the output folder never appeared while it ran";
+  EXPECT_EQ(*code, 128 + SIGHUP) << readAll(dir_ / "logs" / "stderr");
   EXPECT_FALSE(fs::exists(out_));
 }
 
