@@ -28,9 +28,9 @@ struct Staged {
   std::string temp, target;
 };
 
-// What this process has on disk that no run has finished. The signal handler reads it, so it changes only with
-// the cleanup signals blocked (SignalsHeld) and the handler runs only on the main thread: it never sees it half
-// changed. Never destroyed, so a signal during exit finds it intact.
+// What this process has on disk that no run has finished. Only the main thread writes files and changes it, with
+// the cleanup signals blocked (SignalsHeld), and the handler runs only on the main thread, so it never sees it
+// half changed. Never destroyed, so a signal during exit finds it intact.
 struct InFlight {
   std::vector<std::string> temps;  // every temporary file that may exist now
   std::vector<std::string> dirs;   // folders the open set created, outermost first
