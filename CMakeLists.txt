@@ -52,6 +52,7 @@ stochspec_add_shaders(stochspec_shaders
 
 add_library(stochspec_core STATIC
   host/common/rng.cpp
+  host/common/limits.cpp
   host/vk/context.cpp
   host/vk/buffer.cpp
   host/vk/program.cpp
@@ -90,6 +91,8 @@ add_library(stochspec_core STATIC
 add_dependencies(stochspec_core stochspec_git_commit)
 target_include_directories(stochspec_core PUBLIC host shaders/common)
 target_compile_definitions(stochspec_core PUBLIC STOCHSPEC_VERSION="${PROJECT_VERSION}")
+# Experiment files choose plot scripts by name from here (io/experiment.h, suitePlotScript).
+target_compile_definitions(stochspec_core PRIVATE STOCHSPEC_EXPERIMENTS_DIR="${CMAKE_SOURCE_DIR}/experiments")
 target_link_libraries(stochspec_core PUBLIC stochspec_shaders Vulkan::Vulkan glm::glm OpenEXR::OpenEXR
   CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG)
 stochspec_warnings(stochspec_core)
@@ -102,6 +105,7 @@ add_executable(stochspec
   host/app/cmd_run.cpp
   host/app/cmd_bench.cpp
   host/app/plot_script.cpp
+  host/app/options.cpp
   host/app/cmd_analyze.cpp
   host/app/cmd_points.cpp
   host/app/cmd_theory.cpp

@@ -1,5 +1,6 @@
 // `stochspec analyze FILE…`: the spectrum of the user's own point sets, written like `spectrum`'s.
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/progress.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
@@ -16,13 +17,16 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
   auto wrap = std::make_shared<bool>(false);
   auto out = std::make_shared<std::string>("results/analyze"), stem = std::make_shared<std::string>();
   cmd->add_option("files", *files, "Point files; their realizations are analyzed together (all of the same N)")
-      ->required();
-  cmd->add_option("-r,--resolution", *k, "Frequency grid K×K (even)")->capture_default_str();
+      ->required()
+      ->check(nonEmptyPath("a point file name"));
+  cmd->add_option("-r,--resolution", *k, "Frequency grid K×K (even)")
+      ->check(inBound(kGridBound))
+      ->capture_default_str();
   cmd->add_option("--format", *format,
                   "auto (from the extension), utk, utk-bin, psa, or raw (float32 pairs: PSA .rps, pbrt)")
       ->capture_default_str();
   cmd->add_flag("--wrap", *wrap, "Take coordinates modulo 1 (1.0 → 0) instead of rejecting those outside [0, 1)");
-  cmd->add_option("--out", *out, "Output folder")->capture_default_str();
+  addOutOption(cmd, out, "Output folder")->capture_default_str();
   cmd->add_option("--stem", *stem, "Output file name without extension (default: the first file's)");
   return [=, &global] {
     validateGrid(*k, 1);
@@ -31,8 +35,7 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
     SpectrumOutputs outputs;
     outputs.outDir = *out;
     outputs.stem = stem->empty() ? paths.front().stem().string() : *stem;
-    if (outputs.stem.empty() || outputs.stem.find('/') != std::string::npos)
-      throw Error(Exit::usage, "the output stem must be a file name without folders (got '" + outputs.stem + "')");
+    checkFileName("the output stem (--stem)", outputs.stem);
     outputs.label = outputs.stem;
 
     // Everything is read and validated before the device is touched.

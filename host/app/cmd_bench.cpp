@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/plot_script.h"
 #include "bench/bench.h"
 #include "common/error.h"
@@ -16,11 +17,12 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
   auto json = std::make_shared<std::string>();
   auto reps = std::make_shared<int>(3);
   cmd->add_flag("--quick", *quick, "Reduced workloads (under a minute on lavapipe)");
-  cmd->add_option("--out", *out, "Output folder (default results/bench/<device>)");
-  cmd->add_option("--json", *json, "Also write the JSON to FILE");
-  cmd->add_option("--repetitions", *reps, "Timed repetitions per row (median)")->capture_default_str();
+  addOutOption(cmd, out, "Output folder (default results/bench/<device>)");
+  cmd->add_option("--json", *json, "Also write the JSON to FILE")->check(nonEmptyPath("the JSON file"));
+  cmd->add_option("--repetitions", *reps, "Timed repetitions per row (median)")
+      ->check(inBound({"the number of repetitions", 1, 1000}))
+      ->capture_default_str();
   return [=, &global] {
-    if (*reps < 1) throw Error(Exit::usage, "--repetitions must be ≥ 1");
     return withContext(global, [&](vk::Context& ctx) {
       const std::filesystem::path dir = out->empty()
                                             ? std::filesystem::path("results/bench") / deviceSlug(ctx.info.name)

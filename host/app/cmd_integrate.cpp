@@ -17,13 +17,16 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/plot_script.h"
 #include "common/error.h"
+#include "common/limits.h"
 #include "integrate/convergence.h"
 #include "integrate/gpu_integrate.h"
 #include "integrate/integrands.h"
 #include "integrate/predict.h"
 #include "io/atomic_file.h"
+#include "io/experiment.h"
 #include "io/manifest.h"
 #include "io/toml_fields.h"
 #include "samplers/gpu_samplers.h"
@@ -67,13 +70,13 @@ SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
 
 // Everything that can be checked before the device starts.
 void validate(const Config& c) {
-  if (c.m < 2) throw Error(Exit::usage, "-m must be ≥ 2 (a variance needs two realizations)");
-  if (c.instances < 1) throw Error(Exit::usage, "--instances must be ≥ 1");
+  checkIntegrationSize(c.instances, c.m);
   if (c.kind == "fig10") {
     if (c.betas.empty() || c.sigmas.empty()) throw Error(Exit::usage, "fig10 needs 'betas' and 'sigmas'");
+    if (c.ns.size() != 1) throw Error(Exit::usage, "fig10 needs 'n', a list of one point count");
     for (double b : c.betas)
-      for (double s : c.sigmas) makeRun("ugjitter:" + std::to_string(b) + "," + std::to_string(s), c.ns.at(0), 1);
-    makeRun(c.referenceStrategy, c.ns.at(0), 1);
+      for (double s : c.sigmas) makeRun("ugjitter:" + std::to_string(b) + "," + std::to_string(s), c.ns[0], 1);
+    makeRun(c.referenceStrategy, c.ns[0], 1);
     return;
   }
   if (c.strategies.empty() || c.ns.empty() || c.integrands.empty())
@@ -88,39 +91,40 @@ void validate(const Config& c) {
 
 Config loadConfig(const std::filesystem::path& path) {
   const std::string file = path.string();
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw Error(Exit::input, file, long(e.source().begin.line), std::string(e.description()));
-  } catch (const std::exception& e) {
-    throw Error(Exit::input, file + ": " + e.what());
-  }
-  const TomlFields f(root, file);
+  const toml::table root = parseExperimentFile(file);
+  const TomlFields f(root, file, "the integration experiment");
   Config c;
   c.file = path;
-  c.name = root["name"].value_or(path.stem().string());
-  c.kind = root["kind"].value_or(std::string("convergence"));
-  if (c.kind != "convergence" && c.kind != "fig10")
-    throw Error(Exit::usage, file, 1, "kind must be 'convergence' or 'fig10' (got '" + c.kind + "')");
-  c.description = root["description"].value_or(std::string());
+  c.kind = f.text("kind", c.kind);
+  if (c.kind == "convergence")
+    f.onlyKeys({"name", "kind", "description", "plot", "strategies", "integrands", "n", "realizations", "instances",
+                "seed", "slopes", "zone_k"});
+  else if (c.kind == "fig10")
+    f.onlyKeys({"name", "kind", "description", "plot", "n", "realizations", "instances", "seed", "zone_k", "betas",
+                "sigmas", "reference"});
+  else
+    f.fail("kind", "'kind' must be 'convergence' or 'fig10' (got '" + c.kind + "')");
+  c.name = f.fileName("name", path.stem().string());
+  c.description = f.text("description", "");
   c.strategies = f.array<std::string>("strategies");
-  for (const std::string& s : f.array<std::string>("integrands")) c.integrands.push_back(parseIntegrandFamily(s));
-  for (std::int64_t n : f.array<std::int64_t>("n")) c.ns.push_back(int(n));
-  c.m = int(root["realizations"].value_or(std::int64_t(50)));
-  c.instances = int(root["instances"].value_or(std::int64_t(10)));
-  c.seed = std::uint32_t(root["seed"].value_or(std::int64_t(1)));
-  c.slopes = root["slopes"].value_or(false);
-  c.params.zoneK = root["zone_k"].value_or(c.params.zoneK);
+  for (const std::string& s : f.array<std::string>("integrands"))
+    c.integrands.push_back(f.at("integrands", [&] { return parseIntegrandFamily(s); }));
+  for (long long n : f.integers("n", kPointsBound)) c.ns.push_back(int(n));
+  c.m = int(f.integer("realizations", c.m, kIntegrateRealizationsBound));
+  c.instances = int(f.integer("instances", c.instances, kInstancesBound));
+  c.seed = std::uint32_t(f.integer("seed", c.seed, kSeedBound));
+  c.slopes = f.boolean("slopes", false);
+  c.params.zoneK = f.number("zone_k", c.params.zoneK, 0, 10000);
   c.betas = f.array<double>("betas");
   c.sigmas = f.array<double>("sigmas");
-  c.referenceStrategy = root["reference"].value_or(c.referenceStrategy);
+  c.referenceStrategy = f.text("reference", c.referenceStrategy);
   if (c.kind == "fig10") c.integrands = {IntegrandFamily::zonePlate};
-  if (const toml::table* plot = root["plot"].as_table()) {
-    c.plotScript = path.parent_path() / (*plot)["script"].value_or(std::string());
-    c.plotTitle = (*plot)["title"].value_or(std::string());
-  }
-  validate(c);
+  const PlotChoice plot = loadPlot(f, c.name);
+  c.plotScript = plot.script;
+  c.plotTitle = plot.title;
+  if (c.kind == "fig10" && c.ns.size() != 1) f.fail("n", "fig10 needs 'n', a list of one point count");
+  f.at("instances", [&] { checkIntegrationSize(c.instances, c.m); });
+  f.at(c.kind == "fig10" ? "sigmas" : "strategies", [&] { validate(c); });
   return c;
 }
 
@@ -412,35 +416,45 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
       app.add_subcommand("integrate", "Integration experiments: bias, variance, convergence (Fig 5, 6, 10)");
   auto experiment = std::make_shared<std::string>();
   auto keys = std::make_shared<std::string>(), integrand = std::make_shared<std::string>("I");
-  auto ns = std::make_shared<std::vector<int>>(std::vector<int>{256});
-  auto m = std::make_shared<int>(50), instances = std::make_shared<int>(10);
-  auto seed = std::make_shared<std::uint32_t>(1);
+  auto ns = std::make_shared<std::vector<long long>>(std::vector<long long>{256});
+  auto m = std::make_shared<long long>(50), instances = std::make_shared<long long>(10);
+  auto seed = std::make_shared<long long>(1);
   auto predict = std::make_shared<bool>(false), noPlot = std::make_shared<bool>(false);
-  auto out = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>(), plotScript = std::make_shared<std::string>();
   cmd->add_option("experiment", *experiment, "Experiment TOML (experiments/fig5.toml, fig6.toml, fig10.toml)");
   cmd->add_option("-s,--sampler", *keys, "Sampler keys, comma-separated (random,jitter,gjitter:0.25)");
   cmd->add_option("--integrand", *integrand, "I, II, III, zoneplate, trig or gauss")->capture_default_str();
-  cmd->add_option("-n,--points", *ns, "Points per realization (several allowed)")->capture_default_str();
-  cmd->add_option("-m,--realizations", *m, "Realizations per instance")->capture_default_str();
-  cmd->add_option("--instances", *instances, "Random instances of the integrand")->capture_default_str();
-  cmd->add_option("--seed", *seed, "Seed of integrands and points")->capture_default_str();
+  cmd->add_option("-n,--points", *ns, "Points per realization (several allowed)")
+      ->check(inBound(kPointsBound))
+      ->capture_default_str();
+  cmd->add_option("-m,--realizations", *m, "Realizations per instance")
+      ->check(inBound(kIntegrateRealizationsBound))
+      ->capture_default_str();
+  cmd->add_option("--instances", *instances, "Random instances of the integrand")
+      ->check(inBound(kInstancesBound))
+      ->capture_default_str();
+  cmd->add_option("--seed", *seed, "Seed of integrands and points")->check(inBound(kSeedBound))->capture_default_str();
   cmd->add_flag("--predict", *predict, "Also predict bias and variance from spectra (eq 4, 5; trig only)");
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
-  cmd->add_option("--out", *out, "Output folder (default results/integration, or results/integrate)");
+  addPlotScriptOption(cmd, plotScript);
+  addOutOption(cmd, out, "Output folder (default results/integration, or results/integrate)");
   return [=, &global] {
     Config c;
     if (!experiment->empty()) {
       c = loadConfig(*experiment);
+      if (!plotScript->empty()) c.plotScript = *plotScript;
       if (*noPlot) c.plotScript.clear();
     } else {
       if (keys->empty()) throw Error(Exit::usage, "integrate needs an experiment file or -s KEYS");
       c.name = "integrate";
       c.strategies = splitKeys(*keys);
       c.integrands = {parseIntegrandFamily(*integrand)};
-      c.ns = *ns;
-      c.m = *m;
-      c.instances = *instances;
-      c.seed = *seed;
+      if (!plotScript->empty()) throw Error(Exit::usage, "--plot-script needs an experiment file");
+      for (long long n : *ns) c.ns.push_back(int(n));
+      checkIntegrationSize(*instances, *m);
+      c.m = int(*m);
+      c.instances = int(*instances);
+      c.seed = std::uint32_t(*seed);
       c.predict = *predict;
       c.slopes = ns->size() >= 3;
       validate(c);

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
 #include "io/points_file.h"
@@ -18,16 +19,19 @@ Command addPointsCommand(CLI::App& app, const GlobalOptions& global) {
   auto seed = std::make_shared<std::uint32_t>(1);
   auto file = std::make_shared<std::string>();
   cmd->add_option("-s,--sampler", *key, "Sampler key, e.g. jitter, gjitter:0.1, poisson")->required();
-  cmd->add_option("-n,--points", *n, "Points per realization")->capture_default_str();
-  cmd->add_option("-m,--realizations", *m, "Realizations M")->capture_default_str();
-  cmd->add_option("--seed", *seed, "Seed of the counter-based random numbers")->capture_default_str();
-  cmd->add_option("-o,--output", *file, "Output file: UTK text, or UTK .bin (f64) when it ends in .bin")->required();
+  cmd->add_option("-n,--points", *n, "Points per realization")->check(inBound(kPointsBound))->capture_default_str();
+  cmd->add_option("-m,--realizations", *m, "Realizations M")->check(inBound(kRealizationsBound))->capture_default_str();
+  cmd->add_option("--seed", *seed, "Seed of the counter-based random numbers")
+      ->check(inBound(kSeedBound))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", *file, "Output file: UTK text, or UTK .bin (f64) when it ends in .bin")
+      ->required()
+      ->check(nonEmptyPath("the output file"));
   return [=, &global] {
     SamplerRun run;
     run.spec = parseSamplerKey(*key);
     validatePointCount(run.spec, *n);
-    if (*m < 1 || *m > 100000000)
-      throw Error(Exit::usage, "the number of realizations M must be in [1, 10^8] (got " + std::to_string(*m) + ")");
+    checkPointsInMemory("points", *n, *m);
     run.n = int(*n);
     run.seed = *seed;
     const std::filesystem::path path = *file;

@@ -14,9 +14,11 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/plot_script.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
+#include "io/experiment.h"
 #include "io/image_files.h"
 #include "io/manifest.h"
 #include "io/npy.h"
@@ -43,7 +45,7 @@ struct RenderRequest {
 };
 
 RenderSetup makeSetup(const Scene& scene, const RenderRequest& r) {
-  if (r.spp < 1) throw Error(Exit::usage, "--spp must be ≥ 1");
+  checked(kSppBound, r.spp);
   RenderSetup setup;
   setup.scene = scene;
   setup.effects = deriveEffects(scene, r.forced);
@@ -208,7 +210,9 @@ Sheet loadSheet(const std::string& file, const toml::table& root) {
   s.name = fs::path(file).stem().string();
   const toml::table* t = root["sheet"].as_table();
   if (!t) throw Error(Exit::usage, file, long(root.source().begin.line), "[sheet] must be a table");
-  TomlFields f(*t, file);
+  TomlFields(root, file, "the sheet file").onlyKeys({"sheet"});
+  TomlFields f(*t, file, "[sheet]");
+  f.onlyKeys({"scene", "title", "strategies", "spp", "reference_spp", "seed", "effect_cost_strategy", "plot"});
   const fs::path dir = fs::path(file).parent_path();
   const std::string scene = f.text("scene", "");
   if (scene.empty()) f.fail("scene", "[sheet] needs 'scene' (a scene file, relative to this file)");
@@ -223,22 +227,15 @@ Sheet loadSheet(const std::string& file, const toml::table& root) {
       f.fail("strategies", e.what());
     }
   }
-  for (std::int64_t v : f.array<std::int64_t>("spp")) {
-    if (v < 1 || v > 1 << 16) f.fail("spp", "'spp' values must be in [1, 65536]");
-    s.spps.push_back(int(v));
-  }
+  for (long long v : f.integers("spp", kSppBound)) s.spps.push_back(int(v));
   if (s.spps.empty()) f.fail("spp", "[sheet] needs a non-empty 'spp' list");
-  s.referenceSpp = int(f.integer("reference_spp", s.referenceSpp));
-  if (s.referenceSpp < 1) f.fail("reference_spp", "'reference_spp' must be ≥ 1");
-  s.seed = std::uint32_t(f.integer("seed", 1));
+  s.referenceSpp = int(f.integer("reference_spp", s.referenceSpp, kSppBound));
+  s.seed = std::uint32_t(f.integer("seed", 1, kSeedBound));
   s.costStrategy = f.text("effect_cost_strategy", s.costStrategy);
-  const std::string plot = f.text("plot", "");
-  if (!plot.empty()) s.plot = dir / plot;
-  for (const auto& [key, node] : *t) {
-    static const std::vector<std::string> known = {"scene",         "title", "strategies",           "spp",
-                                                   "reference_spp", "seed",  "effect_cost_strategy", "plot"};
-    if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
-      f.fail(std::string(key.str()), "unknown key '" + std::string(key.str()) + "' in [sheet]");
+  f.at("effect_cost_strategy", [&] { parseSamplerKey(s.costStrategy); });
+  if (f.has("plot")) {
+    const std::string plot = f.text("plot", "");
+    s.plot = f.at("plot", [&] { return suitePlotScript(plot); });
   }
   return s;
 }
@@ -339,29 +336,37 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
   auto explainOnly = std::make_shared<bool>(false), noReference = std::make_shared<bool>(false);
   auto effects = std::make_shared<std::vector<std::string>>(), domains = std::make_shared<std::vector<std::string>>();
   auto referenceSpp = std::make_shared<int>(1024);
+  auto plotScript = std::make_shared<std::string>();
   cmd->add_option("file", *file, "Scene (experiments/scenes/*.toml) or sheet experiment (experiments/fig7.toml)")
       ->required();
   cmd->add_option("-s,--sampler", request->strategy, "Sampler key driving every domain")->capture_default_str();
-  cmd->add_option("--spp", request->spp, "Estimates per pixel")->capture_default_str();
+  cmd->add_option("--spp", request->spp, "Estimates per pixel")->check(inBound(kSppBound))->capture_default_str();
   cmd->add_option("--domain", *domains, "Per-domain strategy, NAME=KEY (pixel, lens, light, time)");
   cmd->add_option("--effect", *effects,
                   "Force an effect, NAME=on|off (antialiasing, defocus, soft-shadows, motion-blur)");
-  cmd->add_option("--seed", request->seed, "Seed of the sample sets")->capture_default_str();
-  cmd->add_option("--reference-spp", *referenceSpp, "Samples per pixel of the cached reference")->capture_default_str();
+  cmd->add_option("--seed", request->seed, "Seed of the sample sets")
+      ->check(inBound(kSeedBound))
+      ->capture_default_str();
+  cmd->add_option("--reference-spp", *referenceSpp, "Samples per pixel of the cached reference")
+      ->check(inBound(kSppBound))
+      ->capture_default_str();
   cmd->add_flag("--no-reference", *noReference, "Skip the reference image and the MSE");
   cmd->add_flag("--explain", *explainOnly, "Print the effects and sampling domains, render nothing");
-  cmd->add_option("--out", *out, "Output folder (default results/render)");
+  addOutOption(cmd, out, "Output folder (default results/render)");
+  addPlotScriptOption(cmd, plotScript);
   return [=, &global] {
-    const toml::table root = parseExperimentFile(*file);
+    const toml::table root = parseExperimentFile(*file, "scene");
     const fs::path outDir = out->empty() ? fs::path("results/render") : fs::path(*out);
     if (isSheet(root)) {
-      const Sheet sheet = loadSheet(*file, root);
+      Sheet sheet = loadSheet(*file, root);
+      if (!plotScript->empty()) sheet.plot = *plotScript;
       const Scene scene = loadScene(sheet.scene.string());
       for (const std::string& key : sheet.strategies)
         for (int spp : sheet.spps) makeSetup(scene, {key, spp, {}, {}, sheet.seed});
       ensureWritableDir(outDir);
       return withContext(global, [&](vk::Context& ctx) { return runSheet(ctx, sheet, scene, outDir); });
     }
+    if (!plotScript->empty()) throw Error(Exit::usage, "--plot-script needs a sheet file (a scene has no plot)");
     const Scene scene = loadScene(*file);
     RenderRequest r = *request;
     for (const std::string& e : *effects) {
@@ -380,7 +385,6 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
       std::fputs(explain(setup.effects, setup.domains).c_str(), stdout);
       return 0;
     }
-    if (*referenceSpp < 1) throw Error(Exit::usage, "--reference-spp must be ≥ 1");
     ensureWritableDir(outDir);
     return withContext(global, [&](vk::Context& ctx) {
       const std::string stem =

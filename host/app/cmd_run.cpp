@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/plot_script.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
@@ -14,11 +15,14 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   auto file = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto noPlot = std::make_shared<bool>(false);
+  auto plotScript = std::make_shared<std::string>();
   cmd->add_option("experiment", *file, "Experiment TOML")->required();
-  cmd->add_option("--out", *out, "Output folder (default results/<name>)");
+  addOutOption(cmd, out, "Output folder (default results/<name>)");
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
+  addPlotScriptOption(cmd, plotScript);
   return [=, &global] {
-    const Experiment ex = loadExperiment(*file);
+    Experiment ex = loadExperiment(*file);
+    if (!plotScript->empty()) ex.plotScript = *plotScript;
     const std::filesystem::path outDir =
         out->empty() ? std::filesystem::path("results") / ex.name : std::filesystem::path(*out);
     ensureWritableDir(outDir);

@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/progress.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
@@ -126,22 +127,29 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
   auto precision = std::make_shared<std::string>(precisionName(Precision::exact32acc64));
   auto dump = std::make_shared<std::string>(), out = std::make_shared<std::string>("results/spectrum");
   cmd->add_option("-s,--sampler", *key, "Sampler key, e.g. jitter, gjitter:0.1, poisson")->required();
-  cmd->add_option("-n,--points", *n, "Points per realization")->capture_default_str();
-  cmd->add_option("-m,--realizations", *m, "Realizations M")->capture_default_str();
-  cmd->add_option("-r,--resolution", *k, "Frequency grid K×K (even)")->capture_default_str();
-  cmd->add_option("--seed", *seed, "Seed of the counter-based random numbers")->capture_default_str();
+  cmd->add_option("-n,--points", *n, "Points per realization")->check(inBound(kPointsBound))->capture_default_str();
+  cmd->add_option("-m,--realizations", *m, "Realizations M")->check(inBound(kRealizationsBound))->capture_default_str();
+  cmd->add_option("-r,--resolution", *k, "Frequency grid K×K (even)")
+      ->check(inBound(kGridBound))
+      ->capture_default_str();
+  cmd->add_option("--seed", *seed, "Seed of the counter-based random numbers")
+      ->check(inBound(kSeedBound))
+      ->capture_default_str();
   cmd->add_option("--precision", *precision, "Precision mode: naive32, exact32, exact32-acc64, fp64")
       ->capture_default_str();
-  cmd->add_option("--batch", *batch, "Realizations per submission (0 = automatic)")->capture_default_str();
-  cmd->add_option("--dump-points", *dump, "Write the points used to FILE (UTK text)");
-  cmd->add_option("--out", *out, "Output folder")->capture_default_str();
+  cmd->add_option("--batch", *batch, "Realizations per submission (0 = automatic)")
+      ->check(inBound({"the batch", 0, kRealizationsBound.hi}))
+      ->capture_default_str();
+  cmd->add_option("--dump-points", *dump, "Write the points used to FILE (UTK text)")
+      ->check(nonEmptyPath("the points file"));
+  addOutOption(cmd, out, "Output folder")->capture_default_str();
   return [=, &global] {
     SpectrumJob job;
     job.run.spec = parseSamplerKey(*key);
     validatePointCount(job.run.spec, *n);
     validateGrid(*k, *m);
     job.options.precision = parsePrecision(*precision);
-    if (*batch < 0) throw Error(Exit::usage, "--batch must be ≥ 0");
+    if (!dump->empty()) checkPointsInMemory("--dump-points", *n, *m);
     job.run.n = int(*n);
     job.run.seed = *seed;
     job.options.k = int(*k);

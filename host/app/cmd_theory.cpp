@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/plot_script.h"
 #include "app/progress.h"
 #include "common/error.h"
@@ -172,11 +173,14 @@ Command addTheoryCommand(CLI::App& app, const GlobalOptions& global) {
   auto file = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto noPlot = std::make_shared<bool>(false);
+  auto plotScript = std::make_shared<std::string>();
   cmd->add_option("experiment", *file, "Theory experiment TOML (kind = fig4, fig11 or departures)")->required();
-  cmd->add_option("--out", *out, "Output folder (default results/theory/<name>)");
+  addOutOption(cmd, out, "Output folder (default results/theory/<name>)");
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
+  addPlotScriptOption(cmd, plotScript);
   return [=, &global] {
-    const TheoryExperiment ex = loadTheoryExperiment(*file);
+    TheoryExperiment ex = loadTheoryExperiment(*file);
+    if (!plotScript->empty()) ex.plotScript = *plotScript;
     const fs::path outDir = out->empty() ? fs::path("results") / "theory" / ex.name : fs::path(*out);
     ensureWritableDir(outDir);
     int code = 0;

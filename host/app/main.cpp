@@ -1,6 +1,7 @@
 // stochspec: spectral statistics of stochastic sampling strategies on any Vulkan device.
 #include <cstdio>
 #include <map>
+#include <string>
 
 #include "app/commands.h"
 #include "common/error.h"
@@ -28,6 +29,25 @@ int main(int argc, char** argv) {
   add(addTheoryCommand);
   add(addIntegrateCommand);
   add(addRenderCommand);
+  // CLI11 would only say "A subcommand is required" for a misspelt verb: the first word that is neither an option
+  // nor --device's value must be one.
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--device") {
+      ++i;
+      continue;
+    }
+    if (!arg.empty() && arg[0] == '-') continue;
+    std::string verbs;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == arg;
+      verbs += (verbs.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (known) break;
+    std::fprintf(stderr, "stochspec: unknown verb '%s' (verbs: %s)\n", arg.c_str(), verbs.c_str());
+    return int(Exit::usage);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,7 @@
 
 #include "../../shaders/integrate/integrate_shared.h"  // beside its shader: the stage's push block and layouts
 #include "common/error.h"
+#include "common/limits.h"
 #include "common/scope_exit.h"
 #include "vk/buffer.h"
 #include "vk/program.h"
@@ -36,6 +37,15 @@ bool hasTriangles(IntegrandFamily f) {
 
 }  // namespace
 
+void checkIntegrationSize(long long instances, long long m) {
+  checked(kInstancesBound, instances);
+  checked(kIntegrateRealizationsBound, m);
+  if (instances * m > kMaxIntegrationRealizations)  // < 2^51: no overflow
+    throw Error(Exit::usage, "instances × M = " + std::to_string(instances) + " × " + std::to_string(m) +
+                                 " realizations, more than the " + showBound(kMaxIntegrationRealizations) +
+                                 " one integration run holds");
+}
+
 Integrator::Integrator(vk::Context& ctx) : ctx_(ctx) {
   sampler_ = createSamplerStage(ctx);
   evaluate_ = vk::createProgram(ctx, "evaluate", 3, sizeof(gpu::IntegratePush), {gpu::kIntegrateGroup});
@@ -49,8 +59,9 @@ Integrator::~Integrator() {
 std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int m,
                                                       const std::vector<std::vector<Integrand>>& integrands) {
   if (integrands.empty()) return {};
+  checkIntegrationSize(static_cast<long long>(integrands[0].size()), m);
   const auto instances = int(integrands[0].size());
-  const int total = instances * m;
+  const int total = instances * m;  // ≤ 2^24 after the check
   const std::uint64_t limit = std::min<std::uint64_t>(ctx_.properties.limits.maxStorageBufferRange, 1ull << 26);
   const std::uint64_t bytes = 8 * std::uint64_t(run.n);
   const auto batch = int(std::min<std::uint64_t>(

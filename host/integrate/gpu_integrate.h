@@ -12,6 +12,10 @@
 
 namespace stochspec {
 
+// Error(Exit::usage) unless instances and m are in their bounds and instances × m ≤ kMaxIntegrationRealizations
+// (common/limits.h): checked before anything is allocated.
+void checkIntegrationSize(long long instances, long long m);
+
 class Integrator {
  public:
   explicit Integrator(vk::Context& ctx);
@@ -22,7 +26,7 @@ class Integrator {
   // estimates[k][r]: the secondary estimate (1/N) Σ f(x_j) of integrands[k][r / m] on realization r of `run`,
   // for r < instances·m (every integrands[k] has the same number of instances). The points are generated once
   // per batch and shared by all integrands. Throws Error(Exit::checkFailed) if point location in triangles
-  // missed or double-counted a point.
+  // missed or double-counted a point, Error(Exit::usage) for sizes checkIntegrationSize rejects.
   std::vector<std::vector<double>> estimate(const SamplerRun& run, int m,
                                             const std::vector<std::vector<Integrand>>& integrands);
 

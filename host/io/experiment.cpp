@@ -2,18 +2,19 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <set>
 
 #include "common/error.h"
+#include "common/limits.h"
 #include "io/toml_fields.h"
 
 namespace stochspec {
 
 void validateGrid(long long k, long long realizations) {
-  if (k <= 0 || k % 2 != 0 || k > 8192)
-    throw Error(Exit::usage, "the frequency grid K must be even and in [2, 8192] (got " + std::to_string(k) + ")");
-  if (realizations < 1 || realizations > 100000000)
-    throw Error(Exit::usage, "the number of realizations M must be ≥ 1 (got " + std::to_string(realizations) + ")");
+  checked(kGridBound, k);
+  if (k % 2 != 0) throw Error(Exit::usage, "the frequency grid K must be even (got " + std::to_string(k) + ")");
+  checked(kRealizationsBound, realizations);
 }
 
 std::string stemForKey(const std::string& key) {
@@ -22,71 +23,82 @@ std::string stemForKey(const std::string& key) {
   return stem;
 }
 
+std::vector<std::string> suitePlotScripts() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(STOCHSPEC_EXPERIMENTS_DIR, ec))
+    if (e.path().extension() == ".py") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::filesystem::path suitePlotScript(const std::string& name) {
+  const std::vector<std::string> names = suitePlotScripts();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw Error(Exit::usage, "'" + name + "' is not one of the suite's plot scripts (" + list +
+                                 "); a script of your own runs only when the command line names it: --plot-script "
+                                 "FILE");
+  }
+  return std::filesystem::path(STOCHSPEC_EXPERIMENTS_DIR) / (name + ".py");
+}
+
+PlotChoice loadPlot(const TomlFields& root, const std::string& fallbackTitle) {
+  PlotChoice plot{{}, fallbackTitle};
+  const toml::table* table = root.table("plot");
+  if (!table) return plot;
+  const TomlFields p(*table, root.file(), "[plot]");
+  p.onlyKeys({"script", "title"});
+  if (!p.has("script")) p.fail("script", "[plot] needs 'script' (the name of one of the suite's plot scripts)");
+  const std::string name = p.text("script", "");
+  plot.script = p.at("script", [&] { return suitePlotScript(name); });
+  plot.title = p.text("title", fallbackTitle);
+  return plot;
+}
+
 Experiment loadExperiment(const std::filesystem::path& path) {
   const std::string file = path.string();
   const toml::table root = parseExperimentFile(file);
-  const TomlFields f(root, file);
+  const TomlFields f(root, file, "the experiment");
+  f.onlyKeys({"name", "description", "k", "n", "realizations", "seed", "gallery", "spectrum", "plot"});
   Experiment ex;
   ex.file = path;
-  ex.name = f.text("name", path.stem().string());
+  ex.name = f.fileName("name", path.stem().string());
   ex.description = f.text("description", "");
-  if (const toml::node* g = root.get("gallery")) {
-    if (!g->is_boolean()) throw Error(Exit::usage, file, f.line("gallery"), "'gallery' must be true or false");
-    ex.gallery = g->as_boolean()->get();
-  }
-  const long long k = f.integer("k", 512);
-  const long long n = f.integer("n", 256);
-  const long long m = f.integer("realizations", 20);
-  const long long seed = f.integer("seed", 1);
-  try {
-    validateGrid(k, 1);
-  } catch (const Error& e) {
-    throw Error(Exit::usage, file, f.line("k"), e.what());
-  }
-  try {
-    validateGrid(2, m);
-  } catch (const Error& e) {
-    throw Error(Exit::usage, file, f.line("realizations"), e.what());
-  }
-  if (seed < 0 || seed > 0xffffffffLL) throw Error(Exit::usage, file, f.line("seed"), "'seed' must be in [0, 2^32)");
+  ex.gallery = f.boolean("gallery", false);
+  const long long k = f.integer("k", 512, kGridBound);
+  if (k % 2 != 0) f.fail("k", "'k' (the frequency grid K) must be even (got " + std::to_string(k) + ")");
+  const long long n = f.integer("n", 256, kPointsBound);
+  const long long m = f.integer("realizations", 20, kRealizationsBound);
+  const auto seed = std::uint32_t(f.integer("seed", 1, kSeedBound));
   ex.k = int(k);
 
+  if (f.has("spectrum") && !root.get("spectrum")->is_array_of_tables())
+    f.fail("spectrum", "'spectrum' must be a list of tables: write [[spectrum]]");
   const toml::array* runs = root["spectrum"].as_array();
-  if (!runs || runs->empty()) throw Error(Exit::usage, file, f.line("spectrum"), "no [[spectrum]] runs");
+  if (!runs || runs->empty()) f.fail("spectrum", "no [[spectrum]] runs");
   std::set<std::string> stems;
   for (const toml::node& node : *runs) {
-    const toml::table* t = node.as_table();
-    if (!t) throw Error(Exit::usage, file, long(node.source().begin.line), "[[spectrum]] entries must be tables");
-    const TomlFields ft(*t, file);
-    const toml::node* samplerNode = t->get("sampler");
-    if (!samplerNode) throw Error(Exit::usage, file, ft.tableLine(), "[[spectrum]] needs 'sampler'");
+    const TomlFields ft(*node.as_table(), file, "[[spectrum]]");
+    ft.onlyKeys({"sampler", "label", "n", "realizations"});
+    if (!ft.has("sampler")) throw Error(Exit::usage, file, ft.tableLine(), "[[spectrum]] needs 'sampler'");
     ExperimentRun run;
-    try {
-      run.sampler.spec = parseSamplerKey(ft.text("sampler", ""));
-      run.sampler.n = int(ft.integer("n", n));
-      validatePointCount(run.sampler.spec, ft.integer("n", n));
-      run.realizations = int(ft.integer("realizations", m));
-      validateGrid(k, run.realizations);
-    } catch (const Error& e) {
-      if (std::string(e.what()).find(file + ":") == 0) throw;
-      throw Error(Exit::usage, file, ft.line("sampler"), e.what());
-    }
-    run.sampler.seed = std::uint32_t(seed);
+    const std::string key = ft.text("sampler", "");
+    run.sampler.spec = ft.at("sampler", [&] { return parseSamplerKey(key); });
+    const long long runN = ft.integer("n", n, kPointsBound);
+    ft.at(ft.has("n") ? "n" : "sampler", [&] { validatePointCount(run.sampler.spec, runN); });
+    run.sampler.n = int(runN);
+    run.realizations = int(ft.integer("realizations", m, kRealizationsBound));
+    run.sampler.seed = seed;
     run.label = ft.text("label", run.sampler.spec.key);
     run.stem = stemForKey(run.sampler.spec.key);
-    if (!stems.insert(run.stem).second)
-      throw Error(Exit::usage, file, ft.line("sampler"), "sampler '" + run.sampler.spec.key + "' appears twice");
+    if (!stems.insert(run.stem).second) ft.fail("sampler", "sampler '" + run.sampler.spec.key + "' appears twice");
     ex.runs.push_back(run);
   }
-  if (const toml::table* plot = root["plot"].as_table()) {
-    const TomlFields p(*plot, file);
-    const std::string script = p.text("script", "");
-    if (script.empty()) throw Error(Exit::usage, file, p.tableLine(), "[plot] needs 'script'");
-    ex.plotScript = path.parent_path() / script;
-    if (!std::filesystem::exists(ex.plotScript))
-      throw Error(Exit::usage, file, p.line("script"), "plot script not found: " + ex.plotScript.string());
-    ex.plotTitle = p.text("title", ex.name);
-  }
+  const PlotChoice plot = loadPlot(f, ex.name);
+  ex.plotScript = plot.script;
+  ex.plotTitle = plot.title;
   return ex;
 }
 

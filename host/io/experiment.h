@@ -10,8 +10,10 @@
 //   sampler = "gjitter:0.1"
 //   label = "Gaussian jitter σ = 0.1"
 //   [plot]
-//   script = "plot_radial.py"  # relative to the experiment file; called as script OUT.png RUN_DIR --title T
-//   title = "…"
+//   script = "plot_radial"     # one of the suite's experiments/*.py by name; called as script OUT.png RUN_DIR --title
+//   T title = "…"
+//
+// Unknown keys are errors; `name` must be a plain file name (it names the output folder).
 #pragma once
 
 #include <cstdint>
@@ -39,11 +41,24 @@ struct Experiment {
   bool gallery = false;  // `gallery = true`: each run also writes realization 0's points and its spectra images
 };
 
+class TomlFields;
+
+// The plot an experiment file asks for: the suite's own script, chosen by name (never a path), so that opening an
+// experiment file someone sent never runs their code; a script of the user's runs only with --plot-script FILE.
+struct PlotChoice {
+  std::filesystem::path script;  // empty: no plot
+  std::string title;
+};
+// The optional [plot] table (keys script, title) of `root`; the title defaults to `fallbackTitle`.
+PlotChoice loadPlot(const TomlFields& root, const std::string& fallbackTitle);
+// experiments/NAME.py of this build's source tree; Error(Exit::usage) listing the names for any other name.
+std::filesystem::path suitePlotScript(const std::string& name);
+
 // Parses and validates everything (keys, counts, grid size) so that no GPU work starts on a bad file.
 // Throws Error(Exit::input, file, line, …) for syntax errors and Error(Exit::usage, file, line, …) for bad values.
 Experiment loadExperiment(const std::filesystem::path& file);
 
-// Validation shared with the `spectrum` verb: K even and positive, M ≥ 1. Throws Error(Exit::usage).
+// Validation shared with the `spectrum` verb: K even in [2, 8192], M in [1, 10^8]. Throws Error(Exit::usage).
 void validateGrid(long long k, long long realizations);
 
 // A file-name-safe stem for a sampler key ("gjitter:0.1" → "gjitter_0.1").

@@ -1,5 +1,6 @@
 #include "io/points_file.h"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cctype>
@@ -10,11 +11,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
-#include <limits>
 #include <string>
 #include <string_view>
 
 #include "common/error.h"
+#include "common/limits.h"
 #include "common/scope_exit.h"
 #include "io/atomic_file.h"
 
@@ -44,11 +45,18 @@ std::string readFile(const fs::path& file) {
   ScopeExit close([f] { std::fclose(f); });
   std::error_code ec;
   const std::uintmax_t size = fs::is_regular_file(file, ec) ? fs::file_size(file, ec) : 0;
+  const std::string tooLong = "cannot read " + file.string() + ": longer than " +
+                              showBound(static_cast<long long>(kMaxPointFileBytes)) +
+                              " bytes, the most read from one point file";
+  if (!ec && size > kMaxPointFileBytes) throw Error(Exit::input, tooLong);
   // One byte more than the size, so that a regular file is read by one fread that stops short at its end; pipes
-  // and files that grew meanwhile take the doubling path.
+  // and files that grew meanwhile take the doubling path, up to the limit.
   std::string data(ec ? 1 : std::size_t(size) + 1, '\0');
   std::size_t got = 0;
-  while ((got += std::fread(data.data() + got, 1, data.size() - got, f)) == data.size()) data.resize(2 * data.size());
+  while ((got += std::fread(data.data() + got, 1, data.size() - got, f)) == data.size()) {
+    if (data.size() > kMaxPointFileBytes) throw Error(Exit::input, tooLong);
+    data.resize(std::min<std::size_t>(2 * data.size(), kMaxPointFileBytes + 1));
+  }
   if (std::ferror(f)) throw Error(Exit::input, "cannot read " + file.string() + ": " + std::strerror(errno));
   data.resize(got);
   return data;
@@ -139,12 +147,18 @@ std::uint32_t toFixed(double x, const Source& src, std::size_t position, Subject
 class Collector {
  public:
   explicit Collector(PointSet& set) : set_(set) {}
-  void add(std::uint32_t x, std::uint32_t y) { set_.xy.push_back(x), set_.xy.push_back(y); }
+  // `position` names the point in the message when the files hold more points than fit in memory.
+  void add(const Source& src, std::size_t position, std::uint32_t x, std::uint32_t y) {
+    if (set_.xy.size() == 2 * std::size_t(kMaxPointsInMemory))
+      src.fail(position, "more than " + showBound(kMaxPointsInMemory) + " points in all, the most held in memory");
+    set_.xy.push_back(x), set_.xy.push_back(y);
+  }
   // Ends the realization being read; `position` and `index` (1-based within the file) name it in messages.
   void close(const Source& src, std::size_t position, std::size_t index) {
     const std::size_t n = set_.xy.size() / 2 - closed_;
-    if (set_.realizations == std::numeric_limits<int>::max() || n > std::size_t(std::numeric_limits<int>::max()))
-      src.fail(position, "too many points");
+    if (n > std::size_t(kPointsBound.hi))
+      src.fail(position, "realization " + std::to_string(index) + " has " + std::to_string(n) + " points, more than " +
+                             showBound(kPointsBound.hi));
     if (set_.realizations == 0) {
       set_.n = int(n);
       first_ = src.name;
@@ -170,7 +184,7 @@ void readXY(const Source& src, std::size_t line, const Fields& fields, Collector
     const double v = parseNumber(src, line, fields.field[d]);
     u[d] = toFixed(v, src, line, [&] { return std::string(d ? "y = " : "x = ") + std::string(fields.field[d]); });
   }
-  out.add(u[0], u[1]);
+  out.add(src, line, u[0], u[1]);
 }
 
 void readUtkText(const Source& src, std::string_view data, Collector& out) {
@@ -255,7 +269,7 @@ void readBinaryPoints(const Source& src, std::string_view data, std::size_t offs
                  std::to_string(j + 1) + ", " + (d ? "y" : "x") + " = " + shortest(v) + ")";
         });
       }
-      out.add(u[0], u[1]);
+      out.add(src, offset - 2 * width, u[0], u[1]);
     }
     out.close(src, sizePosition, r + 1);
   }

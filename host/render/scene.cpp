@@ -3,12 +3,9 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <optional>
 #include <string_view>
@@ -36,24 +33,12 @@ std::string show(double x) {
 class Fields {
  public:
   Fields(const toml::table& table, const std::string& file, std::string where)
-      : t_(table), f_(table, file), file_(file), where_(std::move(where)) {}
+      : t_(table), f_(table, file, where), file_(file), where_(std::move(where)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& message) const { f_.fail(key, message); }
   long tableLine() const { return f_.tableLine(); }
   bool has(const std::string& key) const { return t_.contains(key); }
-
-  // Catches typos: a misspelt optional key would otherwise be silently ignored.
-  void onlyKeys(std::initializer_list<std::string_view> allowed) const {
-    for (const auto& [key, node] : t_) {
-      if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
-      std::string list;
-      for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      const std::string what = node.is_table()             ? "table [" + std::string(key.str()) + "]"
-                               : node.is_array_of_tables() ? "table [[" + std::string(key.str()) + "]]"
-                                                           : "key '" + std::string(key.str()) + "'";
-      fail(std::string(key.str()), "unknown " + what + " in " + where_ + " (allowed: " + list + ")");
-    }
-  }
+  void onlyKeys(std::initializer_list<std::string_view> allowed) const { f_.onlyKeys(allowed); }
 
   void require(const std::string& key) const {
     if (!has(key)) throw Error(Exit::usage, file_, tableLine(), where_ + " needs '" + key + "'");
@@ -63,11 +48,7 @@ class Fields {
     require(key);
     return number(key, 0);
   }
-  double number(const std::string& key, double fallback) const {
-    const double x = f_.number(key, fallback);
-    if (!std::isfinite(x)) fail(key, "'" + key + "' must be finite");
-    return x;
-  }
+  double number(const std::string& key, double fallback) const { return f_.number(key, fallback); }
   double positive(const std::string& key) const {
     const double x = number(key);
     if (x <= 0) fail(key, "'" + key + "' must be > 0 (got " + show(x) + ")");
@@ -79,11 +60,15 @@ class Fields {
     if (s.empty()) fail("name", "'name' must not be empty");
     return s;
   }
+  // The scene's name also names its output files.
+  std::string fileName(const std::string& fallback) const { return f_.fileName("name", fallback); }
   std::string text(const std::string& key) const {
     require(key);
     return f_.text(key, "");
   }
-  long long integer(const std::string& key, long long fallback) const { return f_.integer(key, fallback); }
+  long long integer(const std::string& key, long long fallback, const IntBound& bound) const {
+    return f_.integer(key, fallback, bound);
+  }
 
   Vec3 vec(const std::string& key) const {
     require(key);
@@ -270,21 +255,14 @@ std::vector<const toml::table*> tables(const toml::table& root, const Fields& f,
 }  // namespace
 
 Scene loadScene(const std::string& file) {
-  // parseExperimentFile would call an unreadable scene an "experiment".
-  if (!std::ifstream(file)) throw Error(Exit::input, "cannot read scene " + file + ": " + std::strerror(errno));
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw Error(Exit::input, "cannot read scene " + file + ": a folder");
-  const toml::table root = parseExperimentFile(file);
+  const toml::table root = parseExperimentFile(file, "scene");
   const Fields f(root, file, "the scene");
   f.onlyKeys({"name", "background", "light_samples", "camera", "sphere", "quad", "disc", "light"});
   Scene scene;
   scene.file = file;
-  scene.name = f.name(std::filesystem::path(file).stem().string());
+  scene.name = f.fileName(std::filesystem::path(file).stem().string());
   scene.background = f.colour("background", scene.background);
-  const long long samples = f.integer("light_samples", 1);
-  if (samples < 1 || samples > 65536)
-    f.fail("light_samples", "'light_samples' must be in [1, 65536] (got " + std::to_string(samples) + ")");
-  scene.lightSamples = int(samples);
+  scene.lightSamples = int(f.integer("light_samples", 1, {"'light_samples'", 1, 65536}));
 
   const toml::node* camera = root.get("camera");
   if (!camera) throw Error(Exit::usage, file, 1, "missing [camera]");

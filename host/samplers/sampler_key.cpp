@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "common/limits.h"
 
 namespace stochspec {
 namespace {
@@ -109,16 +110,19 @@ SamplerSpec parseSamplerKey(const std::string& key) {
     throw Error(Exit::usage, "sampler '" + key + "': expected " + found->usage);
   SamplerSpec spec;
   spec.family = found->family;
+  if (found->params > 0 && found->family != Family::poisson) {
+    const double sigma = values.back();
+    if (!(sigma >= 0 && sigma <= kMaxSigma))
+      throw Error(Exit::usage, "sampler '" + key + "': σ must be in [0, " + shortest(kMaxSigma) + "] grid spacings");
+  }
   switch (spec.family) {
     case Family::gjitter:
     case Family::bjitter:
       spec.sigma = values[0];
-      if (spec.sigma < 0) throw Error(Exit::usage, "sampler '" + key + "': σ must be ≥ 0");
       break;
     case Family::ugjitter:
       spec.beta = values[0], spec.sigma = values[1];
       if (spec.beta < 0 || spec.beta > 1) throw Error(Exit::usage, "sampler '" + key + "': β must be in [0, 1]");
-      if (spec.sigma < 0) throw Error(Exit::usage, "sampler '" + key + "': σ must be ≥ 0");
       break;
     case Family::poisson:
       spec.poissonRadius = values.empty() ? kDefaultPoissonRadius : values[0];
@@ -141,8 +145,7 @@ int gridSide(long long n) {
 }
 
 void validatePointCount(const SamplerSpec& spec, long long n) {
-  if (n <= 0) throw Error(Exit::usage, "the number of points must be positive (got " + std::to_string(n) + ")");
-  if (n > (1 << 24)) throw Error(Exit::usage, "at most 2^24 points per realization (got " + std::to_string(n) + ")");
+  checked(kPointsBound, n);
   if (spec.gridBased() && gridSide(n) == 0)
     throw Error(Exit::usage,
                 "sampler '" + spec.key + "' needs a square number of points (k×k grid), got " + std::to_string(n));

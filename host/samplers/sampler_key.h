@@ -45,13 +45,14 @@ struct SamplerSpec {
   bool onGpu() const { return family != Family::poisson; }
 };
 
-// Throws Error(Exit::usage) for an unknown family or bad parameter.
+// Throws Error(Exit::usage) for an unknown family or bad parameter: σ in [0, kMaxSigma] (common/limits.h), β in
+// [0, 1], ρ in (0, 0.75].
 SamplerSpec parseSamplerKey(const std::string& key);
 
 // The key written to outputs, rebuilt from the parsed values (numbers in their shortest round-trip form).
 std::string canonicalKey(const SamplerSpec& spec);
 
-// Throws Error(Exit::usage) unless n > 0 and, for grid-based strategies, n = k².
+// Throws Error(Exit::usage) unless n is in kPointsBound and, for grid-based strategies, n = k².
 void validatePointCount(const SamplerSpec& spec, long long n);
 
 // k for n = k², or 0 when n is not a perfect square.

@@ -39,8 +39,13 @@ CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, cons
   CheckResult c;
   const int half = k / 2, m = all.realizations, n = all.n;
   const int side = gridSide(n);
-  std::vector<std::pair<int, int>> omegas = {{0, 0}, {half - 1, half - 1}, {-half, -half}, {-half, 0}, {1, 0}};
-  if (side > 0 && side < half) omegas.insert(omegas.end(), {{side, 0}, {0, side}, {-side, side}});
+  // DC, the corners, an edge, the first harmonic and a grid's aliases, those of them that the K×K grid holds
+  // (ω ∈ [−K/2, K/2 − 1]²; at K = 2 not even (1, 0)).
+  std::vector<std::pair<int, int>> omegas;
+  std::vector<std::pair<int, int>> fixed = {{0, 0}, {half - 1, half - 1}, {-half, -half}, {-half, 0}, {1, 0}};
+  if (side > 0) fixed.insert(fixed.end(), {{side, 0}, {0, side}, {-side, side}});
+  for (const auto& [wx, wy] : fixed)
+    if (std::max(wx, wy) < half && std::min(wx, wy) >= -half) omegas.push_back({wx, wy});
   const double budget = 2e8 / (double(n) * m);  // direct-sum terms we are willing to spend
   const int wanted = int(std::clamp(budget, 16.0, 256.0));
   for (std::uint32_t i = 0; int(omegas.size()) < wanted; ++i) {

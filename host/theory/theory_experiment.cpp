@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "common/error.h"
+#include "common/limits.h"
 #include "io/experiment.h"
 #include "io/toml_fields.h"
 #include "samplers/sampler_key.h"
@@ -23,10 +24,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-int squareSide(const TomlFields& f, long long n) {
-  const int k = gridSide(n);
-  if (k == 0 || n > (1 << 24)) f.fail("n", "'n' must be a square number of points k×k, at most 2^24");
-  return k;
+void squareSide(const TomlFields& f, long long n) {
+  if (gridSide(n) == 0) f.fail("n", "'n' must be a square number of points k×k (got " + std::to_string(n) + ")");
 }
 
 std::string format(const char* pattern, double value) {
@@ -73,66 +72,47 @@ const char* formDescription(Offset offset, Quantity quantity, double theta) {
 TheoryExperiment loadTheoryExperiment(const std::filesystem::path& path) {
   const std::string file = path.string();
   const toml::table root = parseExperimentFile(file);
-  const TomlFields f(root, file);
+  const TomlFields f(root, file, "the theory experiment");
   TheoryExperiment ex;
   ex.file = path;
-  ex.name = f.text("name", path.stem().string());
   ex.kind = f.text("kind", "");
+  ex.name = f.fileName("name", path.stem().string());
   ex.description = f.text("description", "");
   if (ex.kind == "fig4") {
-    const long long n = f.integer("n", ex.n), k = f.integer("k", ex.k), m = f.integer("realizations", ex.realizations);
-    const long long seed = f.integer("seed", ex.seed);
-    squareSide(f, n);
-    try {
-      validateGrid(k, 1);
-    } catch (const Error& e) {
-      f.fail("k", e.what());
-    }
-    try {
-      validateGrid(2, m);
-    } catch (const Error& e) {
-      f.fail("realizations", e.what());
-    }
-    if (m < 2) f.fail("realizations", "'realizations' must be ≥ 2 (the variance needs two)");
-    if (seed < 0 || seed > 0xffffffffLL) f.fail("seed", "'seed' must be in [0, 2^32)");
-    ex.n = int(n), ex.k = int(k), ex.realizations = int(m), ex.seed = std::uint32_t(seed);
+    f.onlyKeys({"kind", "name", "description", "plot", "n", "k", "realizations", "seed", "sampler", "sigmas"});
+    ex.n = int(f.integer("n", ex.n, kPointsBound));
+    squareSide(f, ex.n);
+    ex.k = int(f.integer("k", ex.k, kGridBound));
+    if (ex.k % 2 != 0) f.fail("k", "'k' (the frequency grid K) must be even (got " + std::to_string(ex.k) + ")");
+    ex.realizations =
+        int(f.integer("realizations", ex.realizations, {"the number of realizations M", 2, kRealizationsBound.hi}));
+    ex.seed = std::uint32_t(f.integer("seed", ex.seed, kSeedBound));
     ex.sampler = f.text("sampler", "gjitter");
     if (ex.sampler != "gjitter" && ex.sampler != "bjitter")
       f.fail("sampler", "'sampler' must be gjitter (eq 8, 9) or bjitter (eq 10, 11), got '" + ex.sampler + "'");
     ex.sigmas = f.increasing("sigmas");
-    for (double sigma : ex.sigmas) {
-      if (sigma < 0) f.fail("sigmas", "σ must be ≥ 0");
-      try {
-        parseSamplerKey(fig4Key(ex, sigma));  // a family this build lacks is a usage error here, before any work
-      } catch (const Error& e) {
-        f.fail("sampler", e.what());
-      }
-    }
+    for (double sigma : ex.sigmas)
+      f.at("sigmas", [&] { parseSamplerKey(fig4Key(ex, sigma)); });  // σ < 0 or beyond the bound: before any work
   } else if (ex.kind == "fig11") {
-    ex.n = int(f.integer("n", ex.n));
+    f.onlyKeys({"kind", "name", "description", "plot", "n", "sigmas", "omega_max", "samples"});
+    ex.n = int(f.integer("n", ex.n, kPointsBound));
     squareSide(f, ex.n);
     ex.sigmas = f.increasing("sigmas");
-    if (ex.sigmas.front() <= 0) f.fail("sigmas", "σ must be > 0");
+    if (ex.sigmas.front() <= 0 || ex.sigmas.back() > kMaxSigma) f.fail("sigmas", "σ must be in (0, 1000]");
     ex.omegaMax = f.number("omega_max", ex.omegaMax);
-    if (!(ex.omegaMax > 0) || !std::isfinite(ex.omegaMax)) f.fail("omega_max", "'omega_max' must be > 0");
-    const long long samples = f.integer("samples", ex.samples);
-    if (samples < 2 || samples > 100000) f.fail("samples", "'samples' must be in [2, 100000]");
-    ex.samples = int(samples);
+    if (!(ex.omegaMax > 0) || ex.omegaMax > 1e6) f.fail("omega_max", "'omega_max' must be in (0, 10^6]");
+    ex.samples = int(f.integer("samples", ex.samples, {"'samples'", 2, 100000}));
   } else if (ex.kind == "departures") {
+    f.onlyKeys({"kind", "name", "description", "plot", "thresholds"});
     ex.thresholds = f.increasing("thresholds");
     if (ex.thresholds.front() <= 0 || ex.thresholds.back() >= 1)
       f.fail("thresholds", "thresholds are relative departures in (0, 1)");
   } else {
     f.fail("kind", "'kind' must be fig4, fig11 or departures" + (ex.kind.empty() ? "" : ", got '" + ex.kind + "'"));
   }
-  if (const toml::table* plot = root["plot"].as_table()) {
-    const TomlFields p(*plot, file);
-    const std::string script = p.text("script", "");
-    if (script.empty()) p.fail("script", "[plot] needs 'script'");
-    ex.plotScript = path.parent_path() / script;
-    if (!std::filesystem::exists(ex.plotScript)) p.fail("script", "plot script not found: " + ex.plotScript.string());
-    ex.plotTitle = p.text("title", ex.name);
-  }
+  const PlotChoice plot = loadPlot(f, ex.name);
+  ex.plotScript = plot.script;
+  ex.plotTitle = plot.title;
   return ex;
 }
 

@@ -12,8 +12,8 @@
 //   kind = "departures"  # where eq 8–11 depart from the exact forms by more than each threshold
 //   thresholds = [0.01, 0.1]
 //
-//   [plot]               # optional: script relative to the file, called as script KIND OUT.png DIR --title T
-//   script = "plot_theory.py"
+//   [plot]               # optional: one of the suite's scripts by name, called as script KIND OUT.png DIR --title T
+//   script = "plot_theory"
 //   title = "…"
 #pragma once
 
@@ -42,7 +42,7 @@ struct TheoryExperiment {
 };
 
 // Parses and validates everything before any work: Error(Exit::input, file, line, …) for syntax errors,
-// Error(Exit::usage, file, line, …) for bad values (unknown kind or sampler, σ < 0, N not a square, …).
+// Error(Exit::usage, file, line, …) for bad values (unknown kind, key or sampler, σ < 0, N not a square, …).
 TheoryExperiment loadTheoryExperiment(const std::filesystem::path& file);
 
 // The sampler key of one fig4 row ("gjitter:0.25").

@@ -1,0 +1,36 @@
+#include "app/options.h"
+
+#include <charconv>
+
+namespace stochspec {
+
+CLI::Validator inBound(const IntBound& bound) {
+  return CLI::Validator(
+      [bound](std::string& text) -> std::string {
+        long long value = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+        const bool tooLong = ec == std::errc::result_out_of_range;
+        if (end != text.data() + text.size() || (ec != std::errc() && !tooLong))
+          return std::string(bound.what) + " must be an integer (got '" + text + "')";
+        return !tooLong && value >= bound.lo && value <= bound.hi ? "" : outOfBound(bound, text);
+      },
+      "INT in [" + showBound(bound.lo) + ", " + showBound(bound.hi) + "]");
+}
+
+CLI::Validator nonEmptyPath(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string { return text.empty() ? what + " must not be empty" : ""; }, "");
+}
+
+CLI::Option* addOutOption(CLI::App* cmd, const std::shared_ptr<std::string>& out, const std::string& help) {
+  return cmd->add_option("--out", *out, help)->check(nonEmptyPath("the output folder"));
+}
+
+CLI::Option* addPlotScriptOption(CLI::App* cmd, const std::shared_ptr<std::string>& script) {
+  return cmd
+      ->add_option("--plot-script", *script,
+                   "Run your own plot script FILE instead of the experiment's (called with the same arguments)")
+      ->check(CLI::ExistingFile);
+}
+
+}  // namespace stochspec

@@ -1,0 +1,27 @@
+// Command-line values through the same bounds as experiment files (common/limits.h): checked on the text before
+// CLI11 converts it, so an out-of-range integer is named with its limit instead of saturating or wrapping.
+// Failures are CLI11 validation errors: one line "stochspec: --OPTION: message", exit code 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+
+#include "common/limits.h"
+
+namespace stochspec {
+
+// An integer in `bound`.
+CLI::Validator inBound(const IntBound& bound);
+
+// A non-empty path: "" would otherwise mean the current folder or fail with the system's "Invalid argument".
+CLI::Validator nonEmptyPath(const std::string& what);
+
+// --out DIR, which must not be empty.
+CLI::Option* addOutOption(CLI::App* cmd, const std::shared_ptr<std::string>& out, const std::string& help);
+
+// --plot-script FILE: the user's own plot script, run only because the command line names it (experiment files
+// choose the suite's scripts by name).
+CLI::Option* addPlotScriptOption(CLI::App* cmd, const std::shared_ptr<std::string>& script);
+
+}  // namespace stochspec
