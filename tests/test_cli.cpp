@@ -161,9 +161,9 @@ sampler = "jitter"
 sampler = "random"
 label = "white noise"
 [plot]
-script = "fail.py"
+script = "plot_radial"
 )");
-  const Outcome r = run("run " + quoted(toml) + " --no-plot" + outArg());
+  const Outcome r = run("run " + quoted(toml) + " --plot-script " + quoted(dir_ / "fail.py") + " --no-plot" + outArg());
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* stem : {"jitter", "random"})
     for (const char* ext : {".exr", ".radial.csv", ".json"})
@@ -192,8 +192,9 @@ TEST_F(Cli, FailingPlotScriptExitsSevenAfterWritingTheData) {
   write("fail.py", "import sys\nsys.exit(1)\n");
   const fs::path toml = write("plot.toml",
                               "name = \"plot\"\nk = 16\nn = 16\nrealizations = 2\n[[spectrum]]\nsampler = "
-                              "\"jitter\"\n[plot]\nscript = \"fail.py\"\n");
-  const Outcome r = run("run " + quoted(toml) + outArg());
+                              "\"jitter\"\n");
+  // The user's own script runs because the command line names it.
+  const Outcome r = run("run " + quoted(toml) + " --plot-script " + quoted(dir_ / "fail.py") + outArg());
   EXPECT_EQ(r.code, 7) << r.err;
   EXPECT_TRUE(fs::is_regular_file(out_ / "jitter.exr"));
   EXPECT_TRUE(fs::is_regular_file(out_ / "experiment.json"));

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/limits.h"
 #include "io/experiment.h"
 #include "temp_dir.h"
 
@@ -36,7 +37,6 @@ class ExperimentTest : public TempDirTest {
 };
 
 TEST_F(ExperimentTest, ValidFile) {
-  write("plot.py", "# a plot script\n");
   const fs::path path = write("fig.toml", R"(name = "small"
 description = "two runs"
 k = 64
@@ -54,7 +54,7 @@ n = 100
 realizations = 5
 
 [plot]
-script = "plot.py"
+script = "plot_radial"
 )");
   const Experiment ex = loadExperiment(path);
   EXPECT_EQ(ex.file, path);
@@ -73,9 +73,10 @@ script = "plot.py"
   EXPECT_EQ(ex.runs[1].sampler.n, 100);  // per-run overrides
   EXPECT_EQ(ex.runs[1].realizations, 5);
   EXPECT_EQ(ex.runs[1].sampler.seed, 7u);
-  EXPECT_EQ(ex.runs[1].label, "gjitter:0.25");  // the label defaults to the key
-  EXPECT_EQ(ex.runs[1].stem, "gjitter_0.25");   // file-name safe
-  EXPECT_EQ(ex.plotScript, dir_ / "plot.py");   // relative to the experiment file
+  EXPECT_EQ(ex.runs[1].label, "gjitter:0.25");            // the label defaults to the key
+  EXPECT_EQ(ex.runs[1].stem, "gjitter_0.25");             // file-name safe
+  EXPECT_EQ(ex.plotScript.filename(), "plot_radial.py");  // the suite's own, by name
+  EXPECT_TRUE(fs::is_regular_file(ex.plotScript)) << ex.plotScript;
   EXPECT_EQ(ex.plotTitle, "small");
 }
 
@@ -154,6 +155,89 @@ TEST_F(ExperimentTest, MissingPlotScriptNamesTheScriptLine) {
   const std::string message = expectError(
       "k = 64\n[[spectrum]]\nsampler = \"jitter\"\n[plot]\ntitle = \"t\"\nscript = \"nowhere.py\"\n", Exit::usage, {6});
   EXPECT_NE(message.find("nowhere.py"), std::string::npos) << message;
+}
+
+// An experiment file chooses among the suite's plot scripts by name: a path, even to one of them or to a script
+// beside the file, is refused, so that opening a file never runs code it brings along.
+TEST_F(ExperimentTest, PlotScriptsAreTheSuitesOwnByName) {
+  write("mine.py", "print('not the suite')\n");
+  const std::string runs = "k = 64\n[[spectrum]]\nsampler = \"jitter\"\n[plot]\n";
+  for (const std::string script : {"mine.py", "mine", "plot_radial.py", "../experiments/plot_radial", "/bin/sh", ""}) {
+    SCOPED_TRACE(script);
+    const std::string message = expectError(runs + "script = \"" + script + "\"\n", Exit::usage, {5});
+    EXPECT_NE(message.find("--plot-script"), std::string::npos) << message;
+  }
+  expectError(runs + "script = \"plot_radial\"\ncolour = \"red\"\n", Exit::usage, {6});
+}
+
+TEST_F(ExperimentTest, UnknownKeysNameTheirLine) {
+  const std::string message =
+      expectError("k = 64\nrealisations = 5000000\n[[spectrum]]\nsampler = \"jitter\"\n", Exit::usage, {2});
+  EXPECT_NE(message.find("unknown key 'realisations'"), std::string::npos) << message;
+  expectError("k = 64\n[[spectrum]]\nsampler = \"jitter\"\nrealisations = 3\n", Exit::usage, {4});
+  expectError("k = 64\n[[spectrum]]\nsampler = \"jitter\"\n[extra]\nx = 1\n", Exit::usage, {4});
+}
+
+// Integers are range checked as the 64-bit values TOML holds, before anything narrows them.
+TEST_F(ExperimentTest, IntegersAreCheckedBeforeNarrowing) {
+  for (const char* line : {"n = 4294967552", "realizations = 4294967297", "k = 4294967808", "seed = 4294967296",
+                           "seed = -1", "n = -4294967040"}) {
+    SCOPED_TRACE(line);
+    expectError(std::string(line) + "\n[[spectrum]]\nsampler = \"random\"\n", Exit::usage, {1});
+  }
+  const std::string message =
+      expectError("realizations = 1000000000\n[[spectrum]]\nsampler = \"random\"\n", Exit::usage, {1});
+  EXPECT_NE(message.find("10^8"), std::string::npos) << message;
+  expectError("[[spectrum]]\nsampler = \"random\"\nn = 4294967552\n", Exit::usage, {3});
+}
+
+TEST_F(ExperimentTest, NamesArePlainFileNames) {
+  for (const char* name : {"../../escaped-run", "a/b", "..", ".", "", "/tmp/x"}) {
+    SCOPED_TRACE(name);
+    const std::string message =
+        expectError("name = \"" + std::string(name) + "\"\n[[spectrum]]\nsampler = \"random\"\n", Exit::usage, {1});
+    EXPECT_NE(message.find("plain file name"), std::string::npos) << message;
+  }
+  EXPECT_EQ(loadExperiment(write("n.toml", "name = \"fig.2-b\"\n[[spectrum]]\nsampler = \"random\"\n")).name,
+            "fig.2-b");
+}
+
+TEST_F(ExperimentTest, SamplerParametersAreBounded) {
+  expectError("[[spectrum]]\nsampler = \"bjitter:1e12\"\nn = 16\n", Exit::usage, {2});
+  expectError("[[spectrum]]\nsampler = \"ugjitter:0.5,1001\"\nn = 16\n", Exit::usage, {2});
+  EXPECT_EQ(
+      loadExperiment(write("s.toml", "[[spectrum]]\nsampler = \"gjitter:1000\"\nn = 16\n")).runs[0].sampler.spec.sigma,
+      1000);
+}
+
+TEST_F(ExperimentTest, AFolderIsAnInputError) {
+  fs::create_directories(dir_ / "folder.toml");
+  try {
+    loadExperiment(dir_ / "folder.toml");
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::input);
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Limits, CheckedNamesTheBoundAndTheValue) {
+  EXPECT_EQ(checked(kPointsBound, 1 << 24), 1 << 24);
+  try {
+    checked(kPointsBound, 4294967552LL, "'n'");
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::usage);
+    EXPECT_STREQ(e.what(), "'n' must be in [1, 2^24] (got 4294967552)");
+  }
+  EXPECT_EQ(showBound(100000000), "10^8");
+  EXPECT_EQ(showBound(8192), "8192");
+  EXPECT_EQ(showBound(0xffffffffLL), "2^32 - 1");
+  EXPECT_THROW(checkPointsInMemory("points", 4194304, 1000), Error);
+  EXPECT_NO_THROW(checkPointsInMemory("points", 1 << 24, 4));
+  EXPECT_THROW(checkPointsInMemory("points", 1 << 24, 1LL << 40), Error);  // N·M itself would not overflow-wrap
+  EXPECT_THROW(checkFileName("'name'", "a/b"), Error);
+  EXPECT_NO_THROW(checkFileName("'name'", "fig2"));
 }
 
 }  // namespace

@@ -68,8 +68,7 @@ TEST_F(TheoryCli, Fig11WritesItsCsvAndPlot) {
 TEST_F(TheoryCli, TinyFig4MeasuresOnTheDeviceAndWritesEveryOutput) {
   const fs::path file = write(
       "kind = \"fig4\"\nname = \"tiny\"\nn = 16\nk = 16\nrealizations = 8\nsigmas = [0.0, 0.5]\n"
-      "[plot]\nscript = \"" +
-      experiment("plot_theory.py").string() + "\"\n");
+      "[plot]\nscript = \"plot_theory\"\n");
   const Outcome r = run("theory " + quoted(file) + outArg());
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* name : {"fig4.csv", "fig4.exr", "fig4.json", "tiny.png"})

@@ -59,6 +59,12 @@ struct Config {
   std::string plotTitle;
 };
 
+std::string g(double v, int digits = 17) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
 SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
   SamplerRun run;
   run.spec = parseSamplerKey(key);
@@ -75,7 +81,7 @@ void validate(const Config& c) {
     if (c.betas.empty() || c.sigmas.empty()) throw Error(Exit::usage, "fig10 needs 'betas' and 'sigmas'");
     if (c.ns.size() != 1) throw Error(Exit::usage, "fig10 needs 'n', a list of one point count");
     for (double b : c.betas)
-      for (double s : c.sigmas) makeRun("ugjitter:" + std::to_string(b) + "," + std::to_string(s), c.ns[0], 1);
+      for (double s : c.sigmas) makeRun("ugjitter:" + g(b) + "," + g(s), c.ns[0], 1);
     makeRun(c.referenceStrategy, c.ns[0], 1);
     return;
   }
@@ -124,6 +130,10 @@ Config loadConfig(const std::filesystem::path& path) {
   c.plotTitle = plot.title;
   if (c.kind == "fig10" && c.ns.size() != 1) f.fail("n", "fig10 needs 'n', a list of one point count");
   f.at("instances", [&] { checkIntegrationSize(c.instances, c.m); });
+  if (c.kind == "fig10") {
+    f.at("reference", [&] { makeRun(c.referenceStrategy, c.ns[0], 1); });
+    for (double b : c.betas) f.at("betas", [&] { parseSamplerKey("ugjitter:" + g(b) + ",0"); });
+  }
   f.at(c.kind == "fig10" ? "sigmas" : "strategies", [&] { validate(c); });
   return c;
 }
@@ -138,12 +148,6 @@ std::vector<double> references(const std::vector<Integrand>& instances) {
   std::vector<double> r;
   for (const Integrand& f : instances) r.push_back(f.reference);
   return r;
-}
-
-std::string g(double v, int digits = 17) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
 }
 
 // Keys with parameter lists (ugjitter:1,0.25) are written with ';' in CSV cells.

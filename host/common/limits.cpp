@@ -7,7 +7,7 @@
 namespace stochspec {
 
 std::string showBound(long long value) {
-  for (int e = 10; e < 63; ++e)
+  for (int e = 16; e < 63; ++e)
     if (value == 1LL << e) return "2^" + std::to_string(e);
   long long p = 10;
   for (int e = 1; e <= 18; ++e, p *= 10)

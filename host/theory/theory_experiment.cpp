@@ -98,7 +98,7 @@ TheoryExperiment loadTheoryExperiment(const std::filesystem::path& path) {
     ex.n = int(f.integer("n", ex.n, kPointsBound));
     squareSide(f, ex.n);
     ex.sigmas = f.increasing("sigmas");
-    if (ex.sigmas.front() <= 0 || ex.sigmas.back() > kMaxSigma) f.fail("sigmas", "σ must be in (0, 1000]");
+    if (ex.sigmas.front() <= 0 || ex.sigmas.back() > kMaxSigma) f.fail("sigmas", "σ must be > 0 and ≤ 1000");
     ex.omegaMax = f.number("omega_max", ex.omegaMax);
     if (!(ex.omegaMax > 0) || ex.omegaMax > 1e6) f.fail("omega_max", "'omega_max' must be in (0, 10^6]");
     ex.samples = int(f.integer("samples", ex.samples, {"'samples'", 2, 100000}));
