@@ -194,6 +194,21 @@ TEST_F(HostileInput, AnEmptyOutputFolderIsAUsageError) {
   expectFailure("bench --json ''" + outArg(), 2, "--json: the JSON file must not be empty");
 }
 
+// Every experiment the suite ships passes validation: each fails only at its (unwritable) output folder.
+TEST_F(HostileInput, TheSuitesOwnExperimentsAreValid) {
+  const fs::path blocker = write("blocker", "a file, not a folder\n");
+  const std::pair<const char*, const char*> files[] = {
+      {"run", "fig2.toml"},       {"run", "samplers.toml"},   {"run", "theory_radial.toml"},
+      {"theory", "fig4.toml"},    {"theory", "fig11.toml"},   {"theory", "departures.toml"},
+      {"integrate", "fig5.toml"}, {"integrate", "fig6.toml"}, {"integrate", "fig10.toml"},
+      {"render", "fig7.toml"},    {"render", "fig8.toml"},    {"render", "fig9.toml"}};
+  for (const auto& [verb, file] : files) {
+    SCOPED_TRACE(file);
+    expectFailure(std::string(verb) + " " + quoted(experiment(file)) + " --out " + quoted(blocker / "x"), 4,
+                  "cannot create " + (blocker / "x").string());
+  }
+}
+
 // ---- more of the same classes -----------------------------------------------------------------------------------
 
 // Every integer option: not a number, a fraction, an exponent, negative, zero, beyond 64 bits.

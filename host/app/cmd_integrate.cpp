@@ -76,6 +76,7 @@ SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
 
 // Everything that can be checked before the device starts.
 void validate(const Config& c) {
+  checked(kIntegrateRealizationsBound, c.m);  // a variance needs two
   checkIntegrationSize(c.instances, c.m);
   if (c.kind == "fig10") {
     if (c.betas.empty() || c.sigmas.empty()) throw Error(Exit::usage, "fig10 needs 'betas' and 'sigmas'");

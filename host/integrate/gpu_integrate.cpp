@@ -39,7 +39,7 @@ bool hasTriangles(IntegrandFamily f) {
 
 void checkIntegrationSize(long long instances, long long m) {
   checked(kInstancesBound, instances);
-  checked(kIntegrateRealizationsBound, m);
+  checked(kRealizationsBound, m);
   if (instances * m > kMaxIntegrationRealizations)  // < 2^51: no overflow
     throw Error(Exit::usage, "instances × M = " + std::to_string(instances) + " × " + std::to_string(m) +
                                  " realizations, more than the " + showBound(kMaxIntegrationRealizations) +
