@@ -456,7 +456,6 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
       c.integrands = {parseIntegrandFamily(*integrand)};
       if (!plotScript->empty()) throw Error(Exit::usage, "--plot-script needs an experiment file");
       for (long long n : *ns) c.ns.push_back(int(n));
-      checkIntegrationSize(*instances, *m);
       c.m = int(*m);
       c.instances = int(*instances);
       c.seed = std::uint32_t(*seed);

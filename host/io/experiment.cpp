@@ -23,6 +23,8 @@ std::string stemForKey(const std::string& key) {
   return stem;
 }
 
+namespace {
+
 std::vector<std::string> suitePlotScripts() {
   std::vector<std::string> names;
   std::error_code ec;
@@ -32,8 +34,13 @@ std::vector<std::string> suitePlotScripts() {
   return names;
 }
 
+}  // namespace
+
 std::filesystem::path suitePlotScript(const std::string& name) {
   const std::vector<std::string> names = suitePlotScripts();
+  if (names.empty())
+    throw Error(Exit::usage, "the suite's plot scripts are missing (" + std::string(STOCHSPEC_EXPERIMENTS_DIR) +
+                                 "/*.py); run with --no-plot, or name your own with --plot-script FILE");
   if (std::find(names.begin(), names.end(), name) == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
