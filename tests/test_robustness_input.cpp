@@ -167,6 +167,15 @@ TEST_F(HostileInput, AFolderIsNotAnExperimentFile) {
   }
 }
 
+TEST_F(HostileInput, AnEmptyFileNameIsAUsageError) {
+  for (const char* verb : {"run", "theory", "integrate"}) {
+    SCOPED_TRACE(verb);
+    expectFailure(std::string(verb) + " ''" + outArg(), 2, "experiment: the experiment file must not be empty");
+  }
+  expectFailure("render ''" + outArg(), 2, "file: the scene file must not be empty");
+  expectFailure("analyze ''" + outArg(), 2, "files: a point file name must not be empty");
+}
+
 TEST_F(HostileInput, AnUnknownVerbIsNamed) {
   expectFailure("spectrun -s random" + outArg(), 2, "unknown verb 'spectrun' (verbs: devices, spectrum,");
   expectFailure("--device 0 foo", 2, "unknown verb 'foo'");

@@ -426,7 +426,8 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
   auto seed = std::make_shared<long long>(1);
   auto predict = std::make_shared<bool>(false), noPlot = std::make_shared<bool>(false);
   auto out = std::make_shared<std::string>(), plotScript = std::make_shared<std::string>();
-  cmd->add_option("experiment", *experiment, "Experiment TOML (experiments/fig5.toml, fig6.toml, fig10.toml)");
+  cmd->add_option("experiment", *experiment, "Experiment TOML (experiments/fig5.toml, fig6.toml, fig10.toml)")
+      ->check(nonEmptyPath("the experiment file"));
   cmd->add_option("-s,--sampler", *keys, "Sampler keys, comma-separated (random,jitter,gjitter:0.25)");
   cmd->add_option("--integrand", *integrand, "I, II, III, zoneplate, trig or gauss")->capture_default_str();
   cmd->add_option("-n,--points", *ns, "Points per realization (several allowed)")

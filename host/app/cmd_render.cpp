@@ -338,7 +338,8 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
   auto referenceSpp = std::make_shared<int>(1024);
   auto plotScript = std::make_shared<std::string>();
   cmd->add_option("file", *file, "Scene (experiments/scenes/*.toml) or sheet experiment (experiments/fig7.toml)")
-      ->required();
+      ->required()
+      ->check(nonEmptyPath("the scene file"));
   cmd->add_option("-s,--sampler", request->strategy, "Sampler key driving every domain")->capture_default_str();
   cmd->add_option("--spp", request->spp, "Estimates per pixel")->check(inBound(kSppBound))->capture_default_str();
   cmd->add_option("--domain", *domains, "Per-domain strategy, NAME=KEY (pixel, lens, light, time)");

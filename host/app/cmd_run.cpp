@@ -16,7 +16,7 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   auto out = std::make_shared<std::string>();
   auto noPlot = std::make_shared<bool>(false);
   auto plotScript = std::make_shared<std::string>();
-  cmd->add_option("experiment", *file, "Experiment TOML")->required();
+  cmd->add_option("experiment", *file, "Experiment TOML")->required()->check(nonEmptyPath("the experiment file"));
   addOutOption(cmd, out, "Output folder (default results/<name>)");
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
   addPlotScriptOption(cmd, plotScript);

@@ -174,7 +174,9 @@ Command addTheoryCommand(CLI::App& app, const GlobalOptions& global) {
   auto out = std::make_shared<std::string>();
   auto noPlot = std::make_shared<bool>(false);
   auto plotScript = std::make_shared<std::string>();
-  cmd->add_option("experiment", *file, "Theory experiment TOML (kind = fig4, fig11 or departures)")->required();
+  cmd->add_option("experiment", *file, "Theory experiment TOML (kind = fig4, fig11 or departures)")
+      ->required()
+      ->check(nonEmptyPath("the experiment file"));
   addOutOption(cmd, out, "Output folder (default results/theory/<name>)");
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
   addPlotScriptOption(cmd, plotScript);
