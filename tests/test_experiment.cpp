@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "common/limits.h"
 #include "io/experiment.h"
+#include "io/toml_fields.h"
 #include "temp_dir.h"
 
 namespace stochspec {
@@ -219,6 +220,39 @@ TEST_F(ExperimentTest, AFolderIsAnInputError) {
     EXPECT_EQ(e.code(), Exit::input);
     EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
   }
+}
+
+// The layer itself: each read checks type, range and finiteness and names the line of what is wrong.
+TEST(TomlFields, TypedReadsNameTheLineOfWhatIsWrong) {
+  const toml::table t = toml::parse(
+      "big = 4294967552\nneg = -1\ntext = \"100000\"\nnan = nan\ninf = -inf\nok = 7\nx = 0.5\n"
+      "mixed = [1, \"two\"]\nfrac = [1, 2.5]\nflag = 1\nname = \"a/b\"\n");
+  const TomlFields f(t, "f.toml", "the test");
+  auto messageOf = [](auto&& read) -> std::string {
+    try {
+      read();
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), Exit::usage);
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(messageOf([&] { f.integer("big", 0, kPointsBound); }),
+            "f.toml:1: 'big' must be in [1, 2^24] (got 4294967552)");
+  EXPECT_EQ(messageOf([&] { f.integer("neg", 0, kSeedBound); }), "f.toml:2: 'neg' must be in [0, 2^32 - 1] (got -1)");
+  EXPECT_EQ(messageOf([&] { f.integer("text", 50); }), "f.toml:3: 'text' must be an integer");
+  EXPECT_EQ(messageOf([&] { f.number("nan", 0); }), "f.toml:4: 'nan' must be finite (got nan)");
+  EXPECT_EQ(messageOf([&] { f.number("inf", 0); }), "f.toml:5: 'inf' must be finite (got -inf)");
+  EXPECT_EQ(messageOf([&] { f.number("x", 0, 1, 2); }), "f.toml:7: 'x' must be in [1, 2] (got 0.5)");
+  EXPECT_EQ(messageOf([&] { f.array<std::string>("mixed"); }), "f.toml:8: 'mixed' must hold strings");
+  EXPECT_EQ(messageOf([&] { f.integers("frac", kPointsBound); }), "f.toml:9: 'frac' must hold integers");
+  EXPECT_EQ(messageOf([&] { f.boolean("flag", false); }), "f.toml:10: 'flag' must be true or false");
+  EXPECT_NE(messageOf([&] { f.fileName("name", "x"); }).find("f.toml:11: 'name' must be a plain file name"),
+            std::string::npos);
+  EXPECT_EQ(messageOf([&] { f.onlyKeys({"big", "neg"}); }).rfind("f.toml:3: unknown key 'text' in the test", 0), 0u);
+  EXPECT_EQ(f.integer("ok", 0, kPointsBound), 7);
+  EXPECT_EQ(f.integer("absent", 256, kPointsBound), 256);
+  EXPECT_EQ(f.number("x", 0), 0.5);
 }
 
 TEST(Limits, CheckedNamesTheBoundAndTheValue) {

@@ -49,15 +49,21 @@ void TomlFields::failAt(const toml::node& node, const std::string& message) cons
 }
 
 void TomlFields::onlyKeys(std::initializer_list<std::string_view> allowed) const {
+  // The table iterates in key order; the user wants to hear of the first unknown key in the file.
+  const toml::key* first = nullptr;
+  const toml::node* firstNode = nullptr;
   for (const auto& [key, node] : t_) {
     if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
-    std::string list;
-    for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-    const std::string what = node.is_table()             ? "table [" + std::string(key.str()) + "]"
-                             : node.is_array_of_tables() ? "table [[" + std::string(key.str()) + "]]"
-                                                         : "key '" + std::string(key.str()) + "'";
-    fail(std::string(key.str()), "unknown " + what + " in " + where_ + " (allowed: " + list + ")");
+    if (!first || node.source().begin.line < firstNode->source().begin.line) first = &key, firstNode = &node;
   }
+  if (!first) return;
+  std::string list;
+  for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+  const std::string name(first->str());
+  const std::string what = firstNode->is_table()             ? "table [" + name + "]"
+                           : firstNode->is_array_of_tables() ? "table [[" + name + "]]"
+                                                             : "key '" + name + "'";
+  fail(name, "unknown " + what + " in " + where_ + " (allowed: " + list + ")");
 }
 
 long long TomlFields::integer(const std::string& key, long long fallback) const {
