@@ -268,6 +268,15 @@ TEST_F(HostileInput, SceneNamesArePlainFileNames) {
   expectFailure("render " + quoted(write("s.toml", renamed)) + outArg(), 2, "'name' must be a plain file name");
 }
 
+TEST_F(HostileInput, RepeatedRenderSettingsAreRejected) {
+  expectFailure("render " + scene() + " --effect defocus=on --effect defocus=off --explain" + outArg(), 2,
+                "--effect defocus is given twice");
+  expectFailure("render " + scene() + " --domain lens=random --domain lens=jitter --explain" + outArg(), 2,
+                "--domain lens is given twice");
+  expectFailure("analyze " + quoted(write("p.txt", "0.5 0.5\n")) + " --stem ''" + outArg(), 2,
+                "--stem: the output stem must not be empty");
+}
+
 TEST_F(HostileInput, PlotScriptOnlyWhereThereIsAPlot) {
   expectFailure("integrate -s random --plot-script " + quoted(write("p.py", "")) + outArg(), 2,
                 "--plot-script needs an experiment file");

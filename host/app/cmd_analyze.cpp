@@ -27,7 +27,8 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_flag("--wrap", *wrap, "Take coordinates modulo 1 (1.0 → 0) instead of rejecting those outside [0, 1)");
   addOutOption(cmd, out, "Output folder")->capture_default_str();
-  cmd->add_option("--stem", *stem, "Output file name without extension (default: the first file's)");
+  cmd->add_option("--stem", *stem, "Output file name without extension (default: the first file's)")
+      ->check(nonEmptyPath("the output stem"));
   return [=, &global] {
     validateGrid(*k, 1);
     const PointFormat requested = parsePointFormat(*format);

@@ -374,12 +374,14 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
       const auto eq = e.find('=');
       const std::string value = eq == std::string::npos ? "" : e.substr(eq + 1);
       if (value != "on" && value != "off") throw Error(Exit::usage, "--effect takes NAME=on|off, not '" + e + "'");
-      r.forced[parseEffect(e.substr(0, eq))] = value == "on";
+      if (!r.forced.emplace(parseEffect(e.substr(0, eq)), value == "on").second)
+        throw Error(Exit::usage, "--effect " + e.substr(0, eq) + " is given twice");
     }
     for (const std::string& d : *domains) {
       const auto eq = d.find('=');
       if (eq == std::string::npos) throw Error(Exit::usage, "--domain takes NAME=KEY, not '" + d + "'");
-      r.domainStrategies[d.substr(0, eq)] = d.substr(eq + 1);
+      if (!r.domainStrategies.emplace(d.substr(0, eq), d.substr(eq + 1)).second)
+        throw Error(Exit::usage, "--domain " + d.substr(0, eq) + " is given twice");
     }
     const RenderSetup setup = makeSetup(scene, r);
     if (*explainOnly) {
