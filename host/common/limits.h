@@ -18,8 +18,9 @@ inline constexpr IntBound kPointsBound{"the number of points N", 1, 1LL << 24};
 inline constexpr IntBound kRealizationsBound{"the number of realizations M", 1, 100000000};
 inline constexpr IntBound kGridBound{"the frequency grid K", 2, 8192};
 inline constexpr IntBound kSeedBound{"the seed", 0, 0xffffffffLL};  // seeds are uint32
-// Render: every estimate per pixel is one dispatch recorded in a band's command buffer, and the pixel sums are
-// fp32: beyond 2^16 the buffer grows by gigabytes and a sum stops resolving one more estimate.
+// Render: every estimate per pixel is one dispatch recorded in a band's command buffer (10^9 of them grew it
+// until SIGSEGV), and pixel sums are fp32, each addition rounding at 2^-24 of the sum; 2^16, what sheets always
+// allowed, keeps the buffer in megabytes and the rounding below 2^-8 of one estimate.
 inline constexpr IntBound kSppBound{"samples per pixel", 1, 1LL << 16};
 
 // Integration: M ≥ 2 (a variance), and instances × M realizations, each a 16-byte sum per integrand on the
@@ -28,7 +29,7 @@ inline constexpr IntBound kIntegrateRealizationsBound{"the number of realization
 inline constexpr IntBound kInstancesBound{"the number of instances", 1, 1LL << 24};
 inline constexpr long long kMaxIntegrationRealizations = 1LL << 24;
 
-// Points held in host memory at once (8 bytes each): `points`, --dump-points, gallery sets, `analyze`.
+// Points held in host memory at once (8 bytes each): `points`, --dump-points, `analyze`.
 inline constexpr long long kMaxPointsInMemory = 1LL << 26;
 // `analyze` reads a point file whole; longer files are rejected before or while they are read (a larger set can
 // be split into several files, which are analyzed together).
