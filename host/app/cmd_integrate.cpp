@@ -76,7 +76,7 @@ SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
 
 // Everything that can be checked before the device starts.
 void validate(const Config& c) {
-  checked(kIntegrateRealizationsBound, c.m);  // a variance needs two
+  checked(kVarianceRealizationsBound, c.m);  // a variance needs two
   checkIntegrationSize(c.instances, c.m);
   if (c.kind == "fig10") {
     if (c.betas.empty() || c.sigmas.empty()) throw Error(Exit::usage, "fig10 needs 'betas' and 'sigmas'");
@@ -117,7 +117,7 @@ Config loadConfig(const std::filesystem::path& path) {
   for (const std::string& s : f.array<std::string>("integrands"))
     c.integrands.push_back(f.at("integrands", [&] { return parseIntegrandFamily(s); }));
   for (long long n : f.integers("n", kPointsBound)) c.ns.push_back(int(n));
-  c.m = int(f.integer("realizations", c.m, kIntegrateRealizationsBound));
+  c.m = int(f.integer("realizations", c.m, kVarianceRealizationsBound));
   c.instances = int(f.integer("instances", c.instances, kInstancesBound));
   c.seed = std::uint32_t(f.integer("seed", c.seed, kSeedBound));
   c.slopes = f.boolean("slopes", false);
@@ -434,7 +434,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
       ->check(inBound(kPointsBound))
       ->capture_default_str();
   cmd->add_option("-m,--realizations", *m, "Realizations per instance")
-      ->check(inBound(kIntegrateRealizationsBound))
+      ->check(inBound(kVarianceRealizationsBound))
       ->capture_default_str();
   cmd->add_option("--instances", *instances, "Random instances of the integrand")
       ->check(inBound(kInstancesBound))

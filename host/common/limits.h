@@ -23,9 +23,10 @@ inline constexpr IntBound kSeedBound{"the seed", 0, 0xffffffffLL};  // seeds are
 // allowed, keeps the buffer in megabytes and the rounding below 2^-8 of one estimate.
 inline constexpr IntBound kSppBound{"samples per pixel", 1, 1LL << 16};
 
-// Integration: M ≥ 2 (a variance), and instances × M realizations, each a 16-byte sum per integrand on the
-// device and a double on the host.
-inline constexpr IntBound kIntegrateRealizationsBound{"the number of realizations M", 2, 100000000};
+// M where a variance is estimated from the realizations (integration, Figure 4): it needs two.
+inline constexpr IntBound kVarianceRealizationsBound{"the number of realizations M", 2, 100000000};
+// Integration: instances × M realizations, each a 16-byte sum per integrand on the device and a double on the
+// host.
 inline constexpr IntBound kInstancesBound{"the number of instances", 1, 1LL << 24};
 inline constexpr long long kMaxIntegrationRealizations = 1LL << 24;
 

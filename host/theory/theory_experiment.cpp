@@ -84,8 +84,7 @@ TheoryExperiment loadTheoryExperiment(const std::filesystem::path& path) {
     squareSide(f, ex.n);
     ex.k = int(f.integer("k", ex.k, kGridBound));
     if (ex.k % 2 != 0) f.fail("k", "'k' (the frequency grid K) must be even (got " + std::to_string(ex.k) + ")");
-    ex.realizations =
-        int(f.integer("realizations", ex.realizations, {"the number of realizations M", 2, kRealizationsBound.hi}));
+    ex.realizations = int(f.integer("realizations", ex.realizations, kVarianceRealizationsBound));
     ex.seed = std::uint32_t(f.integer("seed", ex.seed, kSeedBound));
     ex.sampler = f.text("sampler", "gjitter");
     if (ex.sampler != "gjitter" && ex.sampler != "bjitter")
