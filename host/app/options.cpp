@@ -14,7 +14,7 @@ CLI::Validator inBound(const IntBound& bound) {
           return std::string(bound.what) + " must be an integer (got '" + text + "')";
         return !tooLong && value >= bound.lo && value <= bound.hi ? "" : outOfBound(bound, text);
       },
-      "INT in [" + showBound(bound.lo) + ", " + showBound(bound.hi) + "]");
+      "[" + showBound(bound.lo) + ", " + showBound(bound.hi) + "]");
 }
 
 CLI::Validator nonEmptyPath(const std::string& what) {
