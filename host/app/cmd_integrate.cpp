@@ -22,6 +22,7 @@
 #include "integrate/convergence.h"
 #include "integrate/gpu_integrate.h"
 #include "integrate/integrands.h"
+#include "integrate/integrate_experiment.h"
 #include "integrate/predict.h"
 #include "io/atomic_file.h"
 #include "io/manifest.h"
@@ -40,89 +41,7 @@ const std::map<std::string, std::array<double, 3>> kPaperSlopes = {
     {"gjitter:0.1", {-2.2478, -2.1373, -2.6781}}, {"gjitter:0.25", {-2.1368, -1.9015, -2.5759}},
     {"gjitter:0.5", {-1.9464, -1.7070, -2.3969}}, {"gjitter:1", {-1.7542, -1.5311, -2.0955}}};
 
-struct Config {
-  std::filesystem::path file;
-  std::string name, kind = "convergence", description;
-  std::vector<std::string> strategies;
-  std::vector<IntegrandFamily> integrands;
-  std::vector<int> ns;
-  int m = 50, instances = 10;
-  std::uint32_t seed = 1;
-  IntegrandParams params;
-  bool slopes = false, predict = false;
-  std::vector<double> betas, sigmas;  // fig10
-  std::string referenceStrategy = "poisson";
-  std::filesystem::path plotScript;
-  std::string plotTitle;
-};
-
-SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
-  SamplerRun run;
-  run.spec = parseSamplerKey(key);
-  validatePointCount(run.spec, n);
-  run.n = n;
-  run.seed = seed;
-  return run;
-}
-
-// Everything that can be checked before the device starts.
-void validate(const Config& c) {
-  if (c.m < 2) throw Error(Exit::usage, "-m must be ≥ 2 (a variance needs two realizations)");
-  if (c.instances < 1) throw Error(Exit::usage, "--instances must be ≥ 1");
-  if (c.kind == "fig10") {
-    if (c.betas.empty() || c.sigmas.empty()) throw Error(Exit::usage, "fig10 needs 'betas' and 'sigmas'");
-    for (double b : c.betas)
-      for (double s : c.sigmas) makeRun("ugjitter:" + std::to_string(b) + "," + std::to_string(s), c.ns.at(0), 1);
-    makeRun(c.referenceStrategy, c.ns.at(0), 1);
-    return;
-  }
-  if (c.strategies.empty() || c.ns.empty() || c.integrands.empty())
-    throw Error(Exit::usage, "need at least one strategy, one N and one integrand");
-  for (const std::string& s : c.strategies)
-    for (int n : c.ns) makeRun(s, n, 1);
-  if (c.slopes && c.ns.size() < 3) throw Error(Exit::usage, "a slope needs at least three values of N");
-  if (c.predict)
-    for (IntegrandFamily f : c.integrands)
-      if (f != IntegrandFamily::trig) throw Error(Exit::usage, "--predict needs --integrand trig (band-limited)");
-}
-
-Config loadConfig(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw Error(Exit::input, file, long(e.source().begin.line), std::string(e.description()));
-  } catch (const std::exception& e) {
-    throw Error(Exit::input, file + ": " + e.what());
-  }
-  const TomlFields f(root, file);
-  Config c;
-  c.file = path;
-  c.name = root["name"].value_or(path.stem().string());
-  c.kind = root["kind"].value_or(std::string("convergence"));
-  if (c.kind != "convergence" && c.kind != "fig10")
-    throw Error(Exit::usage, file, 1, "kind must be 'convergence' or 'fig10' (got '" + c.kind + "')");
-  c.description = root["description"].value_or(std::string());
-  c.strategies = f.array<std::string>("strategies");
-  for (const std::string& s : f.array<std::string>("integrands")) c.integrands.push_back(parseIntegrandFamily(s));
-  for (std::int64_t n : f.array<std::int64_t>("n")) c.ns.push_back(int(n));
-  c.m = int(root["realizations"].value_or(std::int64_t(50)));
-  c.instances = int(root["instances"].value_or(std::int64_t(10)));
-  c.seed = std::uint32_t(root["seed"].value_or(std::int64_t(1)));
-  c.slopes = root["slopes"].value_or(false);
-  c.params.zoneK = root["zone_k"].value_or(c.params.zoneK);
-  c.betas = f.array<double>("betas");
-  c.sigmas = f.array<double>("sigmas");
-  c.referenceStrategy = root["reference"].value_or(c.referenceStrategy);
-  if (c.kind == "fig10") c.integrands = {IntegrandFamily::zonePlate};
-  if (const toml::table* plot = root["plot"].as_table()) {
-    c.plotScript = path.parent_path() / (*plot)["script"].value_or(std::string());
-    c.plotTitle = (*plot)["title"].value_or(std::string());
-  }
-  validate(c);
-  return c;
-}
+using Config = IntegrateExperiment;
 
 std::vector<Integrand> instancesOf(IntegrandFamily family, const Config& c) {
   std::vector<Integrand> out;
@@ -225,7 +144,7 @@ int runConvergence(vk::Context& ctx, const Config& c, const std::filesystem::pat
   for (std::size_t s = 0; s < c.strategies.size(); ++s) {
     summaries[s].resize(integrands.size());
     for (int n : c.ns) {
-      const auto est = integrator.estimate(makeRun(c.strategies[s], n, c.seed), c.m, integrands);
+      const auto est = integrator.estimate(validatedRun(c.strategies[s], n, c.seed), c.m, integrands);
       for (std::size_t k = 0; k < integrands.size(); ++k) {
         const EstimateSummary e = summarizeEstimates(est[k], c.m, references(integrands[k]));
         summaries[s][k].push_back(e);
@@ -308,11 +227,11 @@ void runPrediction(vk::Context& ctx, const Config& c, const std::filesystem::pat
      << "|---|---|---|---|---|---|---|---|\n";
   for (const std::string& key : c.strategies)
     for (int n : c.ns) {
-      const auto est = integrator.estimate(makeRun(key, n, c.seed), c.m, {{f}});
+      const auto est = integrator.estimate(validatedRun(key, n, c.seed), c.m, {{f}});
       const EstimateSummary s = summarizeEstimates(est[0], c.m, {f.reference});
       double variance = 0;
       for (double e : est[0]) variance += std::pow(e - f.reference - s.meanError, 2) / (c.m - 1);
-      const SpectralPrediction p = predictFromSpectra(terms, samplePoints(ctx, makeRun(key, n, c.seed + 1), c.m));
+      const SpectralPrediction p = predictFromSpectra(terms, samplePoints(ctx, validatedRun(key, n, c.seed + 1), c.m));
       csv << csvKey(key) << "," << n << "," << g(s.meanError) << "," << g(s.meanErrorSe) << "," << g(p.bias) << ","
           << g(p.biasSe) << "," << g(variance) << "," << g(p.varianceEq5) << "," << g(p.varianceExact) << "\n";
       md << "| " << key << " | " << n << " | " << g(s.meanError, 3) << " ± " << g(s.meanErrorSe, 2) << " | "
@@ -351,7 +270,7 @@ int runFig10(vk::Context& ctx, const Config& c, const std::filesystem::path& out
   const std::vector<double> refs = references(plates);
   const int n = c.ns.at(0);
   auto measure = [&](const std::string& key) {
-    const auto est = integrator.estimate(makeRun(key, n, c.seed), c.m, {plates});
+    const auto est = integrator.estimate(validatedRun(key, n, c.seed), c.m, {plates});
     double bias = 0, biasVar = 0, variance = 0;
     for (int i = 0; i < c.instances; ++i) {
       const std::vector<double> part(est[0].begin() + i * c.m, est[0].begin() + (i + 1) * c.m);
@@ -430,7 +349,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
   return [=, &global] {
     Config c;
     if (!experiment->empty()) {
-      c = loadConfig(*experiment);
+      c = loadIntegrateExperiment(*experiment);
       if (*noPlot) c.plotScript.clear();
     } else {
       if (keys->empty()) throw Error(Exit::usage, "integrate needs an experiment file or -s KEYS");
@@ -443,7 +362,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
       c.seed = *seed;
       c.predict = *predict;
       c.slopes = ns->size() >= 3;
-      validate(c);
+      validateIntegrateExperiment(c);
     }
     const std::filesystem::path outDir =
         !out->empty() ? std::filesystem::path(*out)

@@ -24,6 +24,7 @@
 #include "io/toml_fields.h"
 #include "render/cpu_render.h"
 #include "render/gpu_render.h"
+#include "render/sheet.h"
 #include "vk/embedded_shaders.h"
 
 namespace stochspec {
@@ -189,59 +190,6 @@ std::string fileStem(const std::string& key) {
 }
 
 // ---- comparison sheets ----
-
-struct Sheet {
-  std::string file, name, title;
-  fs::path scene, plot;
-  std::vector<std::string> strategies;
-  std::vector<int> spps;
-  int referenceSpp = 4096;
-  std::uint32_t seed = 1;
-  std::string costStrategy = "random";
-};
-
-bool isSheet(const toml::table& t) { return t.contains("sheet"); }
-
-Sheet loadSheet(const std::string& file, const toml::table& root) {
-  Sheet s;
-  s.file = file;
-  s.name = fs::path(file).stem().string();
-  const toml::table* t = root["sheet"].as_table();
-  if (!t) throw Error(Exit::usage, file, long(root.source().begin.line), "[sheet] must be a table");
-  TomlFields f(*t, file);
-  const fs::path dir = fs::path(file).parent_path();
-  const std::string scene = f.text("scene", "");
-  if (scene.empty()) f.fail("scene", "[sheet] needs 'scene' (a scene file, relative to this file)");
-  s.scene = dir / scene;
-  s.title = f.text("title", s.name);
-  s.strategies = f.array<std::string>("strategies");
-  if (s.strategies.empty()) f.fail("strategies", "[sheet] needs a non-empty 'strategies' list");
-  for (const std::string& k : s.strategies) {
-    try {
-      parseSamplerKey(k);
-    } catch (const Error& e) {
-      f.fail("strategies", e.what());
-    }
-  }
-  for (std::int64_t v : f.array<std::int64_t>("spp")) {
-    if (v < 1 || v > 1 << 16) f.fail("spp", "'spp' values must be in [1, 65536]");
-    s.spps.push_back(int(v));
-  }
-  if (s.spps.empty()) f.fail("spp", "[sheet] needs a non-empty 'spp' list");
-  s.referenceSpp = int(f.integer("reference_spp", s.referenceSpp));
-  if (s.referenceSpp < 1) f.fail("reference_spp", "'reference_spp' must be ≥ 1");
-  s.seed = std::uint32_t(f.integer("seed", 1));
-  s.costStrategy = f.text("effect_cost_strategy", s.costStrategy);
-  const std::string plot = f.text("plot", "");
-  if (!plot.empty()) s.plot = dir / plot;
-  for (const auto& [key, node] : *t) {
-    static const std::vector<std::string> known = {"scene",         "title", "strategies",           "spp",
-                                                   "reference_spp", "seed",  "effect_cost_strategy", "plot"};
-    if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
-      f.fail(std::string(key.str()), "unknown key '" + std::string(key.str()) + "' in [sheet]");
-  }
-  return s;
-}
 
 int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs::path& outRoot) {
   const fs::path out = outRoot / deviceSlug(ctx.info.name) / sheet.name;

@@ -146,10 +146,10 @@ std::vector<HardCaseResult> benchHardCases(vk::Context& ctx, Precision precision
                               [](int wx, int wy) { return std::complex<double>((wx + wy) % 2 ? -1.0 : 1.0, 0.0); }),
                  1e-6});
   // Case 3: x = 1 − 2⁻²⁴ against the fp64 phasor of the same point.
-  const std::uint32_t u = 0xffffff00u;
+  constexpr std::uint32_t u = 0xffffff00u;
   out.push_back({"x = 1 - 2^-24",
                  maxDeviation(ctx, singlePointSet({u, u}), precision,
-                              [u](int wx, int wy) { return referencePhasor(wx, u) * referencePhasor(wy, u); }),
+                              [](int wx, int wy) { return referencePhasor(wx, u) * referencePhasor(wy, u); }),
                  1e-6});
   // Case 4: 64×64 centred grid, N = 4096: |S| = 1 with sign (−1)^(a+b) at the aliases ω = 64(a, b), 0 elsewhere.
   std::vector<std::uint32_t> grid;

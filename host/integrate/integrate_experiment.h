@@ -1,0 +1,40 @@
+// Integration experiments: the files of Figures 5, 6 and 10 (experiments/fig5.toml, fig6.toml, fig10.toml), or
+// the same fields from `stochspec integrate`'s command line.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "integrate/integrands.h"
+#include "samplers/sampler_key.h"
+
+namespace stochspec {
+
+struct IntegrateExperiment {
+  std::filesystem::path file;
+  std::string name, kind = "convergence", description;
+  std::vector<std::string> strategies;
+  std::vector<IntegrandFamily> integrands;
+  std::vector<int> ns;
+  int m = 50, instances = 10;
+  std::uint32_t seed = 1;
+  IntegrandParams params;
+  bool slopes = false, predict = false;
+  std::vector<double> betas, sigmas;  // fig10
+  std::string referenceStrategy = "poisson";
+  std::filesystem::path plotScript;
+  std::string plotTitle;
+};
+
+// A sampler run after checking the key and N (Error(Exit::usage)).
+SamplerRun validatedRun(const std::string& key, int n, std::uint32_t seed);
+
+// Everything that can be checked before the device starts (Error(Exit::usage)).
+void validateIntegrateExperiment(const IntegrateExperiment& c);
+
+// Parses and validates an experiment file: Error(Exit::input) for unreadable or malformed TOML.
+IntegrateExperiment loadIntegrateExperiment(const std::filesystem::path& file);
+
+}  // namespace stochspec
