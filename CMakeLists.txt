@@ -11,6 +11,7 @@ endif()
 
 option(STOCHSPEC_WERROR "Treat compiler warnings as errors" ON)
 option(STOCHSPEC_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(STOCHSPEC_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 include(cmake/warnings.cmake)
 include(cmake/shaders.cmake)
@@ -74,6 +75,7 @@ add_library(stochspec_core STATIC
   host/io/png_file.cpp
   host/io/image_files.cpp
   host/render/scene.cpp
+  host/render/sheet.cpp
   host/bench/bench.cpp
   host/theory/jitter_theory.cpp
   host/theory/theory_experiment.cpp
@@ -81,6 +83,7 @@ add_library(stochspec_core STATIC
   host/integrate/gpu_integrate.cpp
   host/integrate/convergence.cpp
   host/integrate/predict.cpp
+  host/integrate/integrate_experiment.cpp
   host/render/geometry.cpp
   host/render/effects.cpp
   host/render/cpu_render.cpp
@@ -112,6 +115,10 @@ target_link_libraries(stochspec PRIVATE stochspec_core)
 # bench finds its plot script in the source tree (bench/plot_pareto.py).
 target_compile_definitions(stochspec PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 stochspec_warnings(stochspec)
+
+if(STOCHSPEC_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -13,7 +13,9 @@ function(stochspec_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(STOCHSPEC_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
-    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # No recovery: undefined behaviour fails the run like an ASan report (scripts/sanitize.sh).
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all
+                                             -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all)
   endif()
 endfunction()

@@ -10,6 +10,7 @@ packages=(
   libpng-dev
   python3 python3-matplotlib python3-numpy
   clang-format
+  clang libclang-rt-14-dev llvm  # scripts/sanitize.sh, scripts/fuzz.sh: sanitizers, libFuzzer, llvm-symbolizer
 )
 
 missing=()

@@ -47,7 +47,8 @@ stochspec_test(stochspec_render_gpu_tests gpu test_render_gpu.cpp)
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   file(GLOB_RECURSE formatted CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp ${CMAKE_SOURCE_DIR}/host/*.h
-       ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/shaders/common/shared.h)
+       ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/fuzz/*.cpp ${CMAKE_SOURCE_DIR}/fuzz/*.h
+       ${CMAKE_SOURCE_DIR}/shaders/common/shared.h)
   add_test(NAME clang-format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted})
   set_tests_properties(clang-format PROPERTIES LABELS lint)
 endif()

@@ -1,0 +1,40 @@
+# libFuzzer targets, one per parser (scripts/fuzz.sh runs them). Only the parsers are built, instrumented for
+# coverage, with toml++ compiled in header-only mode so that its parser is instrumented too.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "STOCHSPEC_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+endif()
+
+set(src ${CMAKE_SOURCE_DIR}/host)
+add_library(stochspec_parsers STATIC
+  ${src}/common/rng.cpp
+  ${src}/samplers/sampler_key.cpp
+  ${src}/io/toml_fields.cpp
+  ${src}/io/experiment.cpp
+  ${src}/io/atomic_file.cpp
+  ${src}/io/points_file.cpp
+  ${src}/spectrum/stats.cpp
+  ${src}/theory/jitter_theory.cpp
+  ${src}/theory/theory_experiment.cpp
+  ${src}/integrate/integrands.cpp
+  ${src}/integrate/integrate_experiment.cpp
+  ${src}/render/geometry.cpp
+  ${src}/render/scene.cpp
+  ${src}/render/sheet.cpp
+)
+get_target_property(toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(stochspec_parsers PUBLIC ${src} ${CMAKE_SOURCE_DIR}/shaders/common ${toml_include})
+target_compile_definitions(stochspec_parsers PUBLIC TOML_HEADER_ONLY=1)
+target_compile_options(stochspec_parsers PUBLIC -fsanitize=fuzzer-no-link,address,undefined
+                       -fno-sanitize-recover=all -fno-omit-frame-pointer)
+target_link_libraries(stochspec_parsers PUBLIC glm::glm)
+stochspec_warnings(stochspec_parsers)
+
+set(targets experiment theory integrate scene sheet points sampler_key)
+foreach(name ${targets})
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE stochspec_parsers)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  stochspec_warnings(fuzz_${name})
+  list(APPEND fuzzers fuzz_${name})
+endforeach()
+add_custom_target(fuzzers DEPENDS ${fuzzers})

@@ -1,0 +1,9 @@
+// `stochspec integrate` experiment files (host/integrate/integrate_experiment.cpp).
+#include "fuzz_input.h"
+#include "integrate/integrate_experiment.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static stochspec::fuzz::InputFile file(".toml");
+  const std::string& path = file.write(data, size);
+  return stochspec::fuzz::rejectOnlyWithError([&] { stochspec::loadIntegrateExperiment(path); });
+}

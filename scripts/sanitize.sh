@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# AddressSanitizer + UndefinedBehaviorSanitizer (clang) build into build-asan/, then the unit and cli tests and a
+# subset of the gpu tests that still reaches every stage (samplers, spectrum, theory, integrate, render). Fails on
+# any test failure and on any sanitizer report, also one from a child process whose exit code a test accepted.
+# Extra arguments go to both ctest calls.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# -O1 with line tables only: a third of RelWithDebInfo's compile time, and enough for the stack traces.
+cmake -S . -B build-asan -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DSTOCHSPEC_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" "${launcher[@]}" >/dev/null
+cmake --build build-asan --target stochspec_unit_tests stochspec_integrate_tests stochspec_render_unit_tests \
+  stochspec_cli_tests stochspec_robustness_tests stochspec_gpu_tests stochspec_integrate_gpu_tests \
+  stochspec_render_gpu_tests
+
+reports=$PWD/build-asan/sanitizer-reports
+rm -rf "$reports" && mkdir -p "$reports"
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:log_path=$reports/asan"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$reports/ubsan"
+# Only the Vulkan driver's own leak (tests/lsan.supp says which).
+export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
+
+# One of each kind per stage; the rest of the gpu label repeats these paths at other sizes (lavapipe under ASan
+# is slow).
+gpu='GpuVsReference.*/(jitter|gjitter_0_1|sobol_owen|poisson)$|GpuGridSizes.*/6$|Gpu\.(DcIsOne|SameSeed)'
+gpu+='|JitterAgainstTheory|IntegrateGpu\.EstimatesEqualCpuTwin|RenderEffects|RenderGpu\.StaticScene'
+
+status=0
+ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -L 'unit|cli' "$@" || status=1
+ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -L gpu -R "$gpu" "$@" || status=1
+if compgen -G "$reports/*" >/dev/null; then
+  cat "$reports"/*
+  echo "sanitize.sh: sanitizer reports above (build-asan/sanitizer-reports)" >&2
+  status=1
+fi
+exit $status
