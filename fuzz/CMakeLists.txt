@@ -23,7 +23,9 @@ add_library(stochspec_parsers STATIC
 )
 get_target_property(toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(stochspec_parsers PUBLIC ${src} ${CMAKE_SOURCE_DIR}/shaders/common ${toml_include})
-target_compile_definitions(stochspec_parsers PUBLIC TOML_HEADER_ONLY=1)
+# toml++'s internal assertions off, as in Debian's release build of it that stochspec links: 3.3.0 asserts
+# on some malformed table headers ("[[[1]]]") that it then reports as a parse error (marzer/tomlplusplus#301).
+target_compile_definitions(stochspec_parsers PUBLIC TOML_HEADER_ONLY=1 "TOML_ASSERT(expr)=static_assert(true)")
 target_compile_options(stochspec_parsers PUBLIC -fsanitize=fuzzer-no-link,address,undefined
                        -fno-sanitize-recover=all -fno-omit-frame-pointer)
 target_link_libraries(stochspec_parsers PUBLIC glm::glm)

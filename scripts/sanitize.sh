@@ -8,12 +8,12 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-# -O1 with line tables only: a third of RelWithDebInfo's compile time, and enough for the stack traces.
+# -O1 with line tables only: quicker to build than -O2 -g, and enough for the stack traces.
 cmake -S . -B build-asan -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DSTOCHSPEC_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" "${launcher[@]}" >/dev/null
 cmake --build build-asan --target stochspec_unit_tests stochspec_integrate_tests stochspec_render_unit_tests \
-  stochspec_cli_tests stochspec_robustness_tests stochspec_gpu_tests stochspec_integrate_gpu_tests \
-  stochspec_render_gpu_tests
+  stochspec_fuzz_regression_tests stochspec_cli_tests stochspec_robustness_tests stochspec_gpu_tests \
+  stochspec_integrate_gpu_tests stochspec_render_gpu_tests
 
 reports=$PWD/build-asan/sanitizer-reports
 rm -rf "$reports" && mkdir -p "$reports"

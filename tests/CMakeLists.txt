@@ -43,6 +43,10 @@ stochspec_test(stochspec_hard_tests "hard;gpu" test_hard_cases.cpp)
 stochspec_test(stochspec_render_unit_tests unit test_scene.cpp test_effects.cpp)
 stochspec_test(stochspec_render_gpu_tests gpu test_render_gpu.cpp)
 
+# Crashers the fuzz targets found (fuzz/regressions/), each now the documented error.
+stochspec_test(stochspec_fuzz_regression_tests unit test_fuzz_regressions.cpp)
+target_compile_definitions(stochspec_fuzz_regression_tests PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # Formatting is part of the build's contract (.clang-format); CI fails on drift.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)

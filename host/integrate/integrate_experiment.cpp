@@ -20,7 +20,8 @@ void validateIntegrateExperiment(const IntegrateExperiment& c) {
   if (c.m < 2) throw Error(Exit::usage, "-m must be ≥ 2 (a variance needs two realizations)");
   if (c.instances < 1) throw Error(Exit::usage, "--instances must be ≥ 1");
   if (c.kind == "fig10") {
-    if (c.betas.empty() || c.sigmas.empty()) throw Error(Exit::usage, "fig10 needs 'betas' and 'sigmas'");
+    if (c.ns.empty() || c.betas.empty() || c.sigmas.empty())
+      throw Error(Exit::usage, "fig10 needs 'n', 'betas' and 'sigmas'");
     for (double b : c.betas)
       for (double s : c.sigmas) validatedRun("ugjitter:" + std::to_string(b) + "," + std::to_string(s), c.ns.at(0), 1);
     validatedRun(c.referenceStrategy, c.ns.at(0), 1);
