@@ -17,15 +17,20 @@ cmake --build build-asan --target stochspec_unit_tests stochspec_integrate_tests
 
 reports=$PWD/build-asan/sanitizer-reports
 rm -rf "$reports" && mkdir -p "$reports"
-export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:log_path=$reports/asan"
-export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$reports/ubsan"
-# Only the Vulkan driver's own leak (tests/lsan.supp says which).
-export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:log_path=$reports/report"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$reports/report"
+# The Vulkan loader unloads lavapipe at vkDestroyInstance, and with it the only pointer to 128 bytes of the
+# driver's static state (a realloc in libvulkan_lvp.so), which LeakSanitizer then reports from an unknown module:
+# once unloaded nothing names the frame, so no suppression can match it. Preloading the driver keeps it mapped to
+# the end, the block stays reachable, and every allocation of ours is still checked.
+LD_PRELOAD=$(sed -n 's/.*"library_path": *"\([^"]*\)".*/\1/p' /usr/share/vulkan/icd.d/lvp_icd.*.json | head -n 1)
+export LD_PRELOAD
 
-# One of each kind per stage; the rest of the gpu label repeats these paths at other sizes (lavapipe under ASan
-# is slow).
-gpu='GpuVsReference.*/(jitter|gjitter_0_1|sobol_owen|poisson)$|GpuGridSizes.*/6$|Gpu\.(DcIsOne|SameSeed)'
-gpu+='|JitterAgainstTheory|IntegrateGpu\.EstimatesEqualCpuTwin|RenderEffects|RenderGpu\.StaticScene'
+# One test per stage and sampler shader (random, stratified, sequences; spectrum at K = 512 and at a small K of
+# partial tiles; theory; integrate; render with every effect): the rest of the gpu label runs these paths with
+# other parameters, and lavapipe under ASan is slow. Host samplers (Poisson) are in the unit label.
+gpu='GpuVsReference.*/(random|jitter|sobol_owen)( |$)|GpuGridSizes.*/6( |$)|JitterAgainstTheory.*/gjitter_0_1( |$)'
+gpu+='|IntegrateGpu\.EstimatesEqualCpuTwin|RenderEffects.*/all_sobol_owen( |$)'
 
 status=0
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -L 'unit|cli' "$@" || status=1

@@ -37,6 +37,15 @@ TEST(FuzzRegressions, NulInATableHeaderIsASyntaxError) {
   EXPECT_EQ(std::string(e.what()).rfind(file + ":2: ", 0), 0u) << e.what();
 }
 
+// toml++ 3.3.0 reaches __builtin_unreachable() on this (marzer/tomlplusplus#190): undefined behaviour in the
+// library Debian 12 ships, which in its release build reports the error.
+TEST(FuzzRegressions, NonAsciiTextAfterAKeyIsASyntaxError) {
+  const std::string file = regression("experiment", "non-ascii-after-key.toml");
+  const Error e = errorOf([&] { parseExperimentFile(file); });
+  EXPECT_EQ(e.code(), Exit::input);
+  EXPECT_EQ(std::string(e.what()).rfind(file + ":2: ", 0), 0u) << e.what();
+}
+
 // Was std::out_of_range from ns.at(0) ("internal error: vector::_M_range_check", exit 1).
 TEST(FuzzRegressions, Fig10WithoutNIsAUsageError) {
   const Error e = errorOf([] { loadIntegrateExperiment(regression("integrate", "fig10-without-n.toml")); });
