@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/, clang) into build-fuzz/ and runs each for FUZZ_SECONDS (default 30) from
 # its seed corpus (fuzz/corpus/<target>) and its past crashers (fuzz/regressions/<target>), FUZZ_JOBS targets at a
-# time (default: the CPU count). Fails on any crash, sanitizer report, uncaught exception, leak, hang (over 10 s)
-# or out-of-memory, and prints the reproducer. New corpus entries stay in build-fuzz/corpus/.
+# time (default: the CPU count); FUZZ_TARGETS="points scene" runs only those. Fails on any crash, sanitizer report,
+# uncaught exception, leak, hang (over 10 s) or out-of-memory, and prints the reproducer. New corpus entries stay
+# in build-fuzz/corpus/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -14,7 +15,7 @@ cmake --build build-fuzz --target fuzzers
 
 seconds=${FUZZ_SECONDS:-30}
 jobs=${FUZZ_JOBS:-$(nproc)}
-targets=(experiment theory integrate scene sheet points sampler_key)
+read -r -a targets <<<"${FUZZ_TARGETS:-experiment theory integrate scene sheet points sampler_key}"
 logs=build-fuzz/logs
 rm -rf "$logs" build-fuzz/artifacts && mkdir -p "$logs" build-fuzz/artifacts
 
@@ -25,7 +26,7 @@ fuzz_one() {
   mkdir -p "$corpus"
   if "build-fuzz/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="build-fuzz/artifacts/$t-" -print_final_stats=1 "${dirs[@]}" >"$logs/$t.log" 2>&1; then
-    echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$logs/$t.log" | grep -o '[0-9]*$') runs, no findings"
+    echo "fuzz $t: no findings in $(grep -o 'executed_units: *[0-9]*' "$logs/$t.log" | grep -o '[0-9]*$') runs"
   else
     touch "$logs/$t.failed"
   fi
