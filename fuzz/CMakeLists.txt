@@ -23,9 +23,9 @@ add_library(stochspec_parsers STATIC
 )
 get_target_property(toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(stochspec_parsers PUBLIC ${src} ${CMAKE_SOURCE_DIR}/shaders/common ${toml_include})
-# toml++'s internal assertions are evaluated but not enforced, as in the Debian release build that stochspec
-# links: 3.3.0 asserts on some malformed table headers ("[[[1]]]") that it then reports as a parse error
-# (marzer/tomlplusplus#301).
+# toml++'s internal assertions are off (TOML_ASSERT(x) becomes (void)(x)), as in Debian's release build of it that
+# stochspec links: 3.3.0 asserts on some malformed table headers ("[[[1]]]") that it then reports as a parse
+# error (marzer/tomlplusplus#301).
 target_compile_definitions(stochspec_parsers PUBLIC TOML_HEADER_ONLY=1 "TOML_ASSERT=(void)")
 target_compile_options(stochspec_parsers PUBLIC -fsanitize=fuzzer-no-link,address,undefined
                        -fno-sanitize-recover=all -fno-omit-frame-pointer

@@ -34,7 +34,8 @@ SamplerRun validatedRun(const std::string& key, int n, std::uint32_t seed);
 // Everything that can be checked before the device starts (Error(Exit::usage)).
 void validateIntegrateExperiment(const IntegrateExperiment& c);
 
-// Parses and validates an experiment file: Error(Exit::input) for unreadable or malformed TOML.
+// Parses and validates an experiment file: Error(Exit::input) for unreadable or malformed TOML, Error(Exit::usage)
+// for bad values.
 IntegrateExperiment loadIntegrateExperiment(const std::filesystem::path& file);
 
 }  // namespace stochspec
