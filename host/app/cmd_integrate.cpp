@@ -24,6 +24,7 @@
 #include "integrate/convergence.h"
 #include "integrate/gpu_integrate.h"
 #include "integrate/integrands.h"
+#include "integrate/integrate_experiment.h"
 #include "integrate/predict.h"
 #include "io/atomic_file.h"
 #include "io/experiment.h"
@@ -43,101 +44,7 @@ const std::map<std::string, std::array<double, 3>> kPaperSlopes = {
     {"gjitter:0.1", {-2.2478, -2.1373, -2.6781}}, {"gjitter:0.25", {-2.1368, -1.9015, -2.5759}},
     {"gjitter:0.5", {-1.9464, -1.7070, -2.3969}}, {"gjitter:1", {-1.7542, -1.5311, -2.0955}}};
 
-struct Config {
-  std::filesystem::path file;
-  std::string name, kind = "convergence", description;
-  std::vector<std::string> strategies;
-  std::vector<IntegrandFamily> integrands;
-  std::vector<int> ns;
-  int m = 50, instances = 10;
-  std::uint32_t seed = 1;
-  IntegrandParams params;
-  bool slopes = false, predict = false;
-  std::vector<double> betas, sigmas;  // fig10
-  std::string referenceStrategy = "poisson";
-  std::filesystem::path plotScript;
-  std::string plotTitle;
-};
-
-std::string g(double v, int digits = 17) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
-SamplerRun makeRun(const std::string& key, int n, std::uint32_t seed) {
-  SamplerRun run;
-  run.spec = parseSamplerKey(key);
-  validatePointCount(run.spec, n);
-  run.n = n;
-  run.seed = seed;
-  return run;
-}
-
-// Everything that can be checked before the device starts.
-void validate(const Config& c) {
-  checked(kVarianceRealizationsBound, c.m);  // a variance needs two
-  checkIntegrationSize(c.instances, c.m);
-  if (c.kind == "fig10") {
-    if (c.betas.empty() || c.sigmas.empty()) throw Error(Exit::usage, "fig10 needs 'betas' and 'sigmas'");
-    if (c.ns.size() != 1) throw Error(Exit::usage, "fig10 needs 'n', a list of one point count");
-    for (double b : c.betas)
-      for (double s : c.sigmas) makeRun("ugjitter:" + g(b) + "," + g(s), c.ns[0], 1);
-    makeRun(c.referenceStrategy, c.ns[0], 1);
-    return;
-  }
-  if (c.strategies.empty() || c.ns.empty() || c.integrands.empty())
-    throw Error(Exit::usage, "need at least one strategy, one N and one integrand");
-  for (const std::string& s : c.strategies)
-    for (int n : c.ns) makeRun(s, n, 1);
-  if (c.slopes && c.ns.size() < 3) throw Error(Exit::usage, "a slope needs at least three values of N");
-  if (c.predict)
-    for (IntegrandFamily f : c.integrands)
-      if (f != IntegrandFamily::trig) throw Error(Exit::usage, "--predict needs --integrand trig (band-limited)");
-}
-
-Config loadConfig(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const toml::table root = parseExperimentFile(file);
-  const TomlFields f(root, file, "the integration experiment");
-  Config c;
-  c.file = path;
-  c.kind = f.text("kind", c.kind);
-  if (c.kind == "convergence")
-    f.onlyKeys({"name", "kind", "description", "plot", "strategies", "integrands", "n", "realizations", "instances",
-                "seed", "slopes", "zone_k"});
-  else if (c.kind == "fig10")
-    f.onlyKeys({"name", "kind", "description", "plot", "n", "realizations", "instances", "seed", "zone_k", "betas",
-                "sigmas", "reference"});
-  else
-    f.fail("kind", "'kind' must be 'convergence' or 'fig10' (got '" + c.kind + "')");
-  c.name = f.fileName("name", path.stem().string());
-  c.description = f.text("description", "");
-  c.strategies = f.array<std::string>("strategies");
-  for (const std::string& s : f.array<std::string>("integrands"))
-    c.integrands.push_back(f.at("integrands", [&] { return parseIntegrandFamily(s); }));
-  for (long long n : f.integers("n", kPointsBound)) c.ns.push_back(int(n));
-  c.m = int(f.integer("realizations", c.m, kVarianceRealizationsBound));
-  c.instances = int(f.integer("instances", c.instances, kInstancesBound));
-  c.seed = std::uint32_t(f.integer("seed", c.seed, kSeedBound));
-  c.slopes = f.boolean("slopes", false);
-  c.params.zoneK = f.number("zone_k", c.params.zoneK, 0, 10000);
-  c.betas = f.array<double>("betas");
-  c.sigmas = f.array<double>("sigmas");
-  c.referenceStrategy = f.text("reference", c.referenceStrategy);
-  if (c.kind == "fig10") c.integrands = {IntegrandFamily::zonePlate};
-  const PlotChoice plot = loadPlot(f, c.name);
-  c.plotScript = plot.script;
-  c.plotTitle = plot.title;
-  if (c.kind == "fig10" && c.ns.size() != 1) f.fail("n", "fig10 needs 'n', a list of one point count");
-  f.at("instances", [&] { checkIntegrationSize(c.instances, c.m); });
-  if (c.kind == "fig10") {
-    f.at("reference", [&] { makeRun(c.referenceStrategy, c.ns[0], 1); });
-    for (double b : c.betas) f.at("betas", [&] { parseSamplerKey("ugjitter:" + g(b) + ",0"); });
-  }
-  f.at(c.kind == "fig10" ? "sigmas" : "strategies", [&] { validate(c); });
-  return c;
-}
+using Config = IntegrateExperiment;
 
 std::vector<Integrand> instancesOf(IntegrandFamily family, const Config& c) {
   std::vector<Integrand> out;
@@ -149,6 +56,12 @@ std::vector<double> references(const std::vector<Integrand>& instances) {
   std::vector<double> r;
   for (const Integrand& f : instances) r.push_back(f.reference);
   return r;
+}
+
+std::string g(double v, int digits = 17) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
 }
 
 // Keys with parameter lists (ugjitter:1,0.25) are written with ';' in CSV cells.
@@ -234,7 +147,7 @@ int runConvergence(vk::Context& ctx, const Config& c, const std::filesystem::pat
   for (std::size_t s = 0; s < c.strategies.size(); ++s) {
     summaries[s].resize(integrands.size());
     for (int n : c.ns) {
-      const auto est = integrator.estimate(makeRun(c.strategies[s], n, c.seed), c.m, integrands);
+      const auto est = integrator.estimate(validatedRun(c.strategies[s], n, c.seed), c.m, integrands);
       for (std::size_t k = 0; k < integrands.size(); ++k) {
         const EstimateSummary e = summarizeEstimates(est[k], c.m, references(integrands[k]));
         summaries[s][k].push_back(e);
@@ -317,11 +230,11 @@ void runPrediction(vk::Context& ctx, const Config& c, const std::filesystem::pat
      << "|---|---|---|---|---|---|---|---|\n";
   for (const std::string& key : c.strategies)
     for (int n : c.ns) {
-      const auto est = integrator.estimate(makeRun(key, n, c.seed), c.m, {{f}});
+      const auto est = integrator.estimate(validatedRun(key, n, c.seed), c.m, {{f}});
       const EstimateSummary s = summarizeEstimates(est[0], c.m, {f.reference});
       double variance = 0;
       for (double e : est[0]) variance += std::pow(e - f.reference - s.meanError, 2) / (c.m - 1);
-      const SpectralPrediction p = predictFromSpectra(terms, samplePoints(ctx, makeRun(key, n, c.seed + 1), c.m));
+      const SpectralPrediction p = predictFromSpectra(terms, samplePoints(ctx, validatedRun(key, n, c.seed + 1), c.m));
       csv << csvKey(key) << "," << n << "," << g(s.meanError) << "," << g(s.meanErrorSe) << "," << g(p.bias) << ","
           << g(p.biasSe) << "," << g(variance) << "," << g(p.varianceEq5) << "," << g(p.varianceExact) << "\n";
       md << "| " << key << " | " << n << " | " << g(s.meanError, 3) << " ± " << g(s.meanErrorSe, 2) << " | "
@@ -360,7 +273,7 @@ int runFig10(vk::Context& ctx, const Config& c, const std::filesystem::path& out
   const std::vector<double> refs = references(plates);
   const int n = c.ns.at(0);
   auto measure = [&](const std::string& key) {
-    const auto est = integrator.estimate(makeRun(key, n, c.seed), c.m, {plates});
+    const auto est = integrator.estimate(validatedRun(key, n, c.seed), c.m, {plates});
     double bias = 0, biasVar = 0, variance = 0;
     for (int i = 0; i < c.instances; ++i) {
       const std::vector<double> part(est[0].begin() + i * c.m, est[0].begin() + (i + 1) * c.m);
@@ -447,7 +360,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
   return [=, &global] {
     Config c;
     if (!experiment->empty()) {
-      c = loadConfig(*experiment);
+      c = loadIntegrateExperiment(*experiment);
       if (!plotScript->empty()) c.plotScript = *plotScript;
       if (*noPlot) c.plotScript.clear();
     } else {
@@ -462,7 +375,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
       c.seed = std::uint32_t(*seed);
       c.predict = *predict;
       c.slopes = ns->size() >= 3;
-      validate(c);
+      validateIntegrateExperiment(c);
     }
     const std::filesystem::path outDir =
         !out->empty() ? std::filesystem::path(*out)

@@ -26,6 +26,7 @@
 #include "io/toml_fields.h"
 #include "render/cpu_render.h"
 #include "render/gpu_render.h"
+#include "render/sheet.h"
 #include "vk/embedded_shaders.h"
 
 namespace stochspec {
@@ -192,54 +193,6 @@ std::string fileStem(const std::string& key) {
 }
 
 // ---- comparison sheets ----
-
-struct Sheet {
-  std::string file, name, title;
-  fs::path scene, plot;
-  std::vector<std::string> strategies;
-  std::vector<int> spps;
-  int referenceSpp = 4096;
-  std::uint32_t seed = 1;
-  std::string costStrategy = "random";
-};
-
-bool isSheet(const toml::table& t) { return t.contains("sheet"); }
-
-Sheet loadSheet(const std::string& file, const toml::table& root) {
-  Sheet s;
-  s.file = file;
-  s.name = fs::path(file).stem().string();
-  const toml::table* t = root["sheet"].as_table();
-  if (!t) throw Error(Exit::usage, file, long(root.source().begin.line), "[sheet] must be a table");
-  TomlFields(root, file, "the sheet file").onlyKeys({"sheet"});
-  TomlFields f(*t, file, "[sheet]");
-  f.onlyKeys({"scene", "title", "strategies", "spp", "reference_spp", "seed", "effect_cost_strategy", "plot"});
-  const fs::path dir = fs::path(file).parent_path();
-  const std::string scene = f.text("scene", "");
-  if (scene.empty()) f.fail("scene", "[sheet] needs 'scene' (a scene file, relative to this file)");
-  s.scene = dir / scene;
-  s.title = f.text("title", s.name);
-  s.strategies = f.array<std::string>("strategies");
-  if (s.strategies.empty()) f.fail("strategies", "[sheet] needs a non-empty 'strategies' list");
-  for (const std::string& k : s.strategies) {
-    try {
-      parseSamplerKey(k);
-    } catch (const Error& e) {
-      f.fail("strategies", e.what());
-    }
-  }
-  for (long long v : f.integers("spp", kSppBound)) s.spps.push_back(int(v));
-  if (s.spps.empty()) f.fail("spp", "[sheet] needs a non-empty 'spp' list");
-  s.referenceSpp = int(f.integer("reference_spp", s.referenceSpp, kSppBound));
-  s.seed = std::uint32_t(f.integer("seed", 1, kSeedBound));
-  s.costStrategy = f.text("effect_cost_strategy", s.costStrategy);
-  f.at("effect_cost_strategy", [&] { parseSamplerKey(s.costStrategy); });
-  if (f.has("plot")) {
-    const std::string plot = f.text("plot", "");
-    s.plot = f.at("plot", [&] { return suitePlotScript(plot); });
-  }
-  return s;
-}
 
 int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs::path& outRoot) {
   const fs::path out = outRoot / deviceSlug(ctx.info.name) / sheet.name;
