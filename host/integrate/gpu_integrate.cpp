@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "common/limits.h"
 #include "common/scope_exit.h"
+#include "integrate/integrate_experiment.h"
 #include "vk/buffer.h"
 #include "vk/program.h"
 
@@ -36,15 +37,6 @@ bool hasTriangles(IntegrandFamily f) {
 }
 
 }  // namespace
-
-void checkIntegrationSize(long long instances, long long m) {
-  checked(kInstancesBound, instances);
-  checked(kRealizationsBound, m);
-  if (instances * m > kMaxIntegrationRealizations)  // < 2^51: no overflow
-    throw Error(Exit::usage, "instances × M = " + std::to_string(instances) + " × " + std::to_string(m) +
-                                 " realizations, more than the " + showBound(kMaxIntegrationRealizations) +
-                                 " one integration run holds");
-}
 
 Integrator::Integrator(vk::Context& ctx) : ctx_(ctx) {
   sampler_ = createSamplerStage(ctx);

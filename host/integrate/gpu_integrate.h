@@ -12,10 +12,6 @@
 
 namespace stochspec {
 
-// Error(Exit::usage) unless instances and m (≥ 1) are in their bounds and instances × m ≤
-// kMaxIntegrationRealizations (common/limits.h): checked before anything is allocated.
-void checkIntegrationSize(long long instances, long long m);
-
 class Integrator {
  public:
   explicit Integrator(vk::Context& ctx);

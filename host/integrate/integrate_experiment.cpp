@@ -21,6 +21,15 @@ std::string keyNumber(double v) {
 
 }  // namespace
 
+void checkIntegrationSize(long long instances, long long m) {
+  checked(kInstancesBound, instances);
+  checked(kRealizationsBound, m);
+  if (instances * m > kMaxIntegrationRealizations)  // < 2^51: no overflow
+    throw Error(Exit::usage, "instances × M = " + std::to_string(instances) + " × " + std::to_string(m) +
+                                 " realizations, more than the " + showBound(kMaxIntegrationRealizations) +
+                                 " one integration run holds");
+}
+
 SamplerRun validatedRun(const std::string& key, int n, std::uint32_t seed) {
   SamplerRun run;
   run.spec = parseSamplerKey(key);

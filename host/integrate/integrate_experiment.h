@@ -28,6 +28,10 @@ struct IntegrateExperiment {
   std::string plotTitle;
 };
 
+// Error(Exit::usage) unless instances and m (≥ 1) are in their bounds and instances × m ≤
+// kMaxIntegrationRealizations (common/limits.h): checked before anything is allocated.
+void checkIntegrationSize(long long instances, long long m);
+
 // A sampler run after checking the key and N (Error(Exit::usage)).
 SamplerRun validatedRun(const std::string& key, int n, std::uint32_t seed);
 
