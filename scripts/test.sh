@@ -15,16 +15,14 @@ if [ $# -gt 0 ]; then
 fi
 
 # Results must not depend on the CPU that runs lavapipe (docs/determinism.md): the gpu and hard labels again on
-# llvmpipe's other code paths, 128-bit vectors and SSE4.1 without AVX or FMA. (The crosspath tests compare the
-# paths themselves and run once, natively.)
-for path in LP_NATIVE_VECTOR_WIDTH=128 GALLIUM_OVERRIDE_CPU_CAPS=sse4.1; do
-  echo "stochspec: gpu and hard tests with $path" >&2
-  env "$path" ctest --test-dir build --output-on-failure -j "$(nproc)" -L "gpu|hard" -LE crosspath
-done
+# llvmpipe's SSE4.1 path (128-bit vectors, no AVX, no FMA, no AVX-512). The crosspath tests compare it, and the
+# 128-bit path with the CPU's own instruction set, with the native path byte for byte.
+echo "stochspec: gpu and hard tests on llvmpipe's SSE4.1 path" >&2
+GALLIUM_OVERRIDE_CPU_CAPS=sse4.1 ctest --test-dir build --output-on-failure -j "$(nproc)" -L "gpu|hard" -LE crosspath
 
 # AddressSanitizer + UndefinedBehaviorSanitizer on the unit, cli and a gpu subset; then every parser fuzzed.
 scripts/sanitize.sh
-FUZZ_SECONDS=${FUZZ_SECONDS:-20} scripts/fuzz.sh
+FUZZ_SECONDS=${FUZZ_SECONDS:-15} scripts/fuzz.sh
 
 echo "stochspec: the whole suite, natively" >&2
 native

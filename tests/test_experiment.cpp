@@ -267,6 +267,8 @@ TEST(Limits, CheckedNamesTheBoundAndTheValue) {
   EXPECT_EQ(showBound(100000000), "10^8");
   EXPECT_EQ(showBound(8192), "8192");
   EXPECT_EQ(showBound(0xffffffffLL), "2^32 - 1");
+  EXPECT_EQ(showBound(1000000000000000000LL), "10^18");  // the last power of ten, without overflowing past it
+  EXPECT_EQ(showBound(9223372036854775807LL), "9223372036854775807");
   EXPECT_THROW(checkPointsInMemory("points", 4194304, 1000), Error);
   EXPECT_NO_THROW(checkPointsInMemory("points", 1 << 24, 4));
   EXPECT_THROW(checkPointsInMemory("points", 1 << 24, 1LL << 40), Error);  // N·M itself would not overflow-wrap

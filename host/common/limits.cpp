@@ -9,9 +9,11 @@ namespace stochspec {
 std::string showBound(long long value) {
   for (int e = 16; e < 63; ++e)
     if (value == 1LL << e) return "2^" + std::to_string(e);
-  long long p = 10;
-  for (int e = 1; e <= 18; ++e, p *= 10)
+  long long p = 1;
+  for (int e = 1; e <= 18; ++e) {
+    p *= 10;  // 10^e ≤ 10^18 < 2^63
     if (e >= 4 && value == p) return "10^" + std::to_string(e);
+  }
   if (value == 0xffffffffLL) return "2^32 - 1";
   return std::to_string(value);
 }
