@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One GoogleTest executable per group. Labels: unit (CPU only), gpu (needs a Vulkan device: lavapipe in CI),
-# cli (runs the stochspec binary), hard (NUMERICS.md's hard cases). Tests that open a device run with the
+# cli (runs the stochspec binary), hard (the numerical hard cases, README). Tests that open a device run with the
 # validation layer on (STOCHSPEC_VALIDATION=1): any message it emits fails them.
 function(stochspec_test name labels)
   add_executable(${name} ${ARGN})
@@ -47,7 +47,7 @@ add_dependencies(stochspec_robustness_tests stochspec)
 stochspec_test(stochspec_integrate_tests unit test_integrate.cpp)
 stochspec_test(stochspec_integrate_gpu_tests gpu test_integrate_gpu.cpp)
 
-# NUMERICS.md's hard cases for every accurate precision mode.
+# The numerical hard cases (README, "Hard cases") for every accurate precision mode.
 stochspec_test(stochspec_hard_tests "hard;gpu" test_hard_cases.cpp)
 
 # The renderer: scene files and effects on the CPU; on the device its CPU twin, the effects-drive-sampling

@@ -207,7 +207,7 @@ TEST_F(Gpu, WorkgroupWidthDoesNotChangeTheResult) {
 // ------------------------------------------------------------------------------------------
 
 TEST_F(Gpu, DcIsOneWithZeroVariance) {
-  // |S(0) − 1| ≤ 1e-6 and 0 ≤ V(0) ≤ 1e-12 (NUMERICS case 1), also for N that is not a power of two.
+  // |S(0) − 1| ≤ 1e-6 and 0 ≤ V(0) ≤ 1e-12 (hard case 1), also for N that is not a power of two.
   const int k = 16, m = 5;
   for (const auto& [key, n] : std::vector<std::pair<std::string, int>>{
            {"random", 100}, {"jitter", 100}, {"ujitter", 49}, {"gjitter:0.3", 64}, {"poisson", 100}, {"grid", 9}}) {
@@ -310,7 +310,7 @@ TEST_F(Gpu, UniformJitterSharesTheGridsPeriodogramButNotItsExpectedSpectrum) {
 
 TEST_F(Gpu, UniformJitterIsAUnitPhasorAtTheAliases) {
   // One realization of a 64×64 grid shifted by d (exact in fixed point: 64 divides 2³²): at ω = 64·(a, b)
-  // every term has the same phase, so S(ω) = exp(−2πi ω·d) exactly, |S|² = 1 (NUMERICS case 5), with N = 4096
+  // every term has the same phase, so S(ω) = exp(−2πi ω·d) exactly, |S|² = 1 (hard case 5), with N = 4096
   // identical terms in the sum — the case where rounding in the device's sum does not average out.
   const int g = 64, n = g * g, k = 256, half = k / 2;
   const SpectrumResult res = compute(makeRun("ujitter", n, 121), k, 1, 0, true);
@@ -332,7 +332,7 @@ TEST_F(Gpu, UniformJitterIsAUnitPhasorAtTheAliases) {
 
 TEST_F(Gpu, GaussianJitterMatchesTheClosedForm) {
   // Centres c_j plus iid N(0, σ²) offsets, σ = 0.2·spacing: with φ(ω) = exp(−2π²σ²|ω|²),
-  // ⟨S⟩ = S_grid(ω)·φ(ω) and V(S) = (1 − φ²)/N, i.e. N·V = −expm1(−4π²σ²|ω|²) (NUMERICS case 6).
+  // ⟨S⟩ = S_grid(ω)·φ(ω) and V(S) = (1 − φ²)/N, i.e. N·V = −expm1(−4π²σ²|ω|²) (hard case 6).
   // Per frequency: |⟨S⟩ − expected|² ≤ 36·V/M (6 standard errors of the complex mean); the sample variance's
   // relative standard error is ≤ √(2/(M − 1)), also allowed 6 times.
   const int g = 16, n = g * g, k = 64, half = k / 2, m = 400;
@@ -359,7 +359,7 @@ TEST_F(Gpu, GaussianJitterMatchesTheClosedForm) {
 }
 
 TEST_F(Gpu, GaussianJitterWithZeroSigmaIsTheGridBitwise) {
-  // NUMERICS case 7: σ = 0 exactly gives the grid, with no NaN from the Box–Muller logarithm.
+  // Hard case 7: σ = 0 exactly gives the grid, with no NaN from the Box–Muller logarithm.
   const int n = 256, k = 64, m = 2;
   const SpectrumResult grid = compute(makeRun("grid", n, 91), k, m, 0, true);
   const SpectrumResult zero = compute(makeRun("gjitter:0", n, 91), k, m, 0, true);

@@ -1,7 +1,7 @@
-// The hard cases of NUMERICS.md, for the accurate precision modes exact32-acc64 and fp64 (label `hard`); the
-// bench reports which cases naive32 and exact32 (fp32 accumulation) fail, and by how much. Tolerances are NUMERICS.md's
-// unless a comment says why a mode gets another. Case 16 (bad point files) is in test_points_file.cpp and
-// test_cli_points.cpp, case 17 (integration) in test_integrate*.cpp.
+// The numerical hard cases (README, "Hard cases"), for the accurate precision modes exact32-acc64 and fp64 (label
+// `hard`); the bench reports which cases naive32 and exact32 (fp32 accumulation) fail, and by how much. Tolerances are
+// the cases' own unless a comment says why a mode gets another. Case 16 (bad point files) is in test_points_file.cpp
+// and test_cli_points.cpp, case 17 (integration) in test_integrate*.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -176,7 +176,7 @@ TEST_P(HardCase, C06_GaussianJitterDownToOneMillionth) {
   }
 }
 
-// 8: white noise: periodogram and N·V ≈ 1 off DC. NUMERICS asks N = 4096, M = 10⁴ on 512²; here N = 4096 with
+// 8: white noise: periodogram and N·V ≈ 1 off DC. The case asks for N = 4096, M = 10⁴ on 512²; here N = 4096 with
 // M = 1000 on a 16² grid (CI time). Per ω the periodogram is a mean of M exponential(1) values: ±6/√M; the mean
 // over the H = 127 independent half-plane frequencies: ±6/√(M·H).
 TEST_P(HardCase, C08_WhiteNoise) {

@@ -75,7 +75,7 @@ TEST_F(IntegrateGpu, LargeNMatchesCpuTwin) {
   for (int r = 0; r < 2; ++r) EXPECT_NEAR(gpu[0][std::size_t(r)], cpu[std::size_t(r)], 1e-13);
 }
 
-// NUMERICS.md hard case 17: unbiased strategies have mean error within ±4 standard errors of 0.
+// Hard case 17: unbiased strategies have mean error within ±4 standard errors of 0.
 TEST_F(IntegrateGpu, UnbiasedStrategiesOnEveryIntegrand) {
   const int m = 64, count = 8;
   std::vector<std::vector<Integrand>> all;

@@ -186,7 +186,7 @@ TEST_F(PointsFile, FixedPointIsTheFloorOfXTimesTwoToThe32) {
 TEST_F(PointsFile, WrapPolicyTakesCoordinatesModuloOne) {
   const fs::path one = write("one.txt", "0.5 0.5\n1 0.5\n");
   expectInputError([&] { readPoints(one); }, one, 2, "coordinate outside [0, 1): x = 1 (--wrap");
-  // 1.0 wraps to 0: the same point as x = 0 (NUMERICS.md hard case 3).
+  // 1.0 wraps to 0: the same point as x = 0 (hard case 3).
   EXPECT_EQ(readPoints(one, PointFormat::automatic, WrapPolicy::wrap).xy,
             readPoints(write("zero.txt", "0.5 0.5\n0 0.5\n")).xy);
   const std::pair<const char*, std::uint32_t> cases[] = {

@@ -1,5 +1,5 @@
 // The fp64 reference spectrum against the definition S(ω) = (1/N) Σ_j exp(−2πi ω·x_j) evaluated naively in
-// double coordinates, and against the hard cases with closed forms (NUMERICS.md).
+// double coordinates, and against the hard cases with closed forms.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -76,7 +76,7 @@ TEST(Reference, SeparableSpectrumMatchesDirectAndNaiveSums) {
 }
 
 TEST(Reference, StatsAreMeanPeriodogramAndUnbiasedVarianceOverRealizations) {
-  // Two-pass statistics of the naive spectra: the normalization of DESIGN.md, computed independently.
+  // Two-pass statistics of the naive spectra: the README's normalization, computed independently.
   const int k = 8, n = 20, m = 5;
   const PointSet p = randomPoints(n, m, 3);
   const SpectrumStats s = referenceStats(p, k);
@@ -183,7 +183,7 @@ TEST(Reference, CentredGridIsOneAtTheAliasesAndZeroElsewhere) {
 }
 
 TEST(Reference, ManyCopiesOfOnePointHaveUnitModulusAndThatPointsPhase) {
-  // NUMERICS hard case 11 (direct sum: 65 536 terms per ω).
+  // hard case 11 (direct sum: 65 536 terms per ω).
   const std::uint32_t ux = 0x3a4b5c6du, uy = 0xd1e2f304u;
   PointSet p;
   p.n = 65536;

@@ -112,7 +112,7 @@ long double boxReference(long double a, long double b) {
 }
 
 TEST(JitterTheory, OneMinusPhiSquaredIsAccurateDownToSigmaOneMillionth) {
-  // NUMERICS hard case 6: V = −expm1(−4π²σ²|ω|²)/N. With 1 − exp(…) the variance at σ = 1e-6, |ω| = 1 would be
+  // hard case 6: V = −expm1(−4π²σ²|ω|²)/N. With 1 − exp(…) the variance at σ = 1e-6, |ω| = 1 would be
   // 4e-11 known to 3e-6 only; expm1 (and the 1 − sinc series) keep it to a few ulp.
   for (double s : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
     for (auto [wx, wy] : {std::pair{1, 0}, {3, 4}, {37, -21}, {255, 255}}) {

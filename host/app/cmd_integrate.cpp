@@ -127,7 +127,7 @@ std::string reason(const std::string& key, double ours, double paper) {
   if (key == "lhs") return "Latin hypercube stratifies only the marginals: its rate depends on how separable f is";
   if (key == "jitter")
     return steeper ? "jittered sampling's variance falls as N^-1.5 with edges and up to N^-2 for piecewise linear "
-                     "integrands (NUMERICS hard case 17); our slope is the closer to those rates, the paper's fit "
+                     "integrands (hard case 17); our slope is the closer to those rates, the paper's fit "
                      "over fewer N, without error bars, is shallower"
                    : "jittered sampling's variance falls as N^-1.5 with edges and up to N^-2 for piecewise linear "
                      "integrands; the paper's steeper fit is within those bounds and ours is flattened at small N";

@@ -321,7 +321,8 @@ std::string benchMarkdown(const nlohmann::json& bench) {
     md += line;
   }
   md +=
-      "\n## Hard cases (NUMERICS.md), largest error over all frequencies of the grid\n\n| mode | case | max error | "
+      "\n## Hard cases (the README's numerical hard cases), largest error over all frequencies of the grid\n\n| mode "
+      "| case | max error | "
       "tolerance | |\n|---|---|---|---|---|\n";
   for (const auto& h : bench["hard_cases"]) {
     std::snprintf(line, sizeof line, "| %s | %s | %.1e | %.0e | %s |\n", h["mode"].get<std::string>().c_str(),

@@ -1,5 +1,6 @@
-// `stochspec bench`: what accuracy costs in time on this device — every precision mode on the PEERS.md
-// workloads, timed with timestamps, errors against the fp64 CPU reference, and the device's own peak.
+// `stochspec bench`: what accuracy costs in time on this device — every precision mode on the peer
+// workloads (W1–W3, those the peers are timed on), timed with timestamps, errors against the fp64 CPU reference, and
+// the device's own peak.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -22,7 +23,7 @@ std::vector<BenchWorkload> benchWorkloads(bool quick);
 // Best of several timed runs of bench/fma_peak.comp, GFLOP/s (multiply and add counted as two flops).
 double measurePeakGflops(vk::Context& ctx);
 
-// NUMERICS.md hard cases that separate the modes (one point at (½, ½), x = 1 − 2⁻²⁴, a 64×64 grid's aliases,
+// Hard cases that separate the modes (one point at (½, ½), x = 1 − 2⁻²⁴, a 64×64 grid's aliases,
 // 65 536 copies of one point), each the largest error over all frequencies against its closed form.
 struct HardCaseResult {
   std::string name;

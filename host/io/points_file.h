@@ -1,4 +1,4 @@
-// Point-set files: the formats researchers already have (PEERS.md, "Formats to interoperate with").
+// Point-set files: the formats researchers already have (UTK text and binary, PSA, raw).
 //
 //   utk      UTK text: one point per line, "x y" separated by spaces or tabs. A line starting with '#' ends a
 //            realization; leading and repeated '#' lines are skipped (UTK drops empty sets too). Blank lines are
@@ -11,7 +11,7 @@
 //
 // Coordinates: x (the double nearest the text, or the binary value) must lie in [0, 1) and becomes the fixed point
 // u = floor(x·2³²), exact in double arithmetic (scaling by 2³² loses nothing), so writeUtkText's output reads back
-// bit for bit. WrapPolicy::wrap takes x modulo 1 instead: 1.0 becomes 0, the same point as x = 0 (NUMERICS.md hard
+// bit for bit. WrapPolicy::wrap takes x modulo 1 instead: 1.0 becomes 0, the same point as x = 0 (hard
 // case 3), −0.25 becomes 0.75. NaN and ±Inf are errors under either policy.
 //
 // Errors: Error(Exit::input, file, position, message). The position is the 1-based line in text formats and the

@@ -6,7 +6,7 @@
 
 namespace stochspec {
 
-// Fixed point makes the phase ω·x exact modulo one turn in uint32 arithmetic (NUMERICS.md), and makes
+// Fixed point makes the phase ω·x exact modulo one turn in uint32 arithmetic, and makes
 // wrapping on the torus free: integer overflow is the wrap.
 struct PointSet {
   int n = 0;                      // points per realization
