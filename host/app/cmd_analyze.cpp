@@ -15,7 +15,7 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
   auto k = std::make_shared<long long>(512);
   auto format = std::make_shared<std::string>("auto");
   auto wrap = std::make_shared<bool>(false);
-  auto out = std::make_shared<std::string>("results/analyze"), stem = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>(outputRoot() + "/analyze"), stem = std::make_shared<std::string>();
   cmd->add_option("files", *files, "Point files; their realizations are analyzed together (all of the same N)")
       ->required()
       ->check(nonEmptyPath("a point file name"));

@@ -17,7 +17,7 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
   auto json = std::make_shared<std::string>();
   auto reps = std::make_shared<int>(3);
   cmd->add_flag("--quick", *quick, "Reduced workloads (under a minute on lavapipe)");
-  addOutOption(cmd, out, "Output folder (default results/bench/<device>)");
+  addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/bench/<device>)");
   cmd->add_option("--json", *json, "Also write the JSON to FILE")->check(nonEmptyPath("the JSON file"));
   cmd->add_option("--repetitions", *reps, "Timed repetitions per row (median)")
       ->check(inBound({"the number of repetitions", 1, 1000}))
@@ -25,7 +25,7 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
   return [=, &global] {
     return withContext(global, [&](vk::Context& ctx) {
       const std::filesystem::path dir = out->empty()
-                                            ? std::filesystem::path("results/bench") / deviceSlug(ctx.info.name)
+                                            ? (std::filesystem::path(outputRoot()) / "bench") / deviceSlug(ctx.info.name)
                                             : std::filesystem::path(*out);
       ensureWritableDir(dir);
       if (!json->empty())

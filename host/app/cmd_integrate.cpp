@@ -356,7 +356,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--predict", *predict, "Also predict bias and variance from spectra (eq 4, 5; trig only)");
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
   addPlotScriptOption(cmd, plotScript);
-  addOutOption(cmd, out, "Output folder (default results/integration, or results/integrate)");
+  addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/integration, or " + outputRoot() + "/integrate)");
   return [=, &global] {
     Config c;
     if (!experiment->empty()) {
@@ -379,7 +379,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
     }
     const std::filesystem::path outDir =
         !out->empty() ? std::filesystem::path(*out)
-                      : std::filesystem::path(experiment->empty() ? "results/integrate" : "results/integration");
+                      : std::filesystem::path(outputRoot()) / (experiment->empty() ? "integrate" : "integration");
     ensureWritableDir(outDir);
     const int code = withContext(global, [&](vk::Context& ctx) {
       if (c.kind == "fig10") return runFig10(ctx, c, outDir);

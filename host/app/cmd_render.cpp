@@ -307,11 +307,11 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_flag("--no-reference", *noReference, "Skip the reference image and the MSE");
   cmd->add_flag("--explain", *explainOnly, "Print the effects and sampling domains, render nothing");
-  addOutOption(cmd, out, "Output folder (default results/render)");
+  addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/render)");
   addPlotScriptOption(cmd, plotScript);
   return [=, &global] {
     const toml::table root = parseExperimentFile(*file, "scene");
-    const fs::path outDir = out->empty() ? fs::path("results/render") : fs::path(*out);
+    const fs::path outDir = out->empty() ? fs::path(outputRoot()) / "render" : fs::path(*out);
     if (isSheet(root)) {
       Sheet sheet = loadSheet(*file, root);
       if (!plotScript->empty()) sheet.plot = *plotScript;

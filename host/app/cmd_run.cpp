@@ -17,14 +17,14 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   auto noPlot = std::make_shared<bool>(false);
   auto plotScript = std::make_shared<std::string>();
   cmd->add_option("experiment", *file, "Experiment TOML")->required()->check(nonEmptyPath("the experiment file"));
-  addOutOption(cmd, out, "Output folder (default results/<name>)");
+  addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/<name>)");
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
   addPlotScriptOption(cmd, plotScript);
   return [=, &global] {
     Experiment ex = loadExperiment(*file);
     if (!plotScript->empty()) ex.plotScript = *plotScript;
     const std::filesystem::path outDir =
-        out->empty() ? std::filesystem::path("results") / ex.name : std::filesystem::path(*out);
+        out->empty() ? std::filesystem::path(outputRoot()) / ex.name : std::filesystem::path(*out);
     ensureWritableDir(outDir);
     int code = withContext(global, [&](vk::Context& ctx) {
       nlohmann::json runs = nlohmann::json::array();

@@ -124,7 +124,7 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
   auto seed = std::make_shared<std::uint32_t>(1);
   auto batch = std::make_shared<int>(0);
   auto precision = std::make_shared<std::string>(precisionName(Precision::exact32acc64));
-  auto dump = std::make_shared<std::string>(), out = std::make_shared<std::string>("results/spectrum");
+  auto dump = std::make_shared<std::string>(), out = std::make_shared<std::string>(outputRoot() + "/spectrum");
   cmd->add_option("-s,--sampler", *key, "Sampler key, e.g. jitter, gjitter:0.1, poisson")->required();
   cmd->add_option("-n,--points", *n, "Points per realization")->check(inBound(kPointsBound))->capture_default_str();
   cmd->add_option("-m,--realizations", *m, "Realizations M")->check(inBound(kRealizationsBound))->capture_default_str();

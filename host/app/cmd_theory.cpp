@@ -177,13 +177,13 @@ Command addTheoryCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("experiment", *file, "Theory experiment TOML (kind = fig4, fig11 or departures)")
       ->required()
       ->check(nonEmptyPath("the experiment file"));
-  addOutOption(cmd, out, "Output folder (default results/theory/<name>)");
+  addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/theory/<name>)");
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
   addPlotScriptOption(cmd, plotScript);
   return [=, &global] {
     TheoryExperiment ex = loadTheoryExperiment(*file);
     if (!plotScript->empty()) ex.plotScript = *plotScript;
-    const fs::path outDir = out->empty() ? fs::path("results") / "theory" / ex.name : fs::path(*out);
+    const fs::path outDir = out->empty() ? fs::path(outputRoot()) / "theory" / ex.name : fs::path(*out);
     ensureWritableDir(outDir);
     int code = 0;
     if (ex.kind == "fig4")

@@ -1,6 +1,7 @@
 #include "app/options.h"
 
 #include <charconv>
+#include <cstdlib>
 
 namespace stochspec {
 
@@ -20,6 +21,11 @@ CLI::Validator inBound(const IntBound& bound) {
 CLI::Validator nonEmptyPath(const std::string& what) {
   return CLI::Validator(
       [what](std::string& text) -> std::string { return text.empty() ? what + " must not be empty" : ""; }, "");
+}
+
+std::string outputRoot() {
+  const char* root = std::getenv("STOCHSPEC_OUT");
+  return root != nullptr && *root != '\0' ? root : "stochspec-out";
 }
 
 CLI::Option* addOutOption(CLI::App* cmd, const std::shared_ptr<std::string>& out, const std::string& help) {

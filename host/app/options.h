@@ -17,6 +17,10 @@ CLI::Validator inBound(const IntBound& bound);
 // A non-empty path: "" would otherwise mean the current folder or fail with the system's "Invalid argument".
 CLI::Validator nonEmptyPath(const std::string& what);
 
+// Where a verb writes when --out is not given: stochspec-out/ in the current folder (git-ignored), or
+// $STOCHSPEC_OUT. Never the repository's tracked results/, which only scripts/regenerate-results.sh writes.
+std::string outputRoot();
+
 // --out DIR, which must not be empty.
 CLI::Option* addOutOption(CLI::App* cmd, const std::shared_ptr<std::string>& out, const std::string& help);
 
