@@ -76,6 +76,8 @@ add_library(stochspec_core STATIC
   host/io/manifest.cpp
   host/io/experiment.cpp
   host/io/toml_fields.cpp
+  host/io/file_kind.cpp
+  host/io/suite_data.cpp
   host/io/npy.cpp
   host/io/png_file.cpp
   host/io/image_files.cpp
@@ -99,7 +101,7 @@ add_dependencies(stochspec_core stochspec_git_commit)
 target_include_directories(stochspec_core PUBLIC host shaders/common)
 target_compile_definitions(stochspec_core PUBLIC STOCHSPEC_VERSION="${PROJECT_VERSION}")
 # Experiment files choose plot scripts by name from here (io/experiment.h, suitePlotScript).
-target_compile_definitions(stochspec_core PRIVATE STOCHSPEC_EXPERIMENTS_DIR="${CMAKE_SOURCE_DIR}/experiments")
+target_compile_definitions(stochspec_core PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(stochspec_core PUBLIC stochspec_shaders Vulkan::Vulkan glm::glm OpenEXR::OpenEXR
   CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG)
 stochspec_warnings(stochspec_core)
@@ -120,9 +122,13 @@ add_executable(stochspec
   host/app/cmd_render.cpp
 )
 target_link_libraries(stochspec PRIVATE stochspec_core)
-# bench finds its plot script in the source tree (bench/plot_pareto.py).
-target_compile_definitions(stochspec PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 stochspec_warnings(stochspec)
+
+# `cmake --install build --prefix P`: the binary, and the data it finds next to it (io/suite_data.h): the experiment
+# files, scenes and plot scripts, and the bench's plot script.
+install(TARGETS stochspec RUNTIME DESTINATION bin)
+install(DIRECTORY experiments DESTINATION share/stochspec)
+install(FILES bench/plot_pareto.py DESTINATION share/stochspec/bench)
 
 if(STOCHSPEC_FUZZ)
   add_subdirectory(fuzz)

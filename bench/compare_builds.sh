@@ -7,7 +7,7 @@
 #
 # A BINARY is a stochspec executable (its shaders are embedded), e.g. copies of build/stochspec built with
 # different kOpRows / kOpCols / kOpUnroll in shaders/common/shared.h. Defaults: 8 rounds of W1 (N 256, M 20) in
-# exact32. The README's kernel-variant comparisons were measured this way.
+# exact32. The kernel-variant comparisons were measured this way.
 set -euo pipefail
 rounds=8 mode=exact32 n=256 m=20
 while getopts "r:p:n:m:" opt; do

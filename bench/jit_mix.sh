@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # What lavapipe's JIT made of the spectrum stage's hot loop: samples a long `stochspec spectrum` run with perf,
 # dumps the JIT code region it spends its time in with gdb, disassembles it, finds the loop (the longest run of
-# hot 256-byte blocks) and counts its instructions by kind. The README's instruction mix was measured this way.
+# hot 256-byte blocks) and counts its instructions by kind. The instruction mix in docs/performance.md was measured this way.
 # A diagnostic for CPU drivers only; needs perf, gdb, objdump (Debian: linux-perf, gdb, binutils) and ptrace
 # rights (root).
 #

@@ -11,6 +11,7 @@ add_library(stochspec_parsers STATIC
   ${src}/samplers/sampler_key.cpp
   ${src}/io/toml_fields.cpp
   ${src}/io/experiment.cpp
+  ${src}/io/suite_data.cpp
   ${src}/io/atomic_file.cpp
   ${src}/io/points_file.cpp
   ${src}/spectrum/stats.cpp
@@ -32,7 +33,7 @@ target_compile_options(stochspec_parsers PUBLIC -fsanitize=fuzzer-no-link,addres
                        -fno-sanitize-recover=all -fno-omit-frame-pointer
                        -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/ubsan_ignore.txt)
 target_link_libraries(stochspec_parsers PUBLIC glm::glm)
-target_compile_definitions(stochspec_parsers PRIVATE STOCHSPEC_EXPERIMENTS_DIR="${CMAKE_SOURCE_DIR}/experiments")
+target_compile_definitions(stochspec_parsers PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 stochspec_warnings(stochspec_parsers)
 
 set(targets experiment theory integrate scene sheet points sampler_key)

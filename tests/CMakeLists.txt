@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One GoogleTest executable per group. Labels: unit (CPU only), gpu (needs a Vulkan device: lavapipe in CI),
-# cli (runs the stochspec binary), hard (the numerical hard cases, README). Tests that open a device run with the
+# cli (runs the stochspec binary), hard (the numerical hard cases, docs/numerics.md). Tests that open a device run with the
 # validation layer on (STOCHSPEC_VALIDATION=1): any message it emits fails them.
 function(stochspec_test name labels)
   add_executable(${name} ${ARGN})
@@ -47,7 +47,7 @@ add_dependencies(stochspec_robustness_tests stochspec)
 stochspec_test(stochspec_integrate_tests unit test_integrate.cpp)
 stochspec_test(stochspec_integrate_gpu_tests gpu test_integrate_gpu.cpp)
 
-# The numerical hard cases (README, "Hard cases") for every accurate precision mode.
+# The numerical hard cases (docs/numerics.md, "Hard cases") for every accurate precision mode.
 stochspec_test(stochspec_hard_tests "hard;gpu" test_hard_cases.cpp)
 
 # The renderer: scene files and effects on the CPU; on the device its CPU twin, the effects-drive-sampling
@@ -68,3 +68,9 @@ if(CLANG_FORMAT)
   add_test(NAME clang-format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted})
   set_tests_properties(clang-format PROPERTIES LABELS lint)
 endif()
+
+# `cmake --install` into a temporary prefix, then every verb from an empty folder (tests/installed_copy.sh).
+add_test(NAME InstalledCopy.RunsEveryVerbFromAnEmptyFolder
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/installed_copy.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(InstalledCopy.RunsEveryVerbFromAnEmptyFolder PROPERTIES LABELS "cli;install"
+                     ENVIRONMENT STOCHSPEC_VALIDATION=1)

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -29,7 +30,9 @@ void expectSameStats(const SpectrumStats& a, const SpectrumStats& b) {
   EXPECT_EQ(a.meanIm, b.meanIm);
   EXPECT_EQ(a.amplitude, b.amplitude);
   EXPECT_EQ(a.periodogram, b.periodogram);
-  EXPECT_EQ(a.variance, b.variance);
+  // Bit patterns, so that the NaN variance of M = 1 compares equal to itself.
+  ASSERT_EQ(a.variance.size(), b.variance.size());
+  EXPECT_EQ(std::memcmp(a.variance.data(), b.variance.data(), a.variance.size() * sizeof(double)), 0);
 }
 
 TEST_F(CliPoints, PointsThenAnalyzeReproducesSpectrumBitForBit) {

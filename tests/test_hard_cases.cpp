@@ -1,7 +1,7 @@
-// The numerical hard cases (README, "Hard cases"), for the accurate precision modes exact32-acc64 and fp64 (label
-// `hard`); the bench reports which cases naive32 and exact32 (fp32 accumulation) fail, and by how much. Tolerances are
-// the cases' own unless a comment says why a mode gets another. Case 16 (bad point files) is in test_points_file.cpp
-// and test_cli_points.cpp, case 17 (integration) in test_integrate*.cpp.
+// The numerical hard cases (docs/numerics.md, "Hard cases"), for the accurate precision modes exact32-acc64 and fp64
+// (label `hard`); the bench reports which cases naive32 and exact32 (fp32 accumulation) fail, and by how much.
+// Tolerances are the cases' own unless a comment says why a mode gets another. Case 16 (bad point files) is in
+// test_points_file.cpp and test_cli_points.cpp, case 17 (integration) in test_integrate*.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -76,7 +76,7 @@ TEST(Reference, SeparableSpectrumMatchesDirectAndNaiveSums) {
 }
 
 TEST(Reference, StatsAreMeanPeriodogramAndUnbiasedVarianceOverRealizations) {
-  // Two-pass statistics of the naive spectra: the README's normalization, computed independently.
+  // Two-pass statistics of the naive spectra: the normalization of docs/conventions.md, computed independently.
   const int k = 8, n = 20, m = 5;
   const PointSet p = randomPoints(n, m, 3);
   const SpectrumStats s = referenceStats(p, k);

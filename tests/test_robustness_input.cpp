@@ -177,7 +177,8 @@ TEST_F(HostileInput, AnEmptyFileNameIsAUsageError) {
 }
 
 TEST_F(HostileInput, AnUnknownVerbIsNamed) {
-  expectFailure("spectrun -s random" + outArg(), 2, "unknown verb 'spectrun' (verbs: devices, spectrum,");
+  expectFailure("spectrun -s random" + outArg(), 2,
+                "unknown verb 'spectrun'; did you mean 'spectrum'? (verbs: devices, spectrum,");
   expectFailure("--device 0 foo", 2, "unknown verb 'foo'");
 }
 

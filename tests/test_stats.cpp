@@ -126,12 +126,12 @@ TEST(Finalize, PeriodogramIsNTimesMeanSquaredModulus) {
   }
 }
 
-TEST(Finalize, OneRealizationHasZeroVariance) {
+TEST(Finalize, OneRealizationHasUndefinedVariance) {
   std::vector<Welford> states(4);
   for (Welford& w : states) w.add(0.3, 0.4);
   const SpectrumStats s = finalize(2, 10, states);
   for (std::size_t i = 0; i < states.size(); ++i) {
-    EXPECT_EQ(s.variance[i], 0.0);
+    EXPECT_TRUE(std::isnan(s.variance[i]));  // ÷ (M − 1) = 0: undefined, never a silent 0
     EXPECT_DOUBLE_EQ(s.amplitude[i], 0.5);
     EXPECT_DOUBLE_EQ(s.periodogram[i], 10 * 0.25);
   }
@@ -159,9 +159,9 @@ TEST(RadialAverage, CountsCoverEveryFrequencyInsideTheLastRing) {
     total += rows[r].count;
   }
   EXPECT_EQ(total, expected);
-  EXPECT_EQ(rows[0].count, 1);  // DC alone
-  EXPECT_EQ(rows[1].count, 8);  // (±1, 0), (0, ±1), (±1, ±1): |ω| ∈ {1, √2} ⊂ [½, 3⁄2)
-  EXPECT_EQ(rows[0].anisotropyDb, 0.0);
+  EXPECT_EQ(rows[0].count, 1);                    // DC alone
+  EXPECT_EQ(rows[1].count, 8);                    // (±1, 0), (0, ±1), (±1, ±1): |ω| ∈ {1, √2} ⊂ [½, 3⁄2)
+  EXPECT_TRUE(std::isnan(rows[0].anisotropyDb));  // one frequency has no spread
 }
 
 TEST(RadialAverage, RadiallySymmetricFieldHitsTheAnisotropyFloor) {

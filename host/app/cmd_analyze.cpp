@@ -26,6 +26,8 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
                   "auto (from the extension), utk, utk-bin, psa, or raw (float32 pairs: PSA .rps, pbrt)")
       ->capture_default_str();
   cmd->add_flag("--wrap", *wrap, "Take coordinates modulo 1 (1.0 → 0) instead of rejecting those outside [0, 1)");
+  auto rings = std::make_shared<std::string>("centred");
+  cmd->add_option("--rings", *rings, "Radial rings: centred [r-1/2, r+1/2) or psa [r, r+1)")->capture_default_str();
   addOutOption(cmd, out, "Output folder")->capture_default_str();
   cmd->add_option("--stem", *stem, "Output file name without extension (default: the first file's)")
       ->check(nonEmptyPath("the output stem"));
@@ -34,6 +36,7 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
     const PointFormat requested = parsePointFormat(*format);
     const std::vector<std::filesystem::path> paths(files->begin(), files->end());
     SpectrumOutputs outputs;
+    outputs.rings = parseRingBinning(*rings);
     outputs.outDir = *out;
     outputs.stem = stem->empty() ? paths.front().stem().string() : *stem;
     checkFileName("the output stem (--stem)", outputs.stem);

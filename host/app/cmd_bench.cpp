@@ -7,6 +7,7 @@
 #include "common/error.h"
 #include "io/atomic_file.h"
 #include "io/manifest.h"
+#include "io/suite_data.h"
 
 namespace stochspec {
 
@@ -24,9 +25,9 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   return [=, &global] {
     return withContext(global, [&](vk::Context& ctx) {
-      const std::filesystem::path dir = out->empty()
-                                            ? (std::filesystem::path(outputRoot()) / "bench") / deviceSlug(ctx.info.name)
-                                            : std::filesystem::path(*out);
+      const std::filesystem::path dir =
+          out->empty() ? (std::filesystem::path(outputRoot()) / "bench") / deviceSlug(ctx.info.name)
+                       : std::filesystem::path(*out);
       ensureWritableDir(dir);
       if (!json->empty())
         ensureWritableDir(
@@ -38,7 +39,7 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
       writeJsonFile(dir / "bench.json", result);
       if (!json->empty()) writeJsonFile(*json, result);
       writeTextFile(dir / "bench.md", benchMarkdown(result));
-      runPlotScript(std::filesystem::path(STOCHSPEC_SOURCE_DIR) / "bench" / "plot_pareto.py",
+      runPlotScript(suiteDataDir() / "bench" / "plot_pareto.py",
                     {(dir / "pareto.png").string(), (dir / "bench.json").string()});
       std::fprintf(stderr, "stochspec: wrote %s/bench.{json,md}, pareto.png\n", dir.string().c_str());
       return 0;

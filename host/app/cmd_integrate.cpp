@@ -19,6 +19,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/plot_script.h"
+#include "app/progress.h"
 #include "common/error.h"
 #include "common/limits.h"
 #include "integrate/convergence.h"
@@ -28,6 +29,7 @@
 #include "integrate/predict.h"
 #include "io/atomic_file.h"
 #include "io/experiment.h"
+#include "io/file_kind.h"
 #include "io/manifest.h"
 #include "io/toml_fields.h"
 #include "samplers/gpu_samplers.h"
@@ -106,7 +108,7 @@ void runPlot(const Config& c, const std::filesystem::path& outDir, const std::st
   std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
 }
 
-// Why a slope may differ from the paper's, by strategy family (the suite's reading, see README).
+// Why a slope may differ from the paper's, by strategy family (the suite's reading, see docs/integration.md).
 std::string reason(const std::string& key, double ours, double paper) {
   const bool steeper = ours < paper;
   if (key.rfind("gjitter", 0) == 0 || key.rfind("bjitter", 0) == 0)
@@ -144,9 +146,13 @@ int runConvergence(vk::Context& ctx, const Config& c, const std::filesystem::pat
       << "strategy,testcase,n,rel_error,rel_error_se,rel_variance,rel_variance_log_se,mean_error,mean_error_se\n";
   // summaries[strategy][integrand] over ns
   std::vector<std::vector<std::vector<EstimateSummary>>> summaries(c.strategies.size());
+  Progress progress(c.name);
+  int done = 0;
+  const int steps = int(c.strategies.size() * c.ns.size());
   for (std::size_t s = 0; s < c.strategies.size(); ++s) {
     summaries[s].resize(integrands.size());
     for (int n : c.ns) {
+      progress.update(done++, steps);
       const auto est = integrator.estimate(validatedRun(c.strategies[s], n, c.seed), c.m, integrands);
       for (std::size_t k = 0; k < integrands.size(); ++k) {
         const EstimateSummary e = summarizeEstimates(est[k], c.m, references(integrands[k]));
@@ -327,71 +333,91 @@ std::vector<std::string> splitKeys(const std::string& s) {
   return out;
 }
 
+// Runs a validated configuration: bias and variance per strategy and N (fig 5, 6) or the fig 10 sweep.
+int runIntegration(const GlobalOptions& global, const Config& c, const std::filesystem::path& outDir) {
+  ensureWritableDir(outDir);
+  const int code = withContext(global, [&](vk::Context& ctx) {
+    if (c.kind == "fig10") return runFig10(ctx, c, outDir);
+    const int r = runConvergence(ctx, c, outDir);
+    if (c.predict) {
+      Integrator integrator(ctx);
+      runPrediction(ctx, c, outDir, integrator);
+    }
+    return r;
+  });
+  if (code == 0) runPlot(c, outDir, c.kind == "fig10" ? "fig10" : "fig5");
+  return code;
+}
+
 }  // namespace
+
+int runIntegrationFile(const GlobalOptions& global, const FileOptions& options) {
+  Config c = loadIntegrateExperiment(options.file);
+  if (!options.plotScript.empty()) c.plotScript = options.plotScript;
+  if (options.noPlot) c.plotScript.clear();
+  return runIntegration(
+      global, c,
+      options.out.empty() ? std::filesystem::path(outputRoot()) / "integration" : std::filesystem::path(options.out));
+}
 
 Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd =
       app.add_subcommand("integrate", "Integration experiments: bias, variance, convergence (Fig 5, 6, 10)");
-  auto experiment = std::make_shared<std::string>();
+  auto options = std::make_shared<FileOptions>();
   auto keys = std::make_shared<std::string>(), integrand = std::make_shared<std::string>("I");
   auto ns = std::make_shared<std::vector<long long>>(std::vector<long long>{256});
   auto m = std::make_shared<long long>(50), instances = std::make_shared<long long>(10);
   auto seed = std::make_shared<long long>(1);
-  auto predict = std::make_shared<bool>(false), noPlot = std::make_shared<bool>(false);
-  auto out = std::make_shared<std::string>(), plotScript = std::make_shared<std::string>();
-  cmd->add_option("experiment", *experiment, "Experiment TOML (experiments/fig5.toml, fig6.toml, fig10.toml)")
+  auto predict = std::make_shared<bool>(false);
+  cmd->add_option("experiment", options->file, "Experiment TOML (experiments/fig5.toml, fig6.toml, fig10.toml)")
       ->check(nonEmptyPath("the experiment file"));
-  cmd->add_option("-s,--sampler", *keys, "Sampler keys, comma-separated (random,jitter,gjitter:0.25)");
-  cmd->add_option("--integrand", *integrand, "I, II, III, zoneplate, trig or gauss")->capture_default_str();
-  cmd->add_option("-n,--points", *ns, "Points per realization (several allowed)")
-      ->check(inBound(kPointsBound))
-      ->capture_default_str();
-  cmd->add_option("-m,--realizations", *m, "Realizations per instance")
-      ->check(inBound(kVarianceRealizationsBound))
-      ->capture_default_str();
-  cmd->add_option("--instances", *instances, "Random instances of the integrand")
-      ->check(inBound(kInstancesBound))
-      ->capture_default_str();
-  cmd->add_option("--seed", *seed, "Seed of integrands and points")->check(inBound(kSeedBound))->capture_default_str();
-  cmd->add_flag("--predict", *predict, "Also predict bias and variance from spectra (eq 4, 5; trig only)");
-  cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
-  addPlotScriptOption(cmd, plotScript);
-  addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/integration, or " + outputRoot() + "/integrate)");
+  // The settings of an ad-hoc run; an experiment file has its own.
+  const std::vector<CLI::Option*> adHoc = {
+      cmd->add_option("-s,--sampler", *keys, "Sampler keys, comma-separated (random,jitter,gjitter:0.25)"),
+      cmd->add_option("--integrand", *integrand, "I, II, III, zoneplate, trig or gauss")->capture_default_str(),
+      cmd->add_option("-n,--points", *ns, "Points per realization (several allowed)")
+          ->check(inBound(kPointsBound))
+          ->capture_default_str(),
+      cmd->add_option("-m,--realizations", *m, "Realizations per instance")
+          ->check(inBound(kVarianceRealizationsBound))
+          ->capture_default_str(),
+      cmd->add_option("--instances", *instances, "Random instances of the integrand")
+          ->check(inBound(kInstancesBound))
+          ->capture_default_str(),
+      cmd->add_option("--seed", *seed, "Seed of integrands and points")
+          ->check(inBound(kSeedBound))
+          ->capture_default_str(),
+      cmd->add_flag("--predict", *predict, "Also predict bias and variance from spectra (eq 4, 5; trig only)")};
+  cmd->add_flag("--no-plot", options->noPlot, "Skip the experiment's plot script");
+  addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
+  addOutOption(cmd, std::shared_ptr<std::string>(options, &options->out),
+               "Output folder (default " + outputRoot() + "/integration, or " + outputRoot() + "/integrate)");
   return [=, &global] {
-    Config c;
-    if (!experiment->empty()) {
-      c = loadIntegrateExperiment(*experiment);
-      if (!plotScript->empty()) c.plotScript = *plotScript;
-      if (*noPlot) c.plotScript.clear();
-    } else {
-      if (keys->empty()) throw Error(Exit::usage, "integrate needs an experiment file or -s KEYS");
-      c.name = "integrate";
-      c.strategies = splitKeys(*keys);
-      c.integrands = {parseIntegrandFamily(*integrand)};
-      if (!plotScript->empty()) throw Error(Exit::usage, "--plot-script needs an experiment file");
-      for (long long n : *ns) c.ns.push_back(int(n));
-      c.m = int(*m);
-      c.instances = int(*instances);
-      c.seed = std::uint32_t(*seed);
-      c.predict = *predict;
-      c.slopes = ns->size() >= 3;
-      validateIntegrateExperiment(c);
+    if (!options->file.empty()) {
+      requireVerb(options->file, parseExperimentFile(options->file), "integrate");
+      for (const CLI::Option* o : adHoc)
+        if (o->count() > 0)
+          throw Error(Exit::usage, o->get_name() + " does not apply to an experiment file (" + options->file +
+                                       " sets its own strategies, N, M, instances and seed): edit the file, or "
+                                       "leave the file out for an ad-hoc run");
+      return runIntegrationFile(global, *options);
     }
-    const std::filesystem::path outDir =
-        !out->empty() ? std::filesystem::path(*out)
-                      : std::filesystem::path(outputRoot()) / (experiment->empty() ? "integrate" : "integration");
-    ensureWritableDir(outDir);
-    const int code = withContext(global, [&](vk::Context& ctx) {
-      if (c.kind == "fig10") return runFig10(ctx, c, outDir);
-      const int r = runConvergence(ctx, c, outDir);
-      if (c.predict) {
-        Integrator integrator(ctx);
-        runPrediction(ctx, c, outDir, integrator);
-      }
-      return r;
-    });
-    if (code == 0) runPlot(c, outDir, c.kind == "fig10" ? "fig10" : "fig5");
-    return code;
+    if (keys->empty()) throw Error(Exit::usage, "integrate needs an experiment file or -s KEYS");
+    if (!options->plotScript.empty()) throw Error(Exit::usage, "--plot-script needs an experiment file");
+    Config c;
+    c.name = "integrate";
+    c.strategies = splitKeys(*keys);
+    c.integrands = {parseIntegrandFamily(*integrand)};
+    for (long long n : *ns) c.ns.push_back(int(n));
+    c.m = int(*m);
+    c.instances = int(*instances);
+    c.seed = std::uint32_t(*seed);
+    c.predict = *predict;
+    c.slopes = ns->size() >= 3;
+    validateIntegrateExperiment(c);
+    return runIntegration(
+        global, c,
+        options->out.empty() ? std::filesystem::path(outputRoot()) / "integrate" : std::filesystem::path(options->out));
   };
 }
 

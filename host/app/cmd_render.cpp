@@ -16,9 +16,11 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/plot_script.h"
+#include "app/progress.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
 #include "io/experiment.h"
+#include "io/file_kind.h"
 #include "io/image_files.h"
 #include "io/manifest.h"
 #include "io/npy.h"
@@ -114,6 +116,8 @@ Reference referenceImage(GpuRenderer& renderer, const Scene& scene, const Render
   rr.spp = spp;
   rr.seed = r.seed + kReferenceSeedOffset;
   const RenderSetup setup = makeSetup(scene, rr);
+  std::fprintf(stderr, "stochspec: rendering the %d spp reference of %s (cached as %s)\n", spp, scene.name.c_str(),
+               ref.file.string().c_str());
   ref.image = renderer.render(setup).image;
   // Every MSE rests on it: the reference is checked against the twin too (a 4×4 lattice of pixels).
   if (!compareWithTwin(setup, ref.image, 4).passed())
@@ -204,12 +208,15 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
   GpuRenderer renderer(ctx);
   // Every render of the sheet has the scene's own effects, so one reference serves them all.
   const Reference ref = referenceImage(renderer, scene, base, sheet.referenceSpp, out / "renders");
+  Progress progress(sheet.name);
+  int done = 0;
+  const int total = int(sheet.spps.size() * sheet.strategies.size());
   for (int spp : sheet.spps)
     for (const std::string& key : sheet.strategies) {
+      progress.update(done++, total);
       RenderRequest r = base;
       r.strategy = key, r.spp = spp;
       const std::string stem = fileStem(parseSamplerKey(key).key) + "-" + std::to_string(spp) + "spp";
-      std::fprintf(stderr, "render %s: %s at %d spp\n", sheet.name.c_str(), key.c_str(), spp);
       const RenderResult res = renderJob(ctx, renderer, scene, r, &ref, out / "renders", stem, true);
       passed = passed && res.check.passed();
       rows.push_back({{"strategy", res.manifest["strategy"]},
@@ -280,81 +287,112 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
   return passed ? 0 : int(Exit::checkFailed);
 }
 
+// A scene's render settings from the command line; `run` uses the defaults.
+struct SceneSettings {
+  RenderRequest request;
+  std::vector<std::string> effects, domains;
+  int referenceSpp = 1024;
+  bool explainOnly = false, noReference = false;
+};
+
+int renderScene(const GlobalOptions& global, const FileOptions& options, const SceneSettings& settings) {
+  if (!options.plotScript.empty()) throw Error(Exit::usage, "--plot-script needs a sheet file (a scene has no plot)");
+  const Scene scene = loadScene(options.file);
+  RenderRequest r = settings.request;
+  for (const std::string& e : settings.effects) {
+    const auto eq = e.find('=');
+    const std::string value = eq == std::string::npos ? "" : e.substr(eq + 1);
+    if (value != "on" && value != "off") throw Error(Exit::usage, "--effect takes NAME=on|off, not '" + e + "'");
+    if (!r.forced.emplace(parseEffect(e.substr(0, eq)), value == "on").second)
+      throw Error(Exit::usage, "--effect " + e.substr(0, eq) + " is given twice");
+  }
+  for (const std::string& d : settings.domains) {
+    const auto eq = d.find('=');
+    if (eq == std::string::npos) throw Error(Exit::usage, "--domain takes NAME=KEY, not '" + d + "'");
+    if (!r.domainStrategies.emplace(d.substr(0, eq), d.substr(eq + 1)).second)
+      throw Error(Exit::usage, "--domain " + d.substr(0, eq) + " is given twice");
+  }
+  const RenderSetup setup = makeSetup(scene, r);
+  if (settings.explainOnly) {
+    std::fputs(explain(setup.effects, setup.domains).c_str(), stdout);
+    return 0;
+  }
+  const fs::path outDir = options.out.empty() ? fs::path(outputRoot()) / "render" : fs::path(options.out);
+  ensureWritableDir(outDir);
+  return withContext(global, [&](vk::Context& ctx) {
+    const std::string stem =
+        scene.name + "-" + fileStem(parseSamplerKey(r.strategy).key) + "-" + std::to_string(r.spp) + "spp";
+    GpuRenderer renderer(ctx);
+    std::optional<Reference> ref;
+    if (!settings.noReference) ref = referenceImage(renderer, scene, r, settings.referenceSpp, outDir);
+    const RenderResult res = renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem, false);
+    std::printf("%s: %.2f ms", (outDir / (stem + ".exr")).c_str(), res.gpu.milliseconds);
+    if (res.mse >= 0) std::printf(", MSE %.3e against %d spp", res.mse, settings.referenceSpp);
+    std::printf("%s\n", res.check.passed() ? "" : " (CPU twin check FAILED)");
+    return res.check.passed() ? 0 : int(Exit::checkFailed);
+  });
+}
+
 }  // namespace
+
+int runSheetFile(const GlobalOptions& global, const FileOptions& options) {
+  const toml::table root = parseExperimentFile(options.file, "scene");
+  Sheet sheet = loadSheet(options.file, root);
+  if (!options.plotScript.empty()) sheet.plot = options.plotScript;
+  if (options.noPlot) sheet.plot.clear();
+  const Scene scene = loadScene(sheet.scene.string());
+  for (const std::string& key : sheet.strategies)
+    for (int spp : sheet.spps) makeSetup(scene, {key, spp, {}, {}, sheet.seed});
+  const fs::path outDir = options.out.empty() ? fs::path(outputRoot()) / "render" : fs::path(options.out);
+  ensureWritableDir(outDir);
+  return withContext(global, [&](vk::Context& ctx) { return runSheet(ctx, sheet, scene, outDir); });
+}
+
+int runSceneFile(const GlobalOptions& global, const FileOptions& options) {
+  return renderScene(global, options, SceneSettings{});
+}
 
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Render an analytic scene, simulating only the effects it calls for (Fig 7-9 with a sheet file)");
-  auto file = std::make_shared<std::string>(), out = std::make_shared<std::string>();
-  auto request = std::make_shared<RenderRequest>();
-  auto explainOnly = std::make_shared<bool>(false), noReference = std::make_shared<bool>(false);
-  auto effects = std::make_shared<std::vector<std::string>>(), domains = std::make_shared<std::vector<std::string>>();
-  auto referenceSpp = std::make_shared<int>(1024);
-  auto plotScript = std::make_shared<std::string>();
-  cmd->add_option("file", *file, "Scene (experiments/scenes/*.toml) or sheet experiment (experiments/fig7.toml)")
+  auto options = std::make_shared<FileOptions>();
+  auto settings = std::make_shared<SceneSettings>();
+  cmd->add_option("file", options->file,
+                  "Scene (experiments/scenes/*.toml) or sheet experiment (experiments/fig7.toml)")
       ->required()
       ->check(nonEmptyPath("the scene file"));
-  cmd->add_option("-s,--sampler", request->strategy, "Sampler key driving every domain")->capture_default_str();
-  cmd->add_option("--spp", request->spp, "Estimates per pixel")->check(inBound(kSppBound))->capture_default_str();
-  cmd->add_option("--domain", *domains, "Per-domain strategy, NAME=KEY (pixel, lens, light, time)");
-  cmd->add_option("--effect", *effects,
-                  "Force an effect, NAME=on|off (antialiasing, defocus, soft-shadows, motion-blur)");
-  cmd->add_option("--seed", request->seed, "Seed of the sample sets")
-      ->check(inBound(kSeedBound))
-      ->capture_default_str();
-  cmd->add_option("--reference-spp", *referenceSpp, "Samples per pixel of the cached reference")
-      ->check(inBound(kSppBound))
-      ->capture_default_str();
-  cmd->add_flag("--no-reference", *noReference, "Skip the reference image and the MSE");
-  cmd->add_flag("--explain", *explainOnly, "Print the effects and sampling domains, render nothing");
-  addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/render)");
-  addPlotScriptOption(cmd, plotScript);
+  // What a scene takes from the command line; a sheet sets all of it in its [sheet] table.
+  const std::vector<CLI::Option*> sceneOnly = {
+      cmd->add_option("-s,--sampler", settings->request.strategy, "Sampler key driving every domain")
+          ->capture_default_str(),
+      cmd->add_option("--spp", settings->request.spp, "Estimates per pixel")
+          ->check(inBound(kSppBound))
+          ->capture_default_str(),
+      cmd->add_option("--domain", settings->domains, "Per-domain strategy, NAME=KEY (pixel, lens, light, time)"),
+      cmd->add_option("--effect", settings->effects,
+                      "Force an effect, NAME=on|off (antialiasing, defocus, soft-shadows, motion-blur)"),
+      cmd->add_option("--seed", settings->request.seed, "Seed of the sample sets")
+          ->check(inBound(kSeedBound))
+          ->capture_default_str(),
+      cmd->add_option("--reference-spp", settings->referenceSpp, "Samples per pixel of the cached reference")
+          ->check(inBound(kSppBound))
+          ->capture_default_str(),
+      cmd->add_flag("--no-reference", settings->noReference, "Skip the reference image and the MSE"),
+      cmd->add_flag("--explain", settings->explainOnly, "Print the effects and sampling domains, render nothing")};
+  cmd->add_flag("--no-plot", options->noPlot, "Skip a sheet's plot script");
+  addOutOption(cmd, std::shared_ptr<std::string>(options, &options->out),
+               "Output folder (default " + outputRoot() + "/render)");
+  addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
   return [=, &global] {
-    const toml::table root = parseExperimentFile(*file, "scene");
-    const fs::path outDir = out->empty() ? fs::path(outputRoot()) / "render" : fs::path(*out);
-    if (isSheet(root)) {
-      Sheet sheet = loadSheet(*file, root);
-      if (!plotScript->empty()) sheet.plot = *plotScript;
-      const Scene scene = loadScene(sheet.scene.string());
-      for (const std::string& key : sheet.strategies)
-        for (int spp : sheet.spps) makeSetup(scene, {key, spp, {}, {}, sheet.seed});
-      ensureWritableDir(outDir);
-      return withContext(global, [&](vk::Context& ctx) { return runSheet(ctx, sheet, scene, outDir); });
-    }
-    if (!plotScript->empty()) throw Error(Exit::usage, "--plot-script needs a sheet file (a scene has no plot)");
-    const Scene scene = loadScene(*file);
-    RenderRequest r = *request;
-    for (const std::string& e : *effects) {
-      const auto eq = e.find('=');
-      const std::string value = eq == std::string::npos ? "" : e.substr(eq + 1);
-      if (value != "on" && value != "off") throw Error(Exit::usage, "--effect takes NAME=on|off, not '" + e + "'");
-      if (!r.forced.emplace(parseEffect(e.substr(0, eq)), value == "on").second)
-        throw Error(Exit::usage, "--effect " + e.substr(0, eq) + " is given twice");
-    }
-    for (const std::string& d : *domains) {
-      const auto eq = d.find('=');
-      if (eq == std::string::npos) throw Error(Exit::usage, "--domain takes NAME=KEY, not '" + d + "'");
-      if (!r.domainStrategies.emplace(d.substr(0, eq), d.substr(eq + 1)).second)
-        throw Error(Exit::usage, "--domain " + d.substr(0, eq) + " is given twice");
-    }
-    const RenderSetup setup = makeSetup(scene, r);
-    if (*explainOnly) {
-      std::fputs(explain(setup.effects, setup.domains).c_str(), stdout);
-      return 0;
-    }
-    ensureWritableDir(outDir);
-    return withContext(global, [&](vk::Context& ctx) {
-      const std::string stem =
-          scene.name + "-" + fileStem(parseSamplerKey(r.strategy).key) + "-" + std::to_string(r.spp) + "spp";
-      GpuRenderer renderer(ctx);
-      std::optional<Reference> ref;
-      if (!*noReference) ref = referenceImage(renderer, scene, r, *referenceSpp, outDir);
-      const RenderResult res = renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem, false);
-      std::printf("%s: %.2f ms", (outDir / (stem + ".exr")).c_str(), res.gpu.milliseconds);
-      if (res.mse >= 0) std::printf(", MSE %.3e against %d spp", res.mse, *referenceSpp);
-      std::printf("%s\n", res.check.passed() ? "" : " (CPU twin check FAILED)");
-      return res.check.passed() ? 0 : int(Exit::checkFailed);
-    });
+    const toml::table root = parseExperimentFile(options->file, "scene");
+    requireVerb(options->file, root, "render");
+    if (!isSheet(root)) return renderScene(global, *options, *settings);
+    for (const CLI::Option* o : sceneOnly)
+      if (o->count() > 0)
+        throw Error(Exit::usage, o->get_name() + " does not apply to a render sheet (" + options->file +
+                                     " sets its strategies, spps, seed and reference in [sheet]); it applies to a "
+                                     "scene, e.g. the sheet's scene file");
+    return runSheetFile(global, *options);
   };
 }
 

@@ -39,6 +39,11 @@ nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out
                                     const SpectrumResult& result, const CheckResult& check) {
   const double spectrumMs = result.spectrumMs();
   const int m = options.realizations;
+  if (m < 2)
+    std::fprintf(stderr,
+                 "stochspec: warning: %s: M = 1, so the variance of the spectrum is undefined and written as NaN "
+                 "(use -m 2 or more)\n",
+                 out.stem.c_str());
   nlohmann::json manifest =
       provenanceJson(&ctx.info, {{"label", out.label},
                                  {out.originKey, out.origin},
@@ -46,7 +51,8 @@ nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out
                                   {{"k", options.k},
                                    {"realizations", m},
                                    {"batch", result.batch},
-                                   {"precision", precisionName(options.precision)}}},
+                                   {"precision", precisionName(options.precision)},
+                                   {"rings", ringBinningName(out.rings)}}},
                                  {"normalization", kNormalization},
                                  {"timings",
                                   {{"gpu_ms", result.gpuMs},
@@ -74,9 +80,11 @@ nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out
       "device: " + ctx.info.name + " (" + ctx.info.driver + " " + ctx.info.driverInfo + ")",
       "command: " + commandLine(),
       "normalization: " + std::string(kNormalization),
-      "rings: radius r holds |w| in [r - 1/2, r + 1/2); anisotropy_db = 10 log10(var/mean^2) of the periodogram"};
+      std::string("rings: ") + ringBinningComment(out.rings) +
+          "; anisotropy_db = 10 log10(var/mean^2) of the periodogram (nan for ring 0, DC alone)"};
   writeSpectrumExr(out.outDir / (out.stem + ".exr"), result.stats);
-  writeRadialCsv(out.outDir / (out.stem + ".radial.csv"), radialAverage(result.stats), comments, out.extraColumns);
+  writeRadialCsv(out.outDir / (out.stem + ".radial.csv"), radialAverage(result.stats, out.rings), comments,
+                 out.extraColumns);
   if (!out.dumpPoints.empty()) writeUtkText(out.dumpPoints, result.points);
   if (out.gallery) {
     PointSet first = result.points;
@@ -108,6 +116,7 @@ nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
   out.stem = job.stem;
   out.label = job.label;
   out.gallery = job.gallery;
+  out.rings = job.rings;
   out.originKey = "sampler";
   out.origin = samplerJson(job.run);
   out.originComment = "sampler: " + job.run.spec.key + "  n: " + std::to_string(job.run.n) +
@@ -141,9 +150,12 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--dump-points", *dump, "Write the points used to FILE (UTK text)")
       ->check(nonEmptyPath("the points file"));
+  auto rings = std::make_shared<std::string>("centred");
+  cmd->add_option("--rings", *rings, "Radial rings: centred [r-1/2, r+1/2) or psa [r, r+1)")->capture_default_str();
   addOutOption(cmd, out, "Output folder")->capture_default_str();
   return [=, &global] {
     SpectrumJob job;
+    job.rings = parseRingBinning(*rings);
     job.run.spec = parseSamplerKey(*key);
     validatePointCount(job.run.spec, *n);
     validateGrid(*k, *m);

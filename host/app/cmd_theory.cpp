@@ -16,7 +16,9 @@
 #include "app/progress.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
+#include "io/file_kind.h"
 #include "io/manifest.h"
+#include "io/toml_fields.h"
 #include "spectrum/check.h"
 #include "theory/theory_experiment.h"
 
@@ -165,38 +167,41 @@ int runDepartures(const TheoryExperiment& ex, const fs::path& outDir) {
 
 }  // namespace
 
+int runTheoryFile(const GlobalOptions& global, const FileOptions& options) {
+  TheoryExperiment ex = loadTheoryExperiment(options.file);
+  if (!options.plotScript.empty()) ex.plotScript = options.plotScript;
+  const fs::path outDir = options.out.empty() ? fs::path(outputRoot()) / "theory" / ex.name : fs::path(options.out);
+  ensureWritableDir(outDir);
+  int code = 0;
+  if (ex.kind == "fig4")
+    code = withContext(global, [&](vk::Context& ctx) { return runFig4(ctx, ex, outDir); });
+  else if (ex.kind == "fig11")
+    code = runFig11(ex, outDir);
+  else
+    code = runDepartures(ex, outDir);
+  if (code != 0 || ex.plotScript.empty() || options.noPlot) return code;
+  const std::string png = (outDir / (ex.name + ".png")).string();
+  runPlotScript(ex.plotScript, {ex.kind, png, outDir.string(), "--title", ex.plotTitle});
+  std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
+  return 0;
+}
+
 Command addTheoryCommand(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand(
       "theory",
       "The paper's eq 8-11 against exact closed forms and measurement (experiments/fig4.toml, fig11, "
       "departures)");
-  auto file = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>();
-  auto noPlot = std::make_shared<bool>(false);
-  auto plotScript = std::make_shared<std::string>();
-  cmd->add_option("experiment", *file, "Theory experiment TOML (kind = fig4, fig11 or departures)")
+  auto options = std::make_shared<FileOptions>();
+  cmd->add_option("experiment", options->file, "Theory experiment TOML (kind = fig4, fig11 or departures)")
       ->required()
       ->check(nonEmptyPath("the experiment file"));
-  addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/theory/<name>)");
-  cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
-  addPlotScriptOption(cmd, plotScript);
+  addOutOption(cmd, std::shared_ptr<std::string>(options, &options->out),
+               "Output folder (default " + outputRoot() + "/theory/<name>)");
+  cmd->add_flag("--no-plot", options->noPlot, "Skip the experiment's plot script");
+  addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
   return [=, &global] {
-    TheoryExperiment ex = loadTheoryExperiment(*file);
-    if (!plotScript->empty()) ex.plotScript = *plotScript;
-    const fs::path outDir = out->empty() ? fs::path(outputRoot()) / "theory" / ex.name : fs::path(*out);
-    ensureWritableDir(outDir);
-    int code = 0;
-    if (ex.kind == "fig4")
-      code = withContext(global, [&](vk::Context& ctx) { return runFig4(ctx, ex, outDir); });
-    else if (ex.kind == "fig11")
-      code = runFig11(ex, outDir);
-    else
-      code = runDepartures(ex, outDir);
-    if (code != 0 || ex.plotScript.empty() || *noPlot) return code;
-    const std::string png = (outDir / (ex.name + ".png")).string();
-    runPlotScript(ex.plotScript, {ex.kind, png, outDir.string(), "--title", ex.plotTitle});
-    std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
-    return 0;
+    requireVerb(options->file, parseExperimentFile(options->file), "theory");
+    return runTheoryFile(global, *options);
   };
 }
 

@@ -33,6 +33,19 @@ Command addTheoryCommand(CLI::App& app, const GlobalOptions& global);
 Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global);
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
 
+// The options every file-driven verb shares. `stochspec run FILE` passes its own to the verb that owns the file's
+// kind (io/file_kind.h), so `run` and the specialised verb do the same thing.
+struct FileOptions {
+  std::string file, out, plotScript;
+  bool noPlot = false;
+};
+int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options);
+int runTheoryFile(const GlobalOptions& global, const FileOptions& options);
+int runIntegrationFile(const GlobalOptions& global, const FileOptions& options);
+int runSheetFile(const GlobalOptions& global, const FileOptions& options);
+// A scene rendered with the render verb's defaults (random sampling, 16 spp, a 1024 spp reference).
+int runSceneFile(const GlobalOptions& global, const FileOptions& options);
+
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
 // into Error(Exit::internal): a run that the layer complains about is not a clean run.
 int withContext(const GlobalOptions& global, const std::function<int(vk::Context&)>& body);
@@ -45,6 +58,7 @@ struct SpectrumJob {
   std::filesystem::path outDir, dumpPoints;
   std::string stem, label;
   bool gallery = false;
+  RingBinning rings = RingBinning::centred;
 };
 nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job);
 
@@ -59,6 +73,7 @@ struct SpectrumOutputs {
   nlohmann::json origin;
   std::string originComment;
   std::vector<CsvColumn> extraColumns;
+  RingBinning rings = RingBinning::centred;
   bool gallery = false;  // also <stem>.points.txt (realization 0) and <stem>.spectra.npy for plot_gallery.py
 };
 nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out, const SpectrumOptions& options,

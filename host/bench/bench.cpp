@@ -108,7 +108,7 @@ double measurePeakGflops(vk::Context& ctx) {
     vk::destroyBuffer(ctx, sink);
     vk::destroyProgram(ctx, program);
   });
-  // llvmpipe silently ends an invocation's loops after 65 535 back-edges in all (README, "Renderer"): past
+  // llvmpipe silently ends an invocation's loops after 65 535 back-edges in all (docs/render.md): past
   // this many iterations (4 per trip) the work grows by more workgroups instead, or the peak would be inflated.
   constexpr std::uint32_t kMaxIterations = 4 * 16384;
   double best = 0;
@@ -321,7 +321,8 @@ std::string benchMarkdown(const nlohmann::json& bench) {
     md += line;
   }
   md +=
-      "\n## Hard cases (the README's numerical hard cases), largest error over all frequencies of the grid\n\n| mode "
+      "\n## Hard cases (docs/numerics.md, the numerical hard cases), largest error over all frequencies of the "
+      "grid\n\n| mode "
       "| case | max error | "
       "tolerance | |\n|---|---|---|---|---|\n";
   for (const auto& h : bench["hard_cases"]) {

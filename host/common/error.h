@@ -6,7 +6,7 @@
 
 namespace stochspec {
 
-// Exit codes (documented in README.md, "Exit codes").
+// Exit codes (documented in docs/cli.md, "Exit codes").
 enum class Exit : int {
   ok = 0,
   internal = 1,     // a bug or an unexpected failure

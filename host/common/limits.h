@@ -1,5 +1,5 @@
 // The bounds of every value that enters from the command line or an experiment file, one place for both, so
-// that a value is range checked before it is narrowed and every message states the real limit (README,
+// that a value is range checked before it is narrowed and every message states the real limit (docs/cli.md,
 // "Exit codes"). Memory bounds are checked before anything is allocated.
 #pragma once
 

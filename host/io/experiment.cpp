@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "common/limits.h"
+#include "io/suite_data.h"
 #include "io/toml_fields.h"
 
 namespace stochspec {
@@ -28,7 +29,7 @@ namespace {
 std::vector<std::string> suitePlotScripts() {
   std::vector<std::string> names;
   std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(STOCHSPEC_EXPERIMENTS_DIR, ec))
+  for (const auto& e : std::filesystem::directory_iterator(suiteDataDir() / "experiments", ec))
     if (e.path().extension() == ".py") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
@@ -39,7 +40,7 @@ std::vector<std::string> suitePlotScripts() {
 std::filesystem::path suitePlotScript(const std::string& name) {
   const std::vector<std::string> names = suitePlotScripts();
   if (names.empty())
-    throw Error(Exit::usage, "the suite's plot scripts are missing (" + std::string(STOCHSPEC_EXPERIMENTS_DIR) +
+    throw Error(Exit::usage, "the suite's plot scripts are missing (" + (suiteDataDir() / "experiments").string() +
                                  "/*.py); run with --no-plot, or name your own with --plot-script FILE");
   if (std::find(names.begin(), names.end(), name) == names.end()) {
     std::string list;
@@ -48,7 +49,7 @@ std::filesystem::path suitePlotScript(const std::string& name) {
                                  "); a script of your own runs only when the command line names it: --plot-script "
                                  "FILE");
   }
-  return std::filesystem::path(STOCHSPEC_EXPERIMENTS_DIR) / (name + ".py");
+  return suiteDataDir() / "experiments" / (name + ".py");
 }
 
 PlotChoice loadPlot(const TomlFields& root, const std::string& fallbackTitle) {

@@ -5,6 +5,7 @@
 #include "common/error.h"
 #include "common/limits.h"
 #include "io/experiment.h"
+#include "io/suite_data.h"
 #include "io/toml_fields.h"
 #include "samplers/sampler_key.h"
 
@@ -23,8 +24,13 @@ Sheet loadSheet(const std::string& file, const toml::table& root) {
   f.onlyKeys({"scene", "title", "strategies", "spp", "reference_spp", "seed", "effect_cost_strategy", "plot"});
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
   const std::string scene = f.text("scene", "");
-  if (scene.empty()) f.fail("scene", "[sheet] needs 'scene' (a scene file, relative to this file)");
-  s.scene = dir / scene;
+  if (scene.empty())
+    f.fail("scene", "[sheet] needs 'scene' (a scene file, relative to this file or to the suite's experiments/)");
+  // A copied sheet still finds the suite's scenes (experiments/scenes/…) when none sits next to it.
+  std::error_code ec;
+  const std::filesystem::path suiteScene = suiteDataDir() / "experiments" / scene;
+  s.scene =
+      !std::filesystem::exists(dir / scene, ec) && std::filesystem::exists(suiteScene, ec) ? suiteScene : dir / scene;
   s.title = f.text("title", s.name);
   s.strategies = f.array<std::string>("strategies");
   if (s.strategies.empty()) f.fail("strategies", "[sheet] needs a non-empty 'strategies' list");

@@ -52,7 +52,8 @@ CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, cons
     const std::size_t i = stats.index(wx, wy);
     const double meanErr = std::hypot(stats.meanRe[i] - one.meanRe[0], stats.meanIm[i] - one.meanIm[0]);
     const double perErr = std::abs(stats.periodogram[i] - one.periodogram[0]) / std::max(1.0, one.periodogram[0]);
-    const double varErr = std::abs(stats.variance[i] - one.variance[0]) / std::max(1.0, one.variance[0]);
+    // With M = 1 both variances are NaN (undefined), and there is nothing to compare.
+    const double varErr = m < 2 ? 0.0 : std::abs(stats.variance[i] - one.variance[0]) / std::max(1.0, one.variance[0]);
     c.meanMaxError = std::max(c.meanMaxError, meanErr);
     c.periodogramMaxError = std::max(c.periodogramMaxError, perErr);
     c.varianceMaxError = std::max(c.varianceMaxError, varErr);

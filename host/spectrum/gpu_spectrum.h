@@ -13,7 +13,7 @@
 
 namespace stochspec {
 
-// Precision modes of the spectrum stage, from cheapest to most accurate (README, "Precision modes"):
+// Precision modes of the spectrum stage, from cheapest to most accurate (docs/numerics.md, "Precision modes"):
 //   naive32        phase 2π·(ω·x) rounded in fp32, driver sin/cos, fp32 sums and statistics
 //   exact32        exact phase, our fp32 polynomials, fp32 block sums, fp32 chunk sums and statistics
 //   exact32-acc64  as exact32, but chunks summed and statistics accumulated in fp64 (the default)

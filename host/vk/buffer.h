@@ -25,7 +25,7 @@ void destroyBuffer(Context& ctx, Buffer& buffer);  // and its texel view
 
 // Gives `buffer` a view as a storage texel buffer of rgba32ui texels (16 bytes each), for shaders that read it
 // as a uimageBuffer: lavapipe loads texels for all SIMD invocations at once, where it loads storage buffers one
-// invocation at a time (README, "Measured speed"). Throws Error(Exit::noDevice) when the device cannot.
+// invocation at a time (docs/performance.md). Throws Error(Exit::noDevice) when the device cannot.
 void createTexelView(Context& ctx, Buffer& buffer);
 
 // Makes compute and transfer writes visible to later compute, transfer and host reads (also across

@@ -1,4 +1,4 @@
-// Types of the spectrum stage's precision variants (README, "Precision modes"). Each .comp that includes this
+// Types of the spectrum stage's precision variants (docs/numerics.md, "Precision modes"). Each .comp that includes this
 // is compiled several times with different defines (cmake/shaders.cmake):
 //   SS_TABLE64     phasor tables and the outer-product sums in fp64 (mode fp64)
 //   SS_SPECTRUM64  per-realization spectra and the Welford statistics in fp64 (modes exact32-acc64, fp64)

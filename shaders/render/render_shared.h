@@ -82,7 +82,7 @@ struct RenderParams {
 };
 
 // One dispatch adds one estimate per pixel: lavapipe stops every loop of an invocation once the invocation's
-// loops have taken 65 535 back-edges in all (README, "Renderer"), so an invocation must not loop over estimates.
+// loops have taken 65 535 back-edges in all (docs/render.md), so an invocation must not loop over estimates.
 struct RenderPush {
   uint row0;  // first image row of this dispatch
   uint rows;

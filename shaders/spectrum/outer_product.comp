@@ -12,7 +12,7 @@
 // The tables are read as storage texel buffers (rgba32ui: 2 fp32 or 1 fp64 phasor per texel), in packs of 32
 // bytes (2 texels: 4 fp32 or 2 fp64 phasors). lavapipe (Mesa 22.3) turns every storage-buffer load inside a loop
 // into a scalar loop over the SIMD invocations, with a bounds check per invocation; its texel loads fetch one
-// 16-byte texel per invocation without that loop, about half the cost (README, "Measured speed"). The phasor
+// 16-byte texel per invocation without that loop, about half the cost (docs/performance.md). The phasor
 // stage writes the same memory as storage buffers.
 #include "shared.h"
 #include "precision.glsl"
