@@ -27,6 +27,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 # The commit is read at every build, not at configure time (cmake/git_commit.cmake).
@@ -67,6 +68,10 @@ add_library(stochspec_core STATIC
   host/samplers/poisson.cpp
   host/samplers/gpu_samplers.cpp
   host/spectrum/stats.cpp
+  host/spectrum/accumulator.cpp
+  host/shard/shard.cpp
+  host/shard/state_file.cpp
+  host/shard/merge.cpp
   host/spectrum/reference.cpp
   host/spectrum/gpu_spectrum.cpp
   host/spectrum/check.cpp
@@ -101,7 +106,7 @@ target_compile_definitions(stochspec_core PUBLIC STOCHSPEC_VERSION="${PROJECT_VE
 # Experiment files choose plot scripts by name from here (io/experiment.h, suitePlotScript).
 target_compile_definitions(stochspec_core PRIVATE STOCHSPEC_EXPERIMENTS_DIR="${CMAKE_SOURCE_DIR}/experiments")
 target_link_libraries(stochspec_core PUBLIC stochspec_shaders Vulkan::Vulkan glm::glm OpenEXR::OpenEXR
-  CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG)
+  CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG ZLIB::ZLIB)
 stochspec_warnings(stochspec_core)
 
 add_executable(stochspec
@@ -118,6 +123,8 @@ add_executable(stochspec
   host/app/cmd_theory.cpp
   host/app/cmd_integrate.cpp
   host/app/cmd_render.cpp
+  host/app/cmd_merge.cpp
+  host/app/spectrum_job.cpp
 )
 target_link_libraries(stochspec PRIVATE stochspec_core)
 # bench finds its plot script in the source tree (bench/plot_pareto.py).

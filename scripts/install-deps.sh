@@ -7,7 +7,8 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools glslang-dev spirv-tools
   libglm-dev libglfw3-dev libopenexr-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libgtest-dev
-  libpng-dev
+  libpng-dev zlib1g-dev
+  slurmctld slurmd slurm-client munge  # tests/slurm: the job-array recipe against a real Slurm
   python3 python3-matplotlib python3-numpy
   clang-format
   clang libclang-rt-14-dev llvm  # scripts/sanitize.sh, scripts/fuzz.sh: sanitizers, libFuzzer, llvm-symbolizer

@@ -43,6 +43,11 @@ target_compile_definitions(stochspec_robustness_tests PRIVATE STOCHSPEC_BINARY="
                            STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(stochspec_robustness_tests stochspec)
 
+# Shards, merges, checkpoints and device lists through the binary (docs/shards.md).
+stochspec_test(stochspec_shard_tests "shard;cli" test_shard_cli.cpp)
+target_compile_definitions(stochspec_shard_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>")
+add_dependencies(stochspec_shard_tests stochspec)
+
 # Integration experiments (host/integrate): CPU twins and statistics, then the device stage.
 stochspec_test(stochspec_integrate_tests unit test_integrate.cpp)
 stochspec_test(stochspec_integrate_gpu_tests gpu test_integrate_gpu.cpp)

@@ -69,7 +69,7 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
       const SpectrumResult result = computeSpectrumOfPoints(ctx, points, options);
       // A fixed seed: every analysis of the same points checks the same frequencies.
       const CheckResult check = checkStatistics(points, 1, options.k, result.stats);
-      const nlohmann::json manifest = writeSpectrumOutputs(ctx, outputs, options, result, check);
+      const nlohmann::json manifest = writeSpectrumOutputs({ctx.info}, ctx.timestamps, outputs, options, result, check);
       return manifest["check"]["passed"].get<bool>() ? 0 : int(Exit::checkFailed);
     });
   };

@@ -20,38 +20,48 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/<name>)");
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
   addPlotScriptOption(cmd, plotScript);
+  auto shard = std::make_shared<ShardOptions>();
+  addShardOptions(cmd, shard);
   return [=, &global] {
     Experiment ex = loadExperiment(*file);
     if (!plotScript->empty()) ex.plotScript = *plotScript;
     const std::filesystem::path outDir =
         out->empty() ? std::filesystem::path(outputRoot()) / ex.name : std::filesystem::path(*out);
+    std::vector<SpectrumJob> jobs;
+    for (const ExperimentRun& r : ex.runs) {
+      SpectrumJob job;
+      job.run = r.sampler;
+      job.options.k = ex.k;
+      job.options.realizations = r.realizations;
+      job.outDir = outDir;
+      job.stem = r.stem;
+      job.label = r.label;
+      job.gallery = ex.gallery;
+      applyShardOptions(*shard, global, job);
+      jobs.push_back(job);
+    }
     ensureWritableDir(outDir);
-    int code = withContext(global, [&](vk::Context& ctx) {
+    const bool sharded = jobs.front().shard.given;
+    int code = withContexts(global, [&](const std::vector<vk::Context*>& devices) {
       nlohmann::json runs = nlohmann::json::array();
       bool passed = true;
-      for (const ExperimentRun& r : ex.runs) {
-        SpectrumJob job;
-        job.run = r.sampler;
-        job.options.k = ex.k;
-        job.options.realizations = r.realizations;
-        job.outDir = outDir;
-        job.stem = r.stem;
-        job.label = r.label;
-        job.gallery = ex.gallery;
-        nlohmann::json manifest = runSpectrumJob(ctx, job);
+      for (const SpectrumJob& job : jobs) {
+        nlohmann::json manifest = runSpectrumJob(devices, job);
         passed = passed && manifest["check"]["passed"].get<bool>();
-        runs.push_back({{"label", r.label},
-                        {"sampler", r.sampler.spec.key},
-                        {"manifest", r.stem + ".json"},
+        if (sharded) continue;  // a shard's state file is its manifest; merge writes the run's
+        runs.push_back({{"label", job.label},
+                        {"sampler", job.run.spec.key},
+                        {"manifest", job.stem + ".json"},
                         {"spectrum_ms_per_realization", manifest["timings"]["spectrum_ms_per_realization"]},
                         {"check_passed", manifest["check"]["passed"]}});
       }
-      writeJsonFile(
-          outDir / "experiment.json",
-          provenanceJson(&ctx.info, {{"experiment", ex.name}, {"description", ex.description}, {"runs", runs}}));
+      if (sharded) return passed ? 0 : int(Exit::checkFailed);
+      writeJsonFile(outDir / "experiment.json",
+                    provenanceJson(&devices.front()->info,
+                                   {{"experiment", ex.name}, {"description", ex.description}, {"runs", runs}}));
       return passed ? 0 : int(Exit::checkFailed);
     });
-    if (code != 0 || ex.plotScript.empty() || *noPlot) return code;
+    if (code != 0 || sharded || ex.plotScript.empty() || *noPlot) return code;
     const std::string png = (outDir / (ex.name + ".png")).string();
     runPlotScript(ex.plotScript, {png, outDir.string(), "--title", ex.plotTitle});
     std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());

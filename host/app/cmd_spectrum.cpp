@@ -15,107 +15,6 @@
 #include "theory/jitter_theory.h"
 
 namespace stochspec {
-namespace {
-
-const char* kNormalization =
-    "S(w) = (1/N) sum_j exp(-2 pi i w.x_j); mean = <S>; amplitude = |<S>|; periodogram = N <|S|^2>; "
-    "variance = N (V(Re S) + V(Im S)), unbiased (M - 1); pixel (x, y) <-> w = (x - K/2, y - K/2)";
-
-nlohmann::json samplerJson(const SamplerRun& run) {
-  nlohmann::json j = {
-      {"key", run.spec.key}, {"n", run.n}, {"seed", run.seed}, {"generated_on", run.spec.onGpu() ? "device" : "host"}};
-  if (run.spec.family == Family::gjitter) j["sigma_fraction_of_spacing"] = run.spec.sigma;
-  if (run.spec.family == Family::poisson) {
-    j["relative_radius"] = run.spec.poissonRadius;
-    j["min_distance"] = poissonMinDistance(run.n, run.spec.poissonRadius);
-    j["method"] = "dart throwing on the torus, counter-based candidates";
-  }
-  return j;
-}
-
-}  // namespace
-
-nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out, const SpectrumOptions& options,
-                                    const SpectrumResult& result, const CheckResult& check) {
-  const double spectrumMs = result.spectrumMs();
-  const int m = options.realizations;
-  nlohmann::json manifest =
-      provenanceJson(&ctx.info, {{"label", out.label},
-                                 {out.originKey, out.origin},
-                                 {"config",
-                                  {{"k", options.k},
-                                   {"realizations", m},
-                                   {"batch", result.batch},
-                                   {"precision", precisionName(options.precision)}}},
-                                 {"normalization", kNormalization},
-                                 {"timings",
-                                  {{"gpu_ms", result.gpuMs},
-                                   {"spectrum_ms", spectrumMs},
-                                   {"spectrum_ms_per_realization", spectrumMs / m},
-                                   {"wall_ms", result.wallMs},
-                                   {"source", ctx.timestamps ? "timestamps" : "unavailable"}}},
-                                 {"check",
-                                  {{"passed", check.passed},
-                                   {"points_max_diff", check.pointsMaxDiff},
-                                   {"frequencies", check.frequencies},
-                                   {"mean_max_abs_error", check.meanMaxError},
-                                   {"periodogram_max_rel_error", check.periodogramMaxError},
-                                   {"variance_max_rel_error", check.varianceMaxError},
-                                   {"mean_tolerance", kMeanTolerance},
-                                   {"moment_tolerance", kMomentTolerance},
-                                   {"worst_frequency", check.worstFrequency},
-                                   {"failures", check.failures},
-                                   {"skipped", check.skipped}}},
-                                 {"outputs", {{"exr", out.stem + ".exr"}, {"radial_csv", out.stem + ".radial.csv"}}}});
-  const std::vector<std::string> comments = {
-      "stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")",
-      "label: " + out.label,
-      out.originComment,
-      "device: " + ctx.info.name + " (" + ctx.info.driver + " " + ctx.info.driverInfo + ")",
-      "command: " + commandLine(),
-      "normalization: " + std::string(kNormalization),
-      "rings: radius r holds |w| in [r - 1/2, r + 1/2); anisotropy_db = 10 log10(var/mean^2) of the periodogram"};
-  writeSpectrumExr(out.outDir / (out.stem + ".exr"), result.stats);
-  writeRadialCsv(out.outDir / (out.stem + ".radial.csv"), radialAverage(result.stats), comments, out.extraColumns);
-  if (!out.dumpPoints.empty()) writeUtkText(out.dumpPoints, result.points);
-  if (out.gallery) {
-    PointSet first = result.points;
-    first.realizations = 1;
-    first.xy.resize(2 * std::size_t(first.n));
-    writeUtkText(out.outDir / (out.stem + ".points.txt"), first);
-    const auto& s = result.stats;
-    std::vector<float> images;
-    for (const auto* channel : {&s.periodogram, &s.amplitude, &s.variance})
-      for (double v : *channel) images.push_back(float(v));
-    writeNpyFloat32(out.outDir / (out.stem + ".spectra.npy"), images, {3, s.k, s.k});
-  }
-  writeJsonFile(out.outDir / (out.stem + ".json"), manifest);
-  std::fprintf(stderr, "stochspec: %s: %.2f ms per realization on %s; check %s\n", out.stem.c_str(), spectrumMs / m,
-               ctx.info.name.c_str(), check.passed ? "passed" : "FAILED");
-  return manifest;
-}
-
-nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
-  SpectrumOptions options = job.options;
-  options.keepAllPoints = !job.dumpPoints.empty();
-  Progress progress(job.stem);
-  options.progress = [&progress](int done, int total) { progress.update(done, total); };
-  SpectrumResult result = computeSpectrum(ctx, job.run, options);
-  CheckResult check = checkAgainstCpu(job.run, options, result);
-  SpectrumOutputs out;
-  out.outDir = job.outDir;
-  out.dumpPoints = job.dumpPoints;
-  out.stem = job.stem;
-  out.label = job.label;
-  out.gallery = job.gallery;
-  out.originKey = "sampler";
-  out.origin = samplerJson(job.run);
-  out.originComment = "sampler: " + job.run.spec.key + "  n: " + std::to_string(job.run.n) +
-                      "  realizations: " + std::to_string(options.realizations) + "  k: " + std::to_string(options.k) +
-                      "  seed: " + std::to_string(job.run.seed);
-  out.extraColumns = radialTheoryColumns(job.run.spec, job.run.n, options.k);
-  return writeSpectrumOutputs(ctx, out, options, result, check);
-}
 
 Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand("spectrum", "Spectral statistics of one sampling strategy");
@@ -142,6 +41,8 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--dump-points", *dump, "Write the points used to FILE (UTK text)")
       ->check(nonEmptyPath("the points file"));
   addOutOption(cmd, out, "Output folder")->capture_default_str();
+  auto shard = std::make_shared<ShardOptions>();
+  addShardOptions(cmd, shard);
   return [=, &global] {
     SpectrumJob job;
     job.run.spec = parseSamplerKey(*key);
@@ -158,11 +59,12 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
     job.dumpPoints = *dump;
     job.stem = stemForKey(job.run.spec.key);
     job.label = job.run.spec.key;
+    applyShardOptions(*shard, global, job);
     ensureWritableDir(job.outDir);
     if (!job.dumpPoints.empty())
       ensureWritableDir(job.dumpPoints.parent_path().empty() ? "." : job.dumpPoints.parent_path());
-    return withContext(global, [&](vk::Context& ctx) {
-      nlohmann::json manifest = runSpectrumJob(ctx, job);
+    return withContexts(global, [&](const std::vector<vk::Context*>& devices) {
+      nlohmann::json manifest = runSpectrumJob(devices, job);
       return manifest["check"]["passed"].get<bool>() ? 0 : int(Exit::checkFailed);
     });
   };

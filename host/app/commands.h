@@ -4,12 +4,14 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "io/spectrum_files.h"
 #include "samplers/sampler_key.h"
+#include "shard/shard.h"
 #include "spectrum/check.h"
 #include "spectrum/gpu_spectrum.h"
 #include "vk/context.h"
@@ -17,7 +19,7 @@
 namespace stochspec {
 
 struct GlobalOptions {
-  std::string device;
+  std::string device;  // "" automatic, an index or name substring, "all", or a comma-separated list of those
   bool validate = false;
 };
 
@@ -32,21 +34,47 @@ Command addPointsCommand(CLI::App& app, const GlobalOptions& global);
 Command addTheoryCommand(CLI::App& app, const GlobalOptions& global);
 Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global);
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
+Command addMergeCommand(CLI::App& app, const GlobalOptions& global);
 
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
 // into Error(Exit::internal): a run that the layer complains about is not a clean run.
 int withContext(const GlobalOptions& global, const std::function<int(vk::Context&)>& body);
+// The same with one context per device that --device names: "all" (every usable device the loader sees) or a
+// comma-separated list (an entry twice opens that device twice: two logical devices, two queues).
+int withContexts(const GlobalOptions& global, const std::function<int(const std::vector<vk::Context*>&)>& body);
 
-// One spectrum job: compute on the device, check against the CPU twin, write <stem>.exr, <stem>.radial.csv and
+// One spectrum job: compute on the device(s), check against the CPU twin, write <stem>.exr, <stem>.radial.csv and
 // <stem>.json into `outDir` (and the points to `dumpPoints` when not empty). Returns the manifest.
+// Realizations are accumulated in `split` parts (one per device when several are given), each from a fresh state,
+// merged in part order with Chan's update: bitwise what merging `split` shards gives (docs/shards.md). With a
+// shard, only its realizations are computed and `<stem>.shard-i-of-n.state` is written instead of the outputs.
+// A single-part job checkpoints its state to `<stem>[.shard-i-of-n].checkpoint.state` every checkpointSeconds
+// (0: never) and, with `resume`, continues from that file when it exists.
 struct SpectrumJob {
   SamplerRun run;
   SpectrumOptions options;
   std::filesystem::path outDir, dumpPoints;
   std::string stem, label;
   bool gallery = false;
+  ShardSpec shard;
+  int split = 1;
+  bool resume = false;
+  double checkpointSeconds = 5;
+  bool keepState = false;  // also <stem>.state: the whole run's accumulator state (fp64)
 };
-nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job);
+nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const SpectrumJob& job);
+
+// --shard, --split, --resume and --checkpoint-seconds, shared by spectrum and run; apply() validates them
+// against M and the devices and copies them into a job.
+struct ShardOptions {
+  std::string shard;
+  long long split = 1;
+  bool resume = false;
+  double checkpointSeconds = 5;
+  bool keepState = false;
+};
+void addShardOptions(CLI::App* cmd, const std::shared_ptr<ShardOptions>& options);
+void applyShardOptions(const ShardOptions& options, const GlobalOptions& global, SpectrumJob& job);
 
 // What every verb that computes a spectrum writes: <stem>.exr, <stem>.radial.csv (with `extraColumns`, e.g. theory
 // curves) and <stem>.json into `outDir`, and all the points to `dumpPoints` when not empty (the result must then
@@ -60,8 +88,16 @@ struct SpectrumOutputs {
   std::string originComment;
   std::vector<CsvColumn> extraColumns;
   bool gallery = false;  // also <stem>.points.txt (realization 0) and <stem>.spectra.npy for plot_gallery.py
+  nlohmann::json extra = nlohmann::json::object();  // more manifest fields ("devices", "shards", "layout")
 };
-nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out, const SpectrumOptions& options,
+// `devices`: what computed it, each with its realizations (several: the manifest lists them; none: a merge, whose
+// `extra` names the shards and their devices). `timestamps`: whether the timings came from GPU timestamps.
+nlohmann::json writeSpectrumOutputs(const std::vector<vk::DeviceInfo>& devices, bool timestamps,
+                                    const SpectrumOutputs& out, const SpectrumOptions& options,
                                     const SpectrumResult& result, const CheckResult& check);
+
+// The manifest's "sampler" object and the CSV's origin line for a sampler run of M realizations on K.
+nlohmann::json samplerJson(const SamplerRun& run);
+std::string samplerComment(const SamplerRun& run, int realizations, int k);
 
 }  // namespace stochspec

@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   CLI::App app{"stochspec " STOCHSPEC_VERSION ": spectral statistics of stochastic sampling (Subr & Kautz 2013)"};
   app.require_subcommand(1);
   GlobalOptions global;
-  app.add_option("--device", global.device, "Vulkan device: index or name substring (see `stochspec devices`)");
+  app.add_option("--device", global.device,
+                 "Vulkan device: index or name substring (see `stochspec devices`), `all`, or a comma-separated list");
   app.add_flag("--validate", global.validate, "Enable the Vulkan validation layer (also STOCHSPEC_VALIDATION=1)");
   std::map<const CLI::App*, Command> commands;
   auto add = [&](Command (*make)(CLI::App&, const GlobalOptions&)) {
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   add(addTheoryCommand);
   add(addIntegrateCommand);
   add(addRenderCommand);
+  add(addMergeCommand);
   // CLI11 would only say "A subcommand is required" for a misspelt verb: the first word that is neither an option
   // nor --device's value must be one.
   for (int i = 1; i < argc; ++i) {

@@ -18,6 +18,8 @@ inline constexpr IntBound kPointsBound{"the number of points N", 1, 1LL << 24};
 inline constexpr IntBound kRealizationsBound{"the number of realizations M", 1, 100000000};
 inline constexpr IntBound kGridBound{"the frequency grid K", 2, 8192};
 inline constexpr IntBound kSeedBound{"the seed", 0, 0xffffffffLL};  // seeds are uint32
+// --shard i/n and --split: each shard a file that merge holds (one accumulator at a time) and names.
+inline constexpr IntBound kShardsBound{"the number of shards", 1, 100000};
 // Render: every estimate per pixel is one dispatch recorded in a band's command buffer (10^9 of them grew it
 // until SIGSEGV), and pixel sums are fp32, each addition rounding at 2^-24 of the sum; 2^16, what sheets always
 // allowed, keeps the buffer in megabytes and the rounding below 2^-8 of one estimate.

@@ -134,6 +134,10 @@ void AtomicFile::commit() {
     committed_ = true;
     return;
   }
+  commitNow();
+}
+
+void AtomicFile::commitNow() {
   std::error_code ec;
   fs::rename(temp_, target_, ec);
   if (ec) throw Error(Exit::output, "cannot write " + target_.string() + ": " + ec.message());

@@ -22,6 +22,8 @@ class AtomicFile {
   const std::filesystem::path& tempPath() const { return temp_; }
   // Renames onto the target, or hands the file to the open OutputSet; throws Error(Exit::output).
   void commit();
+  // Renames onto the target now, even while an OutputSet is open (checkpoints); throws Error(Exit::output).
+  void commitNow();
 
  private:
   std::filesystem::path target_, temp_;

@@ -14,9 +14,11 @@ double toroidalDistance(std::uint32_t a, std::uint32_t b) { return std::abs(doub
 
 // Realization 0 of the device's points against the twin's: they agree bit for bit, every family on every device
 // (the device's fp64 offsets use only exactly rounded operations, shaders/common/exact_math.glsl).
-void checkPoints(const SamplerRun& run, const PointSet& twin, const PointSet& device, CheckResult& c) {
-  for (std::size_t i = 0; i < 2 * std::size_t(run.n); ++i)
-    c.pointsMaxDiff = std::max(c.pointsMaxDiff, toroidalDistance(twin.xy[i], device.xy[i]));
+void checkPoints(const SamplerRun& run, const PointSet& twin, std::size_t twinFirst, const PointSet& device,
+                 CheckResult& c) {
+  const std::size_t words = 2 * std::size_t(run.n);
+  for (std::size_t i = 0; i < words; ++i)
+    c.pointsMaxDiff = std::max(c.pointsMaxDiff, toroidalDistance(twin.xy[twinFirst * words + i], device.xy[i]));
   if (c.pointsMaxDiff > 0) c.failures.push_back("points differ from the CPU twin");
   c.passed = c.failures.empty();
 }
@@ -70,13 +72,13 @@ CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& option
   const int m = options.realizations;
   if (double(run.n) * m > 5e7) {
     CheckResult c;
-    c.skipped = "N·M > 5e7: the CPU twin would hold too many points; only realization 0's points are checked";
-    checkPoints(run, generatePoints(run, 0, 1), result.points, c);
+    c.skipped = "N·M > 5e7: the CPU twin would hold too many points; only the first realization's points are checked";
+    checkPoints(run, generatePoints(run, std::uint32_t(options.first + result.pointsFirst), 1), 0, result.points, c);
     return c;
   }
-  const PointSet twin = generatePoints(run, 0, m);
+  const PointSet twin = generatePoints(run, std::uint32_t(options.first), m);
   CheckResult c = checkStatistics(twin, run.seed, options.k, result.stats);
-  checkPoints(run, twin, result.points, c);
+  checkPoints(run, twin, std::size_t(result.pointsFirst), result.points, c);
   return c;
 }
 

@@ -132,11 +132,45 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
       vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &accPush, 1);
       vk::computeBarrier(cmd);
     });
-    for (int done = 0; done < total;) {
+    // Welford state (mean.re, mean.im, m2.re, m2.im) per element, fp32 or fp64 by mode; fp32 widens exactly.
+    Buffer staging = vk::createBuffer(ctx, state.size, Memory::host);
+    ScopeExit releaseStaging([&] { vk::destroyBuffer(ctx, staging); });
+    auto readState = [&](int done) {
+      vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+        VkBufferCopy copy{0, 0, state.size};
+        vkCmdCopyBuffer(cmd, state.buffer, staging.buffer, 1, &copy);
+        vk::computeBarrier(cmd);
+      });
+      Accumulator a{options.k, done, std::vector<double>(4 * std::size_t(elements))};
+      for (std::size_t i = 0; i < a.values.size(); ++i)
+        a.values[i] = mode.stateElement == 32 ? static_cast<const double*>(staging.mapped)[i]
+                                              : double(static_cast<const float*>(staging.mapped)[i]);
+      return a;
+    };
+    int resumed = 0;
+    if (options.resume) {
+      const Accumulator& r = *options.resume;
+      if (r.k != options.k || r.values.size() != 4 * std::size_t(elements) || r.count > total)
+        throw Error(Exit::internal, "computeSpectrum: the checkpoint does not fit the run");
+      for (std::size_t i = 0; i < r.values.size(); ++i)
+        if (mode.stateElement == 32)
+          static_cast<double*>(staging.mapped)[i] = r.values[i];
+        else
+          static_cast<float*>(staging.mapped)[i] = float(r.values[i]);  // written from fp32: exact
+      vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+        VkBufferCopy copy{0, 0, state.size};
+        vkCmdCopyBuffer(cmd, staging.buffer, state.buffer, 1, &copy);
+        vk::computeBarrier(cmd);
+      });
+      resumed = int(r.count);
+    }
+    result.pointsFirst = resumed;
+    auto lastCheckpoint = std::chrono::steady_clock::now();
+    for (int done = resumed; done < total;) {
       const std::uint32_t count = std::min<std::uint32_t>(batch, std::uint32_t(total - done));
       vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
         timer.reset(cmd);
-        fill(cmd, std::uint32_t(done), count, points);
+        fill(cmd, std::uint32_t(options.first + done), count, points);
         vk::computeBarrier(cmd);
         timer.mark(cmd, "sampler");
 
@@ -165,40 +199,20 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
       });
       timer.collect();
       const auto* words = static_cast<const std::uint32_t*>(points.mapped);
-      const std::size_t keep = options.keepAllPoints ? count : (done == 0 ? 1 : 0);
+      const std::size_t keep = options.keepAllPoints ? count : (done == resumed ? 1 : 0);
       result.points.xy.insert(result.points.xy.end(), words, words + 2 * keep * n);
       result.points.realizations += int(keep);
       done += int(count);
       if (options.progress) options.progress(done, total);
-    }
-
-    // Read back the state and fill the whole grid, mirroring through S(−ω) = conj S(ω).
-    std::vector<Welford> grid(std::size_t(k) * k);
-    auto at = [&](int wx, int wy) -> Welford& {
-      return grid[std::size_t(wy + int(half)) * k + std::size_t(wx + int(half))];
-    };
-    Buffer readback = vk::createBuffer(ctx, state.size, Memory::host);
-    ScopeExit releaseReadback([&] { vk::destroyBuffer(ctx, readback); });
-    vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
-      VkBufferCopy copy{0, 0, state.size};
-      vkCmdCopyBuffer(cmd, state.buffer, readback.buffer, 1, &copy);
-      vk::computeBarrier(cmd);
-    });
-    // Welford state (mean.re, mean.im, m2.re, m2.im) per element, fp32 or fp64 by mode.
-    auto value = [&](std::size_t i, int c) {
-      return mode.stateElement == 32 ? static_cast<const double*>(readback.mapped)[4 * i + c]
-                                     : double(static_cast<const float*>(readback.mapped)[4 * i + c]);
-    };
-    const int h = int(half);
-    for (std::uint32_t row = 0; row < rows; ++row)
-      for (std::uint32_t col = 0; col < cols; ++col) {
-        const std::size_t i = std::size_t(row) * cols + col;
-        const double e[4] = {value(i, 0), value(i, 1), value(i, 2), value(i, 3)};
-        const int wx = int(col) - h, wy = int(row) - h;  // wy ≤ 0, wx ∈ [−K/2, K/2]
-        if (wx < h) at(wx, wy) = {double(total), e[0], e[1], e[2], e[3]};
-        if (wy < 0 && wy > -h && wx > -h) at(-wx, -wy) = {double(total), e[0], -e[1], e[2], e[3]};
+      const auto now = std::chrono::steady_clock::now();
+      if (options.checkpoint && done < total &&
+          std::chrono::duration<double>(now - lastCheckpoint).count() >= options.checkpointSeconds) {
+        options.checkpoint(readState(done));
+        lastCheckpoint = now;
       }
-    result.stats = finalize(options.k, pointCount, grid);
+    }
+    result.state = readState(total);
+    result.stats = finalizeAccumulator(result.state, pointCount);
   }
   result.gpuMs = timer.totalsMs();
   result.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -254,13 +268,13 @@ SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const Sp
 }
 
 SpectrumResult computeSpectrumOfPoints(vk::Context& ctx, const PointSet& given, const SpectrumOptions& options) {
-  if (given.realizations != options.realizations)
+  if (given.realizations < options.first + options.realizations)
     throw Error(Exit::internal, "computeSpectrumOfPoints: realizations do not match the options");
   return compute(
       ctx, given.n, options,
       [&](VkCommandBuffer, std::uint32_t first, std::uint32_t count, const Buffer& points) {
         const std::size_t words = 2 * std::size_t(given.n);
-        std::memcpy(points.mapped, given.xy.data() + first * words, count * words * sizeof(std::uint32_t));
+        std::memcpy(points.mapped, given.xy.data() + std::size_t(first) * words, count * words * sizeof(std::uint32_t));
       },
       [](VkCommandBuffer, const Buffer&) {});
 }

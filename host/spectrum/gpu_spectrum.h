@@ -8,6 +8,7 @@
 
 #include "samplers/point_set.h"
 #include "samplers/sampler_key.h"
+#include "spectrum/accumulator.h"
 #include "spectrum/stats.h"
 #include "vk/context.h"
 
@@ -28,19 +29,27 @@ bool needsFloat64(Precision p);
 struct SpectrumOptions {
   int k = 512;           // frequency grid K×K (even)
   int realizations = 1;  // M
+  int first = 0;         // index of the first realization (its random stream): a shard's part of a larger run
   int batch = 0;         // realizations per submission; 0 = as many as the buffer limits allow (≤ 64)
   Precision precision = Precision::exact32acc64;
   int lanes = 0;               // outer-product workgroup size; 0 = kOpLanes (results do not depend on it)
   bool keepAllPoints = false;  // keep every realization's points (for --dump-points); realization 0 is always kept
   std::function<void(int done, int total)> progress;
+  // Resuming: the state after the first resume->count realizations (a checkpoint), uploaded before the rest.
+  const Accumulator* resume = nullptr;
+  // Called with the state so far after a batch, at most every checkpointSeconds (none when empty).
+  std::function<void(const Accumulator&)> checkpoint;
+  double checkpointSeconds = 5;
 };
 
 // Stages that make up the spectrum computation proper (the per-realization time reported everywhere).
 inline const char* const kSpectrumStages[] = {"phasors", "outer_product", "accumulate"};
 
 struct SpectrumResult {
+  Accumulator state;  // what stats is finalized from
   SpectrumStats stats;
-  PointSet points;                      // realization 0, or all realizations with keepAllPoints
+  PointSet points;                      // the first realization computed, or all of them with keepAllPoints
+  int pointsFirst = 0;                  // which realization points starts at (after options.first; > 0 on resume)
   std::map<std::string, double> gpuMs;  // per stage, summed over batches (timestamps)
   int batch = 0;
   double wallMs = 0;
@@ -52,7 +61,8 @@ struct SpectrumResult {
 // Throws Error(Exit::usage) if the workload cannot be batched within the device limits.
 SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const SpectrumOptions& options);
 
-// The same pipeline on the user's own points (all realizations of `points`, uploaded batch by batch).
+// The same pipeline on the user's own points (realizations [first, first + realizations) of `points`, uploaded
+// batch by batch).
 SpectrumResult computeSpectrumOfPoints(vk::Context& ctx, const PointSet& points, const SpectrumOptions& options);
 
 // Multiplies and adds the outer product executes per realization (tiles' overhang not counted): two real ×

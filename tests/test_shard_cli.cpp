@@ -1,0 +1,227 @@
+// Shards, merges, checkpoints and device lists, end to end through the binary on lavapipe: merged shards are
+// bitwise the run with the same layout (--split n) and within 1e-13 of a plain run; merge refuses what does not
+// belong together and writes nothing; a run killed with SIGKILL resumes to bitwise the uninterrupted result.
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "cli_harness.h"
+#include "shard/state_file.h"
+
+namespace stochspec {
+namespace {
+
+// A small run with M = 11, uneven for every n but 1 and 11.
+std::string smallRun(int seed = 3, int k = 16) {
+  return "spectrum -s jitter -n 16 -m 11 -r " + std::to_string(k) + " --seed " + std::to_string(seed) +
+         " --checkpoint-seconds 0";
+}
+const std::string kRun = smallRun();
+
+class ShardTest : public CliTest {
+ protected:
+  // Writes shards i/n of `args` into `dir`; returns their files in shard order.
+  std::vector<fs::path> shards(const std::string& args, int n, const fs::path& dir) const {
+    std::vector<fs::path> files;
+    for (int i = 0; i < n; ++i) {
+      const Outcome r = run(args + " --shard " + std::to_string(i) + "/" + std::to_string(n) + " --out " + quoted(dir));
+      EXPECT_EQ(r.code, 0) << r.err;
+      files.push_back(dir / ("jitter.shard-" + std::to_string(i) + "-of-" + std::to_string(n) + ".state"));
+      EXPECT_TRUE(fs::exists(files.back())) << r.err;
+    }
+    return files;
+  }
+
+  static std::string joined(const std::vector<fs::path>& files) {
+    std::string s;
+    for (const auto& f : files) s += " " + quoted(f);
+    return s;
+  }
+
+  // The whole run's state, written by `args --keep-state` into `dir`.
+  Accumulator stateOf(const std::string& args, const fs::path& dir) const {
+    const Outcome r = run(args + " --keep-state --out " + quoted(dir));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return readStateFile(dir / "jitter.state").state;
+  }
+
+  Accumulator merged(const std::vector<fs::path>& files, const fs::path& dir) const {
+    const Outcome r = run("merge" + joined(files) + " --keep-state --out " + quoted(dir));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return readStateFile(dir / "jitter.state").state;
+  }
+};
+
+void expectBitwise(const Accumulator& a, const Accumulator& b) {
+  EXPECT_EQ(a.count, b.count);
+  ASSERT_EQ(a.values.size(), b.values.size());
+  EXPECT_EQ(std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)), 0);
+}
+
+// max |a − b| / max |b| per quantity (mean.re, mean.im, m2.re, m2.im): relative to the quantity's scale.
+double relativeDifference(const Accumulator& a, const Accumulator& b) {
+  double worst = 0;
+  for (int q = 0; q < 4; ++q) {
+    double diff = 0, scale = 0;
+    for (std::size_t i = std::size_t(q); i < b.values.size(); i += 4) {
+      diff = std::max(diff, std::abs(a.values[i] - b.values[i]));
+      scale = std::max(scale, std::abs(b.values[i]));
+    }
+    worst = std::max(worst, diff / scale);
+  }
+  return worst;
+}
+
+TEST_F(ShardTest, MergedShardsAreBitwiseTheSplitRunAndCloseToAPlainRun) {
+  const Accumulator plain = stateOf(kRun, dir_ / "plain");
+  EXPECT_EQ(plain.count, 11);
+  for (int n : {1, 2, 3, 7}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const std::string tag = std::to_string(n);
+    std::vector<fs::path> files = shards(kRun, n, dir_ / ("shards" + tag));
+    const Accumulator split = stateOf(kRun + " --split " + tag, dir_ / ("split" + tag));
+    std::reverse(files.begin(), files.end());  // the order files are named in does not matter
+    const Accumulator m = merged(files, out_ / tag);
+    expectBitwise(m, split);
+    if (n == 1) expectBitwise(m, plain);
+    EXPECT_LE(relativeDifference(m, plain), 1e-13);
+    // The outputs too: the EXR of the merge is the EXR of the split run, byte for byte.
+    EXPECT_EQ(readAll(out_ / tag / "jitter.exr"), readAll(dir_ / ("split" + tag) / "jitter.exr"));
+    const auto manifest = nlohmann::json::parse(readAll(out_ / tag / "jitter.json"));
+    EXPECT_EQ(manifest["shards"].size(), std::size_t(n));
+    EXPECT_TRUE(manifest["check"]["passed"].get<bool>());
+  }
+}
+
+TEST_F(ShardTest, ARunExperimentShardsAndMerges) {
+  const fs::path toml = write("two.toml", R"(name = "two"
+k = 16
+n = 16
+realizations = 5
+seed = 2
+[[spectrum]]
+sampler = "jitter"
+[[spectrum]]
+sampler = "random"
+)");
+  std::vector<fs::path> files;
+  for (int i = 0; i < 2; ++i) {
+    const Outcome r =
+        run("run " + quoted(toml) + " --no-plot --shard " + std::to_string(i) + "/2 --out " + quoted(dir_ / "shards"));
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  for (const auto& e : fs::directory_iterator(dir_ / "shards")) files.push_back(e.path());
+  EXPECT_EQ(files.size(), 4u);
+  const Outcome r = run("merge" + joined(files) + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Outcome whole = run("run " + quoted(toml) + " --no-plot --split 2 --out " + quoted(dir_ / "whole"));
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  int exrs = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "whole")) {
+    if (e.path().extension() != ".exr") continue;
+    EXPECT_EQ(readAll(e.path()), readAll(out_ / e.path().filename())) << e.path();
+    ++exrs;
+  }
+  EXPECT_EQ(exrs, 2);
+}
+
+// Rewrites a shard's manifest (with a valid checksum): what a shard of another run would say.
+void editManifest(const fs::path& file, const std::function<void(nlohmann::json&)>& edit, const fs::path& to) {
+  StateFile f = readStateFile(file);
+  edit(f.manifest);
+  writeStateFile(to, f, true);
+}
+
+TEST_F(ShardTest, MergeRefusesWhatDoesNotBelongTogether) {
+  const std::vector<fs::path> two = shards(kRun, 2, dir_ / "two");
+  const std::vector<fs::path> three = shards(kRun, 3, dir_ / "three");
+  auto other = [&](const std::string& args, const std::string& name) {
+    const fs::path dir = dir_ / name;
+    const Outcome r = run(args + " --shard 1/2 --out " + quoted(dir));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return dir / "jitter.shard-1-of-2.state";
+  };
+  expectFailure("merge" + joined({two[0], other(smallRun(4), "seed")}) + outArg(), 3, "seed");
+  expectFailure("merge" + joined({two[0], other(smallRun(3, 32), "k")}) + outArg(), 3, "k (16 vs 32)");
+  expectFailure("merge" + joined({two[0], other(kRun + " --precision fp64", "precision")}) + outArg(), 3, "precision");
+  // N and the strategy change the stem's config, not the stem (-s keys the file name): the same stem, forged.
+  const fs::path n = dir_ / "n.state", key = dir_ / "key.state", commit = dir_ / "commit.state";
+  editManifest(
+      two[1], [](nlohmann::json& m) { m["config"]["n"] = 25; }, n);
+  expectFailure("merge" + joined({two[0], n}) + outArg(), 3, "n (16 vs 25)");
+  editManifest(
+      two[1], [](nlohmann::json& m) { m["config"]["sampler"] = "ujitter"; }, key);
+  expectFailure("merge" + joined({two[0], key}) + outArg(), 3, "sampler");
+  editManifest(
+      two[1], [](nlohmann::json& m) { m["tool"]["commit"] = "0123456"; }, commit);
+  expectFailure("merge" + joined({two[0], commit}) + outArg(), 3, "commit");
+  expectFailure("merge" + joined({two[0]}) + outArg(), 3, "missing shard(s) 1 of 2");
+  fs::copy_file(two[0], dir_ / "copy.state");
+  expectFailure("merge" + joined({two[0], two[1], dir_ / "copy.state"}) + outArg(), 3, "duplicates shard 0/2");
+  expectFailure("merge" + joined({two[0], three[1], three[2]}) + outArg(), 3, "overlaps");
+  // Truncated, corrupt (one bit of the state flipped), not a state file at all.
+  const std::string bytes = readAll(two[1]);
+  const fs::path truncated = write("truncated.state", bytes.substr(0, bytes.size() - 100));
+  expectFailure("merge" + joined({two[0], truncated}) + outArg(), 3, "truncated");
+  std::string flipped = bytes;
+  flipped[bytes.size() - 200] ^= 1;
+  const fs::path corrupt = write("corrupt.state", flipped);
+  expectFailure("merge" + joined({two[0], corrupt}) + outArg(), 3, "checksum mismatch");
+  const fs::path text = write("text.state", "hello\n");
+  expectFailure("merge" + joined({two[0], text}) + outArg(), 3, "not a stochspec state file");
+  // And the pieces that do belong together still merge.
+  const Outcome ok = run("merge" + joined(two) + outArg());
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
+TEST_F(ShardTest, ShardOptionsAreValidatedBeforeAnyWork) {
+  expectFailure(kRun + " --shard 2/2" + outArg(), 2, "0 ≤ i < n");
+  expectFailure(kRun + " --shard x" + outArg(), 2, "i/n");
+  expectFailure(kRun + " --shard 0/12" + outArg(), 2, "would leave some empty");
+  expectFailure(kRun + " --split 2 --resume" + outArg(), 2, "--resume");
+}
+
+TEST_F(ShardTest, AKilledRunResumesToTheUninterruptedResult) {
+  // Long enough on lavapipe that checkpoints (every 0.1 s) happen well before the end.
+  const std::string args = "spectrum -s jitter -n 1024 -m 150 -r 128 --batch 2 --seed 5";
+  const Accumulator whole = stateOf(args + " --checkpoint-seconds 0", dir_ / "whole");
+  const fs::path pid = dir_ / "pid", checkpoint = out_ / "jitter.checkpoint.state";
+  const std::string background =
+      "sh -c " + quoted("exec " + quoted(STOCHSPEC_BINARY) + " " + args + " --checkpoint-seconds 0.1 --keep-state" +
+                        outArg() + " >/dev/null 2>&1 & echo $! > " + quoted(pid));
+  ASSERT_EQ(std::system(background.c_str()), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (!fs::exists(checkpoint) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(checkpoint)) << "no checkpoint appeared";
+  const pid_t child = pid_t(std::stol(readAll(pid)));
+  ASSERT_EQ(::kill(child, SIGKILL), 0);
+  while (::kill(child, 0) == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));  // reaped by init
+  const std::int64_t done = readStateFile(checkpoint).state.count;
+  EXPECT_GT(done, 0);
+  EXPECT_LT(done, 150) << "the run finished before it was killed: nothing was resumed";
+  EXPECT_FALSE(fs::exists(out_ / "jitter.exr"));
+  const Outcome r = run(args + " --checkpoint-seconds 0.1 --resume --keep-state" + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("resuming after"), std::string::npos) << r.err;
+  expectBitwise(readStateFile(out_ / "jitter.state").state, whole);
+  EXPECT_FALSE(fs::exists(checkpoint)) << "a finished run leaves no checkpoint";
+}
+
+TEST_F(ShardTest, LavapipeListedTwiceIsBitwiseTheTwoPartRun) {
+  const Accumulator split = stateOf(kRun + " --split 2", dir_ / "split");
+  const Outcome r = run("--device 0,0 " + kRun + " --keep-state" + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  expectBitwise(readStateFile(out_ / "jitter.state").state, split);
+  const auto manifest = nlohmann::json::parse(readAll(out_ / "jitter.json"));
+  ASSERT_EQ(manifest["devices"].size(), 2u);
+  EXPECT_EQ(manifest["devices"][0]["realizations"], 5);
+  EXPECT_EQ(manifest["devices"][1]["realizations"], 6);
+  EXPECT_FALSE(manifest["devices"][1]["device"]["name"].get<std::string>().empty());
+}
+
+}  // namespace
+}  // namespace stochspec
