@@ -48,6 +48,12 @@ stochspec_test(stochspec_shard_tests "shard;cli" test_shard_cli.cpp)
 target_compile_definitions(stochspec_shard_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>")
 add_dependencies(stochspec_shard_tests stochspec)
 
+# The Slurm job-array recipe against a real Slurm started by the test (tests/slurm/test_slurm.sh): fails, with
+# the daemons' logs, when they cannot start.
+add_test(NAME slurm.job_array COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh $<TARGET_FILE:stochspec>
+                                      ${CMAKE_SOURCE_DIR})
+set_tests_properties(slurm.job_array PROPERTIES LABELS slurm TIMEOUT 300)
+
 # Integration experiments (host/integrate): CPU twins and statistics, then the device stage.
 stochspec_test(stochspec_integrate_tests unit test_integrate.cpp)
 stochspec_test(stochspec_integrate_gpu_tests gpu test_integrate_gpu.cpp)
