@@ -10,6 +10,7 @@ namespace stochspec {
 namespace {
 
 struct Loaded {
+  std::filesystem::path path;
   std::string file;
   StateFile state;
   int index = 0, count = 0, first = 0, realizations = 0;
@@ -32,7 +33,7 @@ std::string difference(const nlohmann::json& a, const nlohmann::json& b) {
 Loaded load(const std::filesystem::path& path) {
   Loaded l;
   l.file = path.string();
-  l.state = readStateFile(path);
+  l.state = readStateFile(path, false);  // the state itself is read, and its checksum checked, as it merges
   const nlohmann::json& m = l.state.manifest;
   try {
     if (m.at("kind") != "shard") refuse(l.file, "not a shard (a " + m.at("kind").dump() + " state file)");
@@ -47,6 +48,7 @@ Loaded load(const std::filesystem::path& path) {
     refuse(l.file, "holds " + std::to_string(l.state.state.count) + " realizations, its manifest says " +
                        std::to_string(l.realizations));
   if (l.state.state.k != m["config"]["k"].get<int>()) refuse(l.file, "state grid does not match its manifest's K");
+  l.path = path;
   return l;
 }
 
@@ -102,9 +104,12 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
     MergedRun run;
     run.manifest = byIndex.front()->state.manifest;
     run.state.k = byIndex.front()->state.state.k;
-    run.state.values.assign(byIndex.front()->state.state.values.size(), 0.0);
+    run.state.values.assign(4 * Accumulator::elements(run.state.k), 0.0);
     for (const Loaded* b : byIndex) {
-      mergeInto(run.state, b->state.state);
+      // One shard's state in memory at a time; a corrupt one still stops the merge before any output.
+      const StateFile full = readStateFile(b->path);
+      if (full.manifest != b->state.manifest) refuse(b->file, "changed while it was being merged");
+      mergeInto(run.state, full.state);
       const nlohmann::json& m = b->state.manifest;
       const bool passed = m.contains("check") && m["check"].value("passed", false);
       run.shardsPassed = run.shardsPassed && passed;

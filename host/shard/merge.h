@@ -1,4 +1,4 @@
-// Merging shard state files: everything is read and checked before anything merges, then each run's shards are
+// Merging shard state files: every manifest is read and checked before anything merges, then each run's shards are
 // folded in shard order with Chan's update (spectrum/accumulator.h), so the answer never depends on the order the
 // files were named in.
 #pragma once

@@ -34,8 +34,9 @@ T get(const std::string& in, std::size_t at) {
   return v;
 }
 
-std::uint32_t crcOf(const char* data, std::size_t size) {
-  uLong crc = crc32(0L, Z_NULL, 0);
+// CRC-32 (zlib's, as Python's zlib.crc32) of `data`, continuing from `crc` (0 to start).
+std::uint32_t crcOf(std::uint32_t start, const char* data, std::size_t size) {
+  uLong crc = start;
   for (std::size_t done = 0; done < size;) {  // zlib takes uInt lengths
     const uInt step = uInt(std::min<std::size_t>(size - done, 1u << 30));
     crc = crc32(crc, reinterpret_cast<const Bytef*>(data + done), step);
@@ -58,7 +59,7 @@ void writeStateFile(const std::filesystem::path& path, const StateFile& file, bo
   put(bytes, std::uint64_t(manifest.size()));
   bytes += manifest;
   bytes.append(reinterpret_cast<const char*>(a.values.data()), a.values.size() * sizeof(double));
-  put(bytes, crcOf(bytes.data(), bytes.size()));
+  put(bytes, crcOf(0, bytes.data(), bytes.size()));
   AtomicFile out(path);
   std::FILE* f = std::fopen(out.tempPath().c_str(), "wb");
   if (!f) throw Error(Exit::output, "cannot write " + path.string() + ": " + std::strerror(errno));
@@ -71,40 +72,54 @@ void writeStateFile(const std::filesystem::path& path, const StateFile& file, bo
     out.commit();
 }
 
-StateFile readStateFile(const std::filesystem::path& path) {
+StateFile readStateFile(const std::filesystem::path& path, bool withState) {
   auto bad = [&](const std::string& why) { return Error(Exit::input, path.string() + ": " + why); };
-  std::ifstream in(path, std::ios::binary);
+  // Read in place, piece by piece, the checksum running along: merge reads hundreds of these.
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw bad(std::string("cannot read: ") + std::strerror(errno));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() < kMagicBytes || bytes.compare(0, kMagicBytes, kStateMagic) != 0)
+  const std::uint64_t size = std::uint64_t(in.tellg());
+  in.seekg(0);
+  std::string head(std::min<std::uint64_t>(size, kHeaderBytes), '\0');
+  in.read(head.data(), std::streamsize(head.size()));
+  if (head.size() < kMagicBytes || head.compare(0, kMagicBytes, kStateMagic) != 0)
     throw bad("not a stochspec state file (no STOCHSPEC-STATE header)");
-  if (bytes.size() < kHeaderBytes + 4) throw bad("truncated state file (" + std::to_string(bytes.size()) + " bytes)");
-  const auto version = get<std::uint32_t>(bytes, kMagicBytes);
+  if (size < kHeaderBytes + 4) throw bad("truncated state file (" + std::to_string(size) + " bytes)");
+  const auto version = get<std::uint32_t>(head, kMagicBytes);
   if (version != kStateVersion)
     throw bad("state file version " + std::to_string(version) + ", this stochspec reads version " +
               std::to_string(kStateVersion));
-  const auto k = get<std::uint32_t>(bytes, kMagicBytes + 4);
-  const auto count = get<std::uint64_t>(bytes, kMagicBytes + 8);
-  const auto manifestBytes = get<std::uint64_t>(bytes, kMagicBytes + 16);
-  if (k < 2 || k > 8192 || k % 2 != 0 || manifestBytes > bytes.size())
+  const auto k = get<std::uint32_t>(head, kMagicBytes + 4);
+  const auto count = get<std::uint64_t>(head, kMagicBytes + 8);
+  const auto manifestBytes = get<std::uint64_t>(head, kMagicBytes + 16);
+  if (k < 2 || k > 8192 || k % 2 != 0 || manifestBytes > size)
     throw bad("corrupt state file header (K = " + std::to_string(k) + ")");
-  const std::uint64_t expected = kHeaderBytes + manifestBytes + 32 * std::uint64_t(Accumulator::elements(int(k))) + 4;
-  if (bytes.size() != expected)
-    throw bad((bytes.size() < expected ? "truncated state file: " : "state file too long: ") +
-              std::to_string(bytes.size()) + " bytes, the header says " + std::to_string(expected));
-  const std::uint32_t stored = get<std::uint32_t>(bytes, bytes.size() - 4);
-  if (crcOf(bytes.data(), bytes.size() - 4) != stored) throw bad("checksum mismatch: the state file is corrupt");
+  const std::uint64_t valueBytes = 32 * std::uint64_t(Accumulator::elements(int(k)));
+  const std::uint64_t expected = kHeaderBytes + manifestBytes + valueBytes + 4;
+  if (size != expected)
+    throw bad((size < expected ? "truncated state file: " : "state file too long: ") + std::to_string(size) +
+              " bytes, the header says " + std::to_string(expected));
+  std::string manifest(manifestBytes, '\0');
   StateFile file;
+  file.state.k = int(k);
+  file.state.count = std::int64_t(count);
+  in.read(manifest.data(), std::streamsize(manifest.size()));
+  if (withState) {
+    file.state.values.resize(valueBytes / sizeof(double));
+    std::uint32_t stored = 0;
+    in.read(reinterpret_cast<char*>(file.state.values.data()), std::streamsize(valueBytes));
+    in.read(reinterpret_cast<char*>(&stored), sizeof stored);
+    if (!in) throw bad("cannot read the whole file");
+    std::uint32_t crc = crcOf(0, head.data(), head.size());
+    crc = crcOf(crc, manifest.data(), manifest.size());
+    crc = crcOf(crc, reinterpret_cast<const char*>(file.state.values.data()), valueBytes);
+    if (crc != stored) throw bad("checksum mismatch: the state file is corrupt");
+  }
+  if (!in) throw bad("cannot read the whole file");
   try {
-    file.manifest = nlohmann::json::parse(bytes.substr(kHeaderBytes, manifestBytes));
+    file.manifest = nlohmann::json::parse(manifest);
   } catch (const nlohmann::json::exception& e) {
     throw bad(std::string("manifest is not JSON: ") + e.what());
   }
-  file.state.k = int(k);
-  file.state.count = std::int64_t(count);
-  file.state.values.resize(4 * Accumulator::elements(int(k)));
-  std::memcpy(file.state.values.data(), bytes.data() + kHeaderBytes + manifestBytes,
-              file.state.values.size() * sizeof(double));
   return file;
 }
 

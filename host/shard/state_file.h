@@ -23,6 +23,8 @@ struct StateFile {
 void writeStateFile(const std::filesystem::path& path, const StateFile& file, bool now = false);
 
 // Throws Error(Exit::input, "<path>: <why>") for a file that is not a whole, intact state file of this version.
-StateFile readStateFile(const std::filesystem::path& path);
+// Without `withState`, only the header and manifest are read (and the size checked, not the checksum): state.values
+// stays empty.
+StateFile readStateFile(const std::filesystem::path& path, bool withState = true);
 
 }  // namespace stochspec
