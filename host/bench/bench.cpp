@@ -12,6 +12,7 @@
 #include "common/scope_exit.h"
 #include "io/manifest.h"
 #include "shared.h"
+#include "spectrum/accumulator.h"
 #include "spectrum/reference.h"
 #include "vk/buffer.h"
 #include "vk/program.h"
@@ -91,6 +92,53 @@ double maxDeviation(vk::Context& ctx, const PointSet& set, Precision precision, 
       worst = std::max(worst, std::hypot(s.meanRe[i] - e.real(), s.meanIm[i] - e.imag()));
     }
   return worst;
+}
+
+// The last workload as one run of M, then as shards of M/n run one after another on this device and merged on the
+// host: what sharding costs beyond the work itself (inside one process: a shard's process start is not counted).
+nlohmann::json benchSharding(vk::Context& ctx, const BenchOptions& options, const BenchWorkload& w) {
+  constexpr int kShards = 4;
+  const SamplerRun run{parseSamplerKey("random"), w.n, options.seed};
+  SpectrumOptions o;
+  o.k = options.k;
+  o.realizations = w.realizations;
+  const int shards = std::min(kShards, w.realizations);
+  const SpectrumResult single = computeSpectrum(ctx, run, o);
+  double shardedWall = 0, shardedSpectrum = 0;
+  Accumulator merged{o.k, 0, std::vector<double>(4 * Accumulator::elements(o.k), 0.0)};
+  std::vector<SpectrumResult> parts;
+  for (int i = 0; i < shards; ++i) {
+    SpectrumOptions part = o;
+    part.first = int(std::int64_t(w.realizations) * i / shards);
+    part.realizations = int(std::int64_t(w.realizations) * (i + 1) / shards) - part.first;
+    parts.push_back(computeSpectrum(ctx, run, part));
+    shardedWall += parts.back().wallMs;
+    shardedSpectrum += parts.back().spectrumMs();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  for (const SpectrumResult& p : parts) mergeInto(merged, p.state);
+  const SpectrumStats stats = finalizeAccumulator(merged, w.n);
+  const double mergeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  double maxRel = 0;  // the merge against the single run, relative to the periodogram's largest value
+  double scale = 0;
+  for (double v : single.stats.periodogram) scale = std::max(scale, std::abs(v));
+  for (std::size_t i = 0; i < stats.periodogram.size(); ++i)
+    maxRel = std::max(maxRel, std::abs(stats.periodogram[i] - single.stats.periodogram[i]) / scale);
+  std::fprintf(stderr, "stochspec: bench: %d shards of %s: %.1f ms + merge %.1f ms against %.1f ms in one run\n",
+               shards, w.name.c_str(), shardedWall, mergeMs, single.wallMs);
+  return {{"workload", w.name},
+          {"n", w.n},
+          {"k", options.k},
+          {"realizations", w.realizations},
+          {"shards", shards},
+          {"single_wall_ms", single.wallMs},
+          {"sharded_wall_ms", shardedWall},
+          {"merge_ms", mergeMs},
+          {"single_spectrum_ms", single.spectrumMs()},
+          {"sharded_spectrum_ms", shardedSpectrum},
+          {"overhead", (shardedWall + mergeMs) / single.wallMs - 1},
+          {"periodogram_max_rel_difference", maxRel},
+          {"note", "shards one after another in this process: a shard's process start is not counted"}};
 }
 
 }  // namespace
@@ -260,6 +308,7 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
                    precisionName(precision), w.name.c_str(), ms, mean.max);
     }
   }
+  const nlohmann::json sharding = benchSharding(ctx, options, benchWorkloads(options.quick).back());
   nlohmann::json hard = nlohmann::json::array();
   for (Precision precision : kPrecisions) {
     if (needsFloat64(precision) && !ctx.info.float64) continue;
@@ -287,6 +336,7 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
              "8 N (K/2+1)^2 multiplies and adds the outer product executes; both over the spectrum stage time"},
             {"quick", options.quick}})},
       {"benchmarks", rows},
+      {"sharding", sharding},
       {"hard_cases", hard}};
 }
 
@@ -320,6 +370,15 @@ std::string benchMarkdown(const nlohmann::json& bench) {
                   r["variance_rms_rel_error"].get<double>());
     md += line;
   }
+  const auto& sh = bench["sharding"];
+  std::snprintf(line, sizeof line,
+                "\n## Sharding overhead\n\n%s (N = %d, M = %d, exact32-acc64) as %d shards one after another on this "
+                "device, merged on the host: %.1f ms + merge %.1f ms against %.1f ms in one run (overhead %+.1f %%; "
+                "a shard's process start not counted).\n",
+                sh["workload"].get<std::string>().c_str(), sh["n"].get<int>(), sh["realizations"].get<int>(),
+                sh["shards"].get<int>(), sh["sharded_wall_ms"].get<double>(), sh["merge_ms"].get<double>(),
+                sh["single_wall_ms"].get<double>(), 100 * sh["overhead"].get<double>());
+  md += line;
   md +=
       "\n## Hard cases (the README's numerical hard cases), largest error over all frequencies of the grid\n\n| mode "
       "| case | max error | "
