@@ -211,6 +211,20 @@ TEST_F(ShardTest, AKilledRunResumesToTheUninterruptedResult) {
   EXPECT_FALSE(fs::exists(checkpoint)) << "a finished run leaves no checkpoint";
 }
 
+TEST_F(ShardTest, ResumeRefusesTheCheckpointOfAnotherRun) {
+  const std::vector<fs::path> one = shards(smallRun(4), 2, dir_ / "seed4");
+  fs::create_directories(out_);
+  const fs::path checkpoint = out_ / "jitter.checkpoint.state";
+  editManifest(
+      one[0], [](nlohmann::json& m) { m["kind"] = "checkpoint"; }, checkpoint);
+  const Outcome r = run(kRun + " --resume" + outArg());
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("the checkpoint is of another run"), std::string::npos) << r.err;
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(out_)) files += e.path() != checkpoint;
+  EXPECT_EQ(files, 0u) << "nothing written beside the refused checkpoint";
+}
+
 TEST_F(ShardTest, LavapipeListedTwiceIsBitwiseTheTwoPartRun) {
   const Accumulator split = stateOf(kRun + " --split 2", dir_ / "split");
   const Outcome r = run("--device 0,0 " + kRun + " --keep-state" + outArg());

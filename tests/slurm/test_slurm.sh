@@ -42,7 +42,7 @@ munged --force --key-file="$tmp/munge.key" --socket="$tmp/munge/munge.sock" --pi
 mkdir -p "$tmp/state" "$tmp/spool" "$tmp/shards" "$tmp/merged"
 cat > "$tmp/slurm.conf" <<CONF
 ClusterName=stochspec-test
-SlurmctldHost=$node
+SlurmctldHost=$node(127.0.0.1)  # the address too: the test must not depend on the host name resolving
 SlurmUser=root
 SlurmdUser=root
 SlurmctldPort=$base
