@@ -12,7 +12,7 @@ namespace stochspec {
 
 struct CheckResult {
   bool passed = true;
-  double pointsMaxDiff = 0;  // toroidal distance, realization 0; must be 0
+  double pointsMaxDiff = 0;  // toroidal distance, the first realization computed; must be 0
   int frequencies = 0;
   double meanMaxError = 0, periodogramMaxError = 0, varianceMaxError = 0;  // the last two relative to max(1, ref)
   std::string worstFrequency;
