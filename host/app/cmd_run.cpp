@@ -12,38 +12,46 @@
 
 namespace stochspec {
 
-int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options) {
+int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard) {
   Experiment ex = loadExperiment(options.file);
   if (!options.plotScript.empty()) ex.plotScript = options.plotScript;
   const std::filesystem::path outDir =
       options.out.empty() ? std::filesystem::path(outputRoot()) / ex.name : std::filesystem::path(options.out);
+  std::vector<SpectrumJob> jobs;
+  for (const ExperimentRun& r : ex.runs) {
+    SpectrumJob job;
+    job.run = r.sampler;
+    job.options.k = ex.k;
+    job.options.realizations = r.realizations;
+    job.outDir = outDir;
+    job.stem = r.stem;
+    job.label = r.label;
+    job.gallery = ex.gallery;
+    applyShardOptions(shard, global, job);
+    jobs.push_back(job);
+  }
   ensureWritableDir(outDir);
-  int code = withContext(global, [&](vk::Context& ctx) {
+  const bool sharded = jobs.front().shard.given;
+  int code = withContexts(global, [&](const std::vector<vk::Context*>& devices) {
     nlohmann::json runs = nlohmann::json::array();
     bool passed = true;
-    for (const ExperimentRun& r : ex.runs) {
-      SpectrumJob job;
-      job.run = r.sampler;
-      job.options.k = ex.k;
-      job.options.realizations = r.realizations;
-      job.outDir = outDir;
-      job.stem = r.stem;
-      job.label = r.label;
-      job.gallery = ex.gallery;
-      nlohmann::json manifest = runSpectrumJob(ctx, job);
+    for (const SpectrumJob& job : jobs) {
+      nlohmann::json manifest = runSpectrumJob(devices, job);
       passed = passed && manifest["check"]["passed"].get<bool>();
-      runs.push_back({{"label", r.label},
-                      {"sampler", r.sampler.spec.key},
-                      {"manifest", r.stem + ".json"},
+      if (sharded) continue;  // a shard's state file is its manifest; merge writes the run's
+      runs.push_back({{"label", job.label},
+                      {"sampler", job.run.spec.key},
+                      {"manifest", job.stem + ".json"},
                       {"spectrum_ms_per_realization", manifest["timings"]["spectrum_ms_per_realization"]},
                       {"check_passed", manifest["check"]["passed"]}});
     }
-    writeJsonFile(
-        outDir / "experiment.json",
-        provenanceJson(&ctx.info, {{"experiment", ex.name}, {"description", ex.description}, {"runs", runs}}));
+    if (sharded) return passed ? 0 : int(Exit::checkFailed);
+    writeJsonFile(outDir / "experiment.json",
+                  provenanceJson(&devices.front()->info,
+                                 {{"experiment", ex.name}, {"description", ex.description}, {"runs", runs}}));
     return passed ? 0 : int(Exit::checkFailed);
   });
-  if (code != 0 || ex.plotScript.empty() || options.noPlot) return code;
+  if (code != 0 || sharded || ex.plotScript.empty() || options.noPlot) return code;
   const std::string png = (outDir / (ex.name + ".png")).string();
   runPlotScript(ex.plotScript, {png, outDir.string(), "--title", ex.plotTitle});
   std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
@@ -62,10 +70,18 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
                "Output folder (default " + outputRoot() + "/<name>)");
   cmd->add_flag("--no-plot", options->noPlot, "Skip the experiment's plot script");
   addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
+  auto shard = std::make_shared<ShardOptions>();
+  const std::vector<CLI::Option*> shardFlags = addShardOptions(cmd, shard);
   return [=, &global] {
-    switch (classifyFile(options->file, parseExperimentFile(options->file))) {
+    const FileKind kind = classifyFile(options->file, parseExperimentFile(options->file));
+    if (kind != FileKind::spectrumList)
+      for (const CLI::Option* o : shardFlags)
+        if (o->count() > 0)
+          throw Error(Exit::usage, o->get_name() + " applies to spectrum lists only; " + options->file + " is " +
+                                       fileKindName(kind));
+    switch (kind) {
       case FileKind::spectrumList:
-        return runSpectrumListFile(global, *options);
+        return runSpectrumListFile(global, *options, *shard);
       case FileKind::theory:
         return runTheoryFile(global, *options);
       case FileKind::integration:

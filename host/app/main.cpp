@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer("`stochspec help VERB` (or VERB --help) describes a verb; docs/cli.md lists them all.");
   GlobalOptions global;
-  app.add_option("--device", global.device, "Vulkan device: index or name substring (see `stochspec devices`)");
+  app.add_option("--device", global.device,
+                 "Vulkan device: index or name substring (see `stochspec devices`), `all`, or a comma-separated list");
   app.add_flag("--validate", global.validate, "Enable the Vulkan validation layer (also STOCHSPEC_VALIDATION=1)");
   std::map<const CLI::App*, Command> commands;
   auto add = [&](Command (*make)(CLI::App&, const GlobalOptions&)) {
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
   add(addTheoryCommand);
   add(addIntegrateCommand);
   add(addRenderCommand);
+  add(addMergeCommand);
   app.set_version_flag("--version", "stochspec " STOCHSPEC_VERSION "\ndata: " + suiteDataDir().string());
   // `stochspec help [VERB]`: the same text as --help.
   if (argc >= 2 && std::string(argv[1]) == "help") {

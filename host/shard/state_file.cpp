@@ -1,0 +1,126 @@
+#include "shard/state_file.h"
+
+#include <zlib.h>
+
+#include <bit>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include "common/error.h"
+#include "io/atomic_file.h"
+
+namespace stochspec {
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "state files are little-endian, as this host");
+constexpr std::size_t kMagicBytes = sizeof(kStateMagic) - 1;
+// magic, version, K, count (u64), manifest bytes (u64)
+constexpr std::size_t kHeaderBytes = kMagicBytes + 4 + 4 + 8 + 8;
+
+template <typename T>
+void put(std::string& out, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  out.append(b, sizeof(T));
+}
+
+template <typename T>
+T get(const std::string& in, std::size_t at) {
+  T v;
+  std::memcpy(&v, in.data() + at, sizeof(T));
+  return v;
+}
+
+// CRC-32 (zlib's, as Python's zlib.crc32) of `data`, continuing from `crc` (0 to start).
+std::uint32_t crcOf(std::uint32_t start, const char* data, std::size_t size) {
+  uLong crc = start;
+  for (std::size_t done = 0; done < size;) {  // zlib takes uInt lengths
+    const uInt step = uInt(std::min<std::size_t>(size - done, 1u << 30));
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(data + done), step);
+    done += step;
+  }
+  return std::uint32_t(crc);
+}
+
+}  // namespace
+
+void writeStateFile(const std::filesystem::path& path, const StateFile& file, bool now) {
+  const std::string manifest = file.manifest.dump();
+  const Accumulator& a = file.state;
+  if (a.values.size() != 4 * Accumulator::elements(a.k))
+    throw Error(Exit::internal, "writeStateFile: the state does not match its grid");
+  std::string bytes(kStateMagic, kMagicBytes);
+  put(bytes, kStateVersion);
+  put(bytes, std::uint32_t(a.k));
+  put(bytes, std::uint64_t(a.count));
+  put(bytes, std::uint64_t(manifest.size()));
+  bytes += manifest;
+  bytes.append(reinterpret_cast<const char*>(a.values.data()), a.values.size() * sizeof(double));
+  put(bytes, crcOf(0, bytes.data(), bytes.size()));
+  AtomicFile out(path);
+  std::FILE* f = std::fopen(out.tempPath().c_str(), "wb");
+  if (!f) throw Error(Exit::output, "cannot write " + path.string() + ": " + std::strerror(errno));
+  const bool wrote = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  if (std::fclose(f) != 0 || !wrote)
+    throw Error(Exit::output, "cannot write " + path.string() + ": " + std::strerror(errno));
+  if (now)
+    out.commitNow();
+  else
+    out.commit();
+}
+
+StateFile readStateFile(const std::filesystem::path& path, bool withState) {
+  auto bad = [&](const std::string& why) { return Error(Exit::input, path.string() + ": " + why); };
+  // Read in place, piece by piece, the checksum running along: merge reads hundreds of these.
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw bad(std::string("cannot read: ") + std::strerror(errno));
+  const std::uint64_t size = std::uint64_t(in.tellg());
+  in.seekg(0);
+  std::string head(std::min<std::uint64_t>(size, kHeaderBytes), '\0');
+  in.read(head.data(), std::streamsize(head.size()));
+  if (head.size() < kMagicBytes || head.compare(0, kMagicBytes, kStateMagic) != 0)
+    throw bad("not a stochspec state file (no STOCHSPEC-STATE header)");
+  if (size < kHeaderBytes + 4) throw bad("truncated state file (" + std::to_string(size) + " bytes)");
+  const auto version = get<std::uint32_t>(head, kMagicBytes);
+  if (version != kStateVersion)
+    throw bad("state file version " + std::to_string(version) + ", this stochspec reads version " +
+              std::to_string(kStateVersion));
+  const auto k = get<std::uint32_t>(head, kMagicBytes + 4);
+  const auto count = get<std::uint64_t>(head, kMagicBytes + 8);
+  const auto manifestBytes = get<std::uint64_t>(head, kMagicBytes + 16);
+  if (k < 2 || k > 8192 || k % 2 != 0 || manifestBytes > size)
+    throw bad("corrupt state file header (K = " + std::to_string(k) + ")");
+  const std::uint64_t valueBytes = 32 * std::uint64_t(Accumulator::elements(int(k)));
+  const std::uint64_t expected = kHeaderBytes + manifestBytes + valueBytes + 4;
+  if (size != expected)
+    throw bad((size < expected ? "truncated state file: " : "state file too long: ") + std::to_string(size) +
+              " bytes, the header says " + std::to_string(expected));
+  std::string manifest(manifestBytes, '\0');
+  StateFile file;
+  file.state.k = int(k);
+  file.state.count = std::int64_t(count);
+  in.read(manifest.data(), std::streamsize(manifest.size()));
+  if (withState) {
+    file.state.values.resize(valueBytes / sizeof(double));
+    std::uint32_t stored = 0;
+    in.read(reinterpret_cast<char*>(file.state.values.data()), std::streamsize(valueBytes));
+    in.read(reinterpret_cast<char*>(&stored), sizeof stored);
+    if (!in) throw bad("cannot read the whole file");
+    std::uint32_t crc = crcOf(0, head.data(), head.size());
+    crc = crcOf(crc, manifest.data(), manifest.size());
+    crc = crcOf(crc, reinterpret_cast<const char*>(file.state.values.data()), valueBytes);
+    if (crc != stored) throw bad("checksum mismatch: the state file is corrupt");
+  }
+  if (!in) throw bad("cannot read the whole file");
+  try {
+    file.manifest = nlohmann::json::parse(manifest);
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(std::string("manifest is not JSON: ") + e.what());
+  }
+  return file;
+}
+
+}  // namespace stochspec
