@@ -43,6 +43,7 @@ stochspec_add_shaders(stochspec_shaders
   shaders/integrate/evaluate.comp
   shaders/bench/fma_peak.comp
   shaders/render/render.comp
+  shaders/view/display.comp
   # Precision variants (shaders/common/precision.glsl; README, "Precision modes").
   "shaders/spectrum/phasors.comp|phasors_exact32"
   "shaders/spectrum/phasors.comp|phasors_naive32|SS_NAIVE"
@@ -104,8 +105,8 @@ target_link_libraries(stochspec_core PUBLIC stochspec_shaders Vulkan::Vulkan glm
   CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG)
 stochspec_warnings(stochspec_core)
 
-add_executable(stochspec
-  host/app/main.cpp
+# The verbs, shared by the stochspec binary and the viewer (which saves what `spectrum` writes).
+add_library(stochspec_app STATIC
   host/app/progress.cpp
   host/app/cmd_devices.cpp
   host/app/cmd_spectrum.cpp
@@ -118,11 +119,24 @@ add_executable(stochspec
   host/app/cmd_theory.cpp
   host/app/cmd_integrate.cpp
   host/app/cmd_render.cpp
+  host/app/cmd_view.cpp
 )
-target_link_libraries(stochspec PRIVATE stochspec_core)
+target_link_libraries(stochspec_app PUBLIC stochspec_core)
 # bench finds its plot script in the source tree (bench/plot_pareto.py).
-target_compile_definitions(stochspec PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(stochspec_app PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+stochspec_warnings(stochspec_app)
+
+add_executable(stochspec host/app/main.cpp)
+target_link_libraries(stochspec PRIVATE stochspec_app)
 stochspec_warnings(stochspec)
+
+# The live viewer: its own executable, because GLFW links libX11 and the headless verbs must load no X library.
+# `stochspec view` execs it from beside itself (host/app/cmd_view.cpp).
+find_package(glfw3 REQUIRED)
+add_executable(stochspec-view host/view/main.cpp host/view/viewer.cpp host/view/present.cpp)
+target_link_libraries(stochspec-view PRIVATE stochspec_app glfw)
+stochspec_warnings(stochspec-view)
+add_dependencies(stochspec stochspec-view)
 
 if(STOCHSPEC_FUZZ)
   add_subdirectory(fuzz)

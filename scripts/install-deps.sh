@@ -8,6 +8,7 @@ packages=(
   glslang-tools glslang-dev spirv-tools
   libglm-dev libglfw3-dev libopenexr-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libgtest-dev
   libpng-dev
+  xvfb xauth  # the viewer's tests (tests/test_view.cpp) start their own X server
   python3 python3-matplotlib python3-numpy
   clang-format
   clang libclang-rt-14-dev llvm  # scripts/sanitize.sh, scripts/fuzz.sh: sanitizers, libFuzzer, llvm-symbolizer

@@ -43,6 +43,11 @@ target_compile_definitions(stochspec_robustness_tests PRIVATE STOCHSPEC_BINARY="
                            STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(stochspec_robustness_tests stochspec)
 
+# The viewer under an Xvfb server each test starts (docs/view.md); its own label, in the final ctest stage.
+stochspec_test(stochspec_view_tests view test_view.cpp)
+target_compile_definitions(stochspec_view_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>")
+add_dependencies(stochspec_view_tests stochspec stochspec-view)
+
 # Integration experiments (host/integrate): CPU twins and statistics, then the device stage.
 stochspec_test(stochspec_integrate_tests unit test_integrate.cpp)
 stochspec_test(stochspec_integrate_gpu_tests gpu test_integrate_gpu.cpp)

@@ -95,13 +95,7 @@ nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out
   return manifest;
 }
 
-nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
-  SpectrumOptions options = job.options;
-  options.keepAllPoints = !job.dumpPoints.empty();
-  Progress progress(job.stem);
-  options.progress = [&progress](int done, int total) { progress.update(done, total); };
-  SpectrumResult result = computeSpectrum(ctx, job.run, options);
-  CheckResult check = checkAgainstCpu(job.run, options, result);
+SpectrumOutputs samplerOutputs(const SpectrumJob& job, const SpectrumOptions& options) {
   SpectrumOutputs out;
   out.outDir = job.outDir;
   out.dumpPoints = job.dumpPoints;
@@ -114,7 +108,17 @@ nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
                       "  realizations: " + std::to_string(options.realizations) + "  k: " + std::to_string(options.k) +
                       "  seed: " + std::to_string(job.run.seed);
   out.extraColumns = radialTheoryColumns(job.run.spec, job.run.n, options.k);
-  return writeSpectrumOutputs(ctx, out, options, result, check);
+  return out;
+}
+
+nlohmann::json runSpectrumJob(vk::Context& ctx, const SpectrumJob& job) {
+  SpectrumOptions options = job.options;
+  options.keepAllPoints = !job.dumpPoints.empty();
+  Progress progress(job.stem);
+  options.progress = [&progress](int done, int total) { progress.update(done, total); };
+  SpectrumResult result = computeSpectrum(ctx, job.run, options);
+  CheckResult check = checkAgainstCpu(job.run, options, result);
+  return writeSpectrumOutputs(ctx, samplerOutputs(job, options), options, result, check);
 }
 
 Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {

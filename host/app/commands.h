@@ -32,6 +32,7 @@ Command addPointsCommand(CLI::App& app, const GlobalOptions& global);
 Command addTheoryCommand(CLI::App& app, const GlobalOptions& global);
 Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global);
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
+Command addViewCommand(CLI::App& app, const GlobalOptions& global);
 
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
 // into Error(Exit::internal): a run that the layer complains about is not a clean run.
@@ -63,5 +64,8 @@ struct SpectrumOutputs {
 };
 nlohmann::json writeSpectrumOutputs(vk::Context& ctx, const SpectrumOutputs& out, const SpectrumOptions& options,
                                     const SpectrumResult& result, const CheckResult& check);
+
+// What runSpectrumJob passes to writeSpectrumOutputs for `job` computed with `options` (also the viewer's save).
+SpectrumOutputs samplerOutputs(const SpectrumJob& job, const SpectrumOptions& options);
 
 }  // namespace stochspec

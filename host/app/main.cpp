@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   add(addTheoryCommand);
   add(addIntegrateCommand);
   add(addRenderCommand);
+  add(addViewCommand);
   // CLI11 would only say "A subcommand is required" for a misspelt verb: the first word that is neither an option
   // nor --device's value must be one.
   for (int i = 1; i < argc; ++i) {

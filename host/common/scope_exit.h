@@ -12,6 +12,9 @@ class ScopeExit {
   ~ScopeExit() { f_(); }
   ScopeExit(const ScopeExit&) = delete;
   ScopeExit& operator=(const ScopeExit&) = delete;
+  void dismiss() {
+    f_ = [] {};
+  }  // the work succeeded: nothing to undo
 
  private:
   std::function<void()> f_;

@@ -24,7 +24,12 @@ void writePng(const std::filesystem::path& path, int width, int height, const st
     throw Error(Exit::internal, "writePng: the image size does not match the data");
   std::vector<std::uint8_t> bytes(rgb.size());
   for (std::size_t i = 0; i < rgb.size(); ++i) bytes[i] = srgbByte(rgb[i]);
+  writePngBytes(path, width, height, bytes);
+}
 
+void writePngBytes(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& bytes) {
+  if (width < 1 || height < 1 || bytes.size() != std::size_t(width) * std::size_t(height) * 3)
+    throw Error(Exit::internal, "writePngBytes: the image size does not match the data");
   AtomicFile file(path);
   // The simplified API reports errors in image.message (and frees its state) instead of a longjmp past C++ frames.
   png_image image;

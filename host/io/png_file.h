@@ -14,4 +14,7 @@ std::uint8_t srgbByte(float linear);
 // when the file cannot be written.
 void writePng(const std::filesystem::path& path, int width, int height, const std::vector<float>& rgb);
 
+// Writes 8-bit RGB bytes as they are (e.g. a screenshot), atomically.
+void writePngBytes(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgb);
+
 }  // namespace stochspec

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <memory>
 
 #include "common/error.h"
 #include "common/scope_exit.h"
@@ -57,70 +58,79 @@ Groups splitGroups(std::uint32_t groups) {
   return {ceilDiv(groups, rows), rows};
 }
 
-SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& options, const FillPoints& fill,
-                       const std::function<void(VkCommandBuffer, const Buffer&)>& warmUp) {
-  auto start = std::chrono::steady_clock::now();
-  if (needsFloat64(options.precision) && !ctx.info.float64)
-    throw Error(Exit::noDevice, std::string("device lacks shaderFloat64, needed by --precision ") +
-                                    precisionName(options.precision) + " (exact32 works without it)");
-  const ModeShaders mode = shadersFor(options.precision);
-  const auto k = std::uint32_t(options.k), n = std::uint32_t(pointCount);
-  static_assert(gpu::kOpRows % gpu::kOpAlign == 0 && gpu::kOpCols % gpu::kOpAlign == 0);
-  // The device computes ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2] (outer_product.comp) from tables of ω ∈ [−K/2, 0],
-  // padded to whole packs of the outer product's loads; everything else is the mirror S(−ω) = conj S(ω).
-  const std::uint32_t half = k / 2, rows = half + 1, cols = 2 * half + 1;
-  const std::uint32_t width = (half + gpu::kOpAlign) / gpu::kOpAlign * gpu::kOpAlign;
-  const std::uint32_t elements = rows * cols;
-  const std::uint32_t tiles = ceilDiv(rows, gpu::kOpRows) * ceilDiv(half + 1, gpu::kOpCols);
-  const std::uint32_t lanes = options.lanes > 0 ? std::uint32_t(options.lanes) : gpu::kOpLanes;
-  const std::uint32_t chunk = std::min(n, gpu::kSampleChunk);
-  static_assert(gpu::kSampleChunk % gpu::kOpBlock == 0 && gpu::kOpBlock % gpu::kOpUnroll == 0);
-  auto wholeBlocks = [](std::uint32_t samples) { return ceilDiv(samples, gpu::kOpBlock) * gpu::kOpBlock; };
+}  // namespace
 
-  // Realizations per submission: every buffer must fit the device's storage-buffer range (capped at 64 MiB), and
-  // the tables its texel-buffer limit (16-byte texels; Vulkan guarantees only 65 536 of them).
-  const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
-  const std::uint64_t texelLimit = 16 * std::uint64_t(ctx.properties.limits.maxTexelBufferElements);
-  const std::uint64_t tableBytes = std::uint64_t(wholeBlocks(chunk)) * width * mode.tableElement,
-                      pointBytes = std::uint64_t(n) * 8;
-  const std::uint64_t spectrumBytes = std::uint64_t(elements) * mode.spectrumElement;
-  const std::uint64_t stateBytes = std::uint64_t(elements) * mode.stateElement;  // one per run, not per realization
-  std::uint64_t fit =
-      stateBytes > limit ? 0
-                         : std::min(limit / std::max({tableBytes, pointBytes, spectrumBytes}), texelLimit / tableBytes);
-  std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
-  if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
-  if (batch == 0)
-    throw Error(Exit::usage,
-                "N = " + std::to_string(n) + ", K = " + std::to_string(k) +
-                    " needs buffers larger than the device's storage- or texel-buffer limits for one realization");
+// Everything one accumulation holds on the device between add() calls.
+struct SpectrumAccumulator::Impl {
+  vk::Context& ctx;
+  SpectrumOptions options;
+  FillPoints fill;
+  std::function<void()> release;  // of the points' source (the sampler stage)
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  ModeShaders mode;
+  std::uint32_t k, n, half, rows, cols, width, elements, tiles, lanes, chunk, batch;
+  Stage st;
+  Buffer points, tableX, tableY, spectrum, state, readback;
+  std::unique_ptr<vk::GpuTimer> timer;
+  PointSet kept;
+  int done = 0;
 
-  Stage st{vk::createProgram(ctx, mode.phasors, 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
-           vk::createProgram(ctx, mode.outerProduct,
-                             {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER,
-                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                             sizeof(gpu::OuterProductPush), {lanes}),
-           vk::createProgram(ctx, mode.accumulate, 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
-  Buffer points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
-  Buffer tableX = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
-  Buffer tableY = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
-  Buffer spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * elements * mode.spectrumElement, Memory::device);
-  Buffer state = vk::createBuffer(ctx, stateBytes, Memory::device);
-  vk::GpuTimer timer(ctx, 4 + 2 * ceilDiv(n, chunk));
+  static std::uint32_t wholeBlocks(std::uint32_t samples) { return ceilDiv(samples, gpu::kOpBlock) * gpu::kOpBlock; }
 
-  SpectrumResult result;
-  result.batch = int(batch);
-  result.points.n = pointCount;
-  const int total = options.realizations;
-  ScopeExit release([&] {
-    vk::destroyBuffer(ctx, spectrum), vk::destroyBuffer(ctx, state);
-    vk::destroyBuffer(ctx, points), vk::destroyBuffer(ctx, tableX), vk::destroyBuffer(ctx, tableY);
-    vk::destroyProgram(ctx, st.phasors), vk::destroyProgram(ctx, st.outerProduct),
-        vk::destroyProgram(ctx, st.accumulate);
-  });
-  // The outer product reads the tables as texels (see shaders/spectrum/outer_product.comp).
-  vk::createTexelView(ctx, tableX), vk::createTexelView(ctx, tableY);
-  {
+  Impl(vk::Context& c, int pointCount, const SpectrumOptions& o, FillPoints f,
+       const std::function<void(VkCommandBuffer, const Buffer&)>& warmUp, std::function<void()> r)
+      : ctx(c), options(o), fill(std::move(f)), release(std::move(r)) {
+    ScopeExit undo([&] { destroy(); });
+    if (needsFloat64(options.precision) && !ctx.info.float64)
+      throw Error(Exit::noDevice, std::string("device lacks shaderFloat64, needed by --precision ") +
+                                      precisionName(options.precision) + " (exact32 works without it)");
+    mode = shadersFor(options.precision);
+    k = std::uint32_t(options.k), n = std::uint32_t(pointCount);
+    static_assert(gpu::kOpRows % gpu::kOpAlign == 0 && gpu::kOpCols % gpu::kOpAlign == 0);
+    // The device computes ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2] (outer_product.comp) from tables of ω ∈ [−K/2, 0],
+    // padded to whole packs of the outer product's loads; everything else is the mirror S(−ω) = conj S(ω).
+    half = k / 2, rows = half + 1, cols = 2 * half + 1;
+    width = (half + gpu::kOpAlign) / gpu::kOpAlign * gpu::kOpAlign;
+    elements = rows * cols;
+    tiles = ceilDiv(rows, gpu::kOpRows) * ceilDiv(half + 1, gpu::kOpCols);
+    lanes = options.lanes > 0 ? std::uint32_t(options.lanes) : gpu::kOpLanes;
+    chunk = std::min(n, gpu::kSampleChunk);
+    static_assert(gpu::kSampleChunk % gpu::kOpBlock == 0 && gpu::kOpBlock % gpu::kOpUnroll == 0);
+
+    // Realizations per submission: every buffer must fit the device's storage-buffer range (capped at 64 MiB),
+    // and the tables its texel-buffer limit (16-byte texels; Vulkan guarantees only 65 536 of them).
+    const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
+    const std::uint64_t texelLimit = 16 * std::uint64_t(ctx.properties.limits.maxTexelBufferElements);
+    const std::uint64_t tableBytes = std::uint64_t(wholeBlocks(chunk)) * width * mode.tableElement,
+                        pointBytes = std::uint64_t(n) * 8;
+    const std::uint64_t spectrumBytes = std::uint64_t(elements) * mode.spectrumElement;
+    const std::uint64_t stateBytes = std::uint64_t(elements) * mode.stateElement;  // one per run
+    std::uint64_t fit = stateBytes > limit ? 0
+                                           : std::min(limit / std::max({tableBytes, pointBytes, spectrumBytes}),
+                                                      texelLimit / tableBytes);
+    batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
+    if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
+    if (batch == 0)
+      throw Error(Exit::usage,
+                  "N = " + std::to_string(n) + ", K = " + std::to_string(k) +
+                      " needs buffers larger than the device's storage- or texel-buffer limits for one realization");
+
+    st = {vk::createProgram(ctx, mode.phasors, 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
+          vk::createProgram(ctx, mode.outerProduct,
+                            {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER,
+                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                            sizeof(gpu::OuterProductPush), {lanes}),
+          vk::createProgram(ctx, mode.accumulate, 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
+    points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
+    tableX = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
+    tableY = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
+    spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * elements * mode.spectrumElement, Memory::device);
+    state = vk::createBuffer(ctx, stateBytes, Memory::device);
+    readback = vk::createBuffer(ctx, stateBytes, Memory::host);
+    timer = std::make_unique<vk::GpuTimer>(ctx, 4 + 2 * ceilDiv(n, chunk));
+    kept.n = pointCount;
+    // The outer product reads the tables as texels (see shaders/spectrum/outer_product.comp).
+    vk::createTexelView(ctx, tableX), vk::createTexelView(ctx, tableY);
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
       vkCmdFillBuffer(cmd, state.buffer, 0, VK_WHOLE_SIZE, 0);
       warmUp(cmd, points);
@@ -132,53 +142,69 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
       vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &accPush, 1);
       vk::computeBarrier(cmd);
     });
-    for (int done = 0; done < total;) {
-      const std::uint32_t count = std::min<std::uint32_t>(batch, std::uint32_t(total - done));
-      vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
-        timer.reset(cmd);
-        fill(cmd, std::uint32_t(done), count, points);
+    undo.dismiss();
+  }
+  ~Impl() { destroy(); }
+
+  void destroy() {
+    timer.reset();
+    for (Buffer* b : {&spectrum, &state, &points, &tableX, &tableY, &readback})
+      if (b->buffer) vk::destroyBuffer(ctx, *b);
+    for (vk::Program* p : {&st.phasors, &st.outerProduct, &st.accumulate})
+      if (p->pipeline) vk::destroyProgram(ctx, *p);
+    if (release) release();
+    release = nullptr;
+  }
+
+  int add(int wanted) {
+    const std::uint32_t count = std::min<std::uint32_t>(batch, std::uint32_t(std::max(wanted, 0)));
+    if (count == 0) return 0;
+    vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+      timer->reset(cmd);
+      fill(cmd, std::uint32_t(done), count, points);
+      vk::computeBarrier(cmd);
+      timer->mark(cmd, "sampler");
+
+      // One pass per sample chunk: phasor tables of the chunk, then its outer product added into S (fp32 or fp64
+      // by mode).
+      for (std::uint32_t sample0 = 0; sample0 < n; sample0 += chunk) {
+        const std::uint32_t chunkPoints = std::min(chunk, n - sample0), samples = wholeBlocks(chunkPoints);
+        gpu::PhasorPush phasorPush{n, sample0, samples, chunkPoints, width, -int(k / 2), count};
+        const Groups phasorGroups = splitGroups(ceilDiv(count * samples * width / 2, gpu::kPhasorGroup));
+        vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, phasorGroups.x, phasorGroups.y, 1);
         vk::computeBarrier(cmd);
-        timer.mark(cmd, "sampler");
-
-        // One pass per sample chunk: phasor tables of the chunk, then its outer product added into S (fp32 or fp64
-        // by mode).
-        for (std::uint32_t sample0 = 0; sample0 < n; sample0 += chunk) {
-          const std::uint32_t chunkPoints = std::min(chunk, n - sample0), samples = wholeBlocks(chunkPoints);
-          gpu::PhasorPush phasorPush{n, sample0, samples, chunkPoints, width, -int(k / 2), count};
-          const Groups phasorGroups = splitGroups(ceilDiv(count * samples * width / 2, gpu::kPhasorGroup));
-          vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, phasorGroups.x, phasorGroups.y,
-                       1);
-          vk::computeBarrier(cmd);
-          timer.mark(cmd, "phasors");
-          gpu::OuterProductPush push{samples, sample0 > 0 ? 1u : 0u, width, rows, half + 1, count, n};
-          const Groups groups = splitGroups(ceilDiv(count * tiles, lanes));
-          vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &push, groups.x, groups.y, 1);
-          vk::computeBarrier(cmd);
-          timer.mark(cmd, "outer_product");
-        }
-
-        gpu::AccumulatePush push{std::uint32_t(done), elements, count};
-        const Groups groups = splitGroups(ceilDiv(elements, gpu::kAccumulateGroup));
-        vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &push, groups.x, groups.y, 1);
+        timer->mark(cmd, "phasors");
+        gpu::OuterProductPush push{samples, sample0 > 0 ? 1u : 0u, width, rows, half + 1, count, n};
+        const Groups groups = splitGroups(ceilDiv(count * tiles, lanes));
+        vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &push, groups.x, groups.y, 1);
         vk::computeBarrier(cmd);
-        timer.mark(cmd, "accumulate");
-      });
-      timer.collect();
-      const auto* words = static_cast<const std::uint32_t*>(points.mapped);
-      const std::size_t keep = options.keepAllPoints ? count : (done == 0 ? 1 : 0);
-      result.points.xy.insert(result.points.xy.end(), words, words + 2 * keep * n);
-      result.points.realizations += int(keep);
-      done += int(count);
-      if (options.progress) options.progress(done, total);
-    }
+        timer->mark(cmd, "outer_product");
+      }
 
+      gpu::AccumulatePush push{std::uint32_t(done), elements, count};
+      const Groups groups = splitGroups(ceilDiv(elements, gpu::kAccumulateGroup));
+      vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &push, groups.x, groups.y, 1);
+      vk::computeBarrier(cmd);
+      timer->mark(cmd, "accumulate");
+    });
+    timer->collect();
+    const auto* words = static_cast<const std::uint32_t*>(points.mapped);
+    const std::size_t keep = options.keepAllPoints ? count : (done == 0 ? 1 : 0);
+    kept.xy.insert(kept.xy.end(), words, words + 2 * keep * n);
+    kept.realizations += int(keep);
+    done += int(count);
+    return int(count);
+  }
+
+  SpectrumResult result() {
+    SpectrumResult result;
+    result.batch = int(batch);
+    result.points = kept;
     // Read back the state and fill the whole grid, mirroring through S(−ω) = conj S(ω).
     std::vector<Welford> grid(std::size_t(k) * k);
     auto at = [&](int wx, int wy) -> Welford& {
       return grid[std::size_t(wy + int(half)) * k + std::size_t(wx + int(half))];
     };
-    Buffer readback = vk::createBuffer(ctx, state.size, Memory::host);
-    ScopeExit releaseReadback([&] { vk::destroyBuffer(ctx, readback); });
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
       VkBufferCopy copy{0, 0, state.size};
       vkCmdCopyBuffer(cmd, state.buffer, readback.buffer, 1, &copy);
@@ -195,14 +221,24 @@ SpectrumResult compute(vk::Context& ctx, int pointCount, const SpectrumOptions& 
         const std::size_t i = std::size_t(row) * cols + col;
         const double e[4] = {value(i, 0), value(i, 1), value(i, 2), value(i, 3)};
         const int wx = int(col) - h, wy = int(row) - h;  // wy ≤ 0, wx ∈ [−K/2, K/2]
-        if (wx < h) at(wx, wy) = {double(total), e[0], e[1], e[2], e[3]};
-        if (wy < 0 && wy > -h && wx > -h) at(-wx, -wy) = {double(total), e[0], -e[1], e[2], e[3]};
+        if (wx < h) at(wx, wy) = {double(done), e[0], e[1], e[2], e[3]};
+        if (wy < 0 && wy > -h && wx > -h) at(-wx, -wy) = {double(done), e[0], -e[1], e[2], e[3]};
       }
-    result.stats = finalize(options.k, pointCount, grid);
+    result.stats = finalize(options.k, int(n), grid);
+    result.gpuMs = timer->totalsMs();
+    result.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return result;
   }
-  result.gpuMs = timer.totalsMs();
-  result.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return result;
+};
+
+namespace {
+
+SpectrumResult computeAll(SpectrumAccumulator& acc, const SpectrumOptions& options) {
+  for (int done = 0; done < options.realizations;) {
+    done += acc.add(options.realizations - done);
+    if (options.progress) options.progress(done, options.realizations);
+  }
+  return acc.result();
 }
 
 }  // namespace
@@ -242,27 +278,44 @@ double outerProductFlops(int n, int k) {
 
 bool needsFloat64(Precision p) { return p == Precision::exact32acc64 || p == Precision::fp64; }
 
-SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const SpectrumOptions& options) {
-  SamplerStage samplers = createSamplerStage(ctx);
-  ScopeExit release([&] { destroySamplerStage(ctx, samplers); });
-  return compute(
+SpectrumAccumulator::SpectrumAccumulator(vk::Context& ctx, const SamplerRun& run, const SpectrumOptions& options) {
+  // Impl owns the stage from here: it destroys it, also when its constructor throws.
+  auto samplers = std::make_shared<SamplerStage>(createSamplerStage(ctx));
+  impl_ = std::make_unique<Impl>(
       ctx, run.n, options,
-      [&](VkCommandBuffer cmd, std::uint32_t first, std::uint32_t count, const Buffer& points) {
-        recordSampler(ctx, samplers, cmd, run, first, int(count), points);
+      [&ctx, samplers, run](VkCommandBuffer cmd, std::uint32_t first, std::uint32_t count, const Buffer& points) {
+        recordSampler(ctx, *samplers, cmd, run, first, int(count), points);
       },
-      [&](VkCommandBuffer cmd, const Buffer& points) { warmUpSamplerStage(ctx, samplers, cmd, points); });
+      [&](VkCommandBuffer cmd, const Buffer& points) { warmUpSamplerStage(ctx, *samplers, cmd, points); },
+      [&ctx, samplers] { destroySamplerStage(ctx, *samplers); });
+}
+
+SpectrumAccumulator::SpectrumAccumulator(vk::Context& ctx, const PointSet& given, const SpectrumOptions& options) {
+  impl_ = std::make_unique<Impl>(
+      ctx, given.n, options,
+      [&given](VkCommandBuffer, std::uint32_t first, std::uint32_t count, const Buffer& points) {
+        const std::size_t words = 2 * std::size_t(given.n);
+        std::memcpy(points.mapped, given.xy.data() + first * words, count * words * sizeof(std::uint32_t));
+      },
+      [](VkCommandBuffer, const Buffer&) {}, nullptr);
+}
+
+SpectrumAccumulator::~SpectrumAccumulator() = default;
+int SpectrumAccumulator::add(int count) { return impl_->add(count); }
+int SpectrumAccumulator::done() const { return impl_->done; }
+int SpectrumAccumulator::batch() const { return int(impl_->batch); }
+SpectrumResult SpectrumAccumulator::result() { return impl_->result(); }
+
+SpectrumResult computeSpectrum(vk::Context& ctx, const SamplerRun& run, const SpectrumOptions& options) {
+  SpectrumAccumulator acc(ctx, run, options);
+  return computeAll(acc, options);
 }
 
 SpectrumResult computeSpectrumOfPoints(vk::Context& ctx, const PointSet& given, const SpectrumOptions& options) {
   if (given.realizations != options.realizations)
     throw Error(Exit::internal, "computeSpectrumOfPoints: realizations do not match the options");
-  return compute(
-      ctx, given.n, options,
-      [&](VkCommandBuffer, std::uint32_t first, std::uint32_t count, const Buffer& points) {
-        const std::size_t words = 2 * std::size_t(given.n);
-        std::memcpy(points.mapped, given.xy.data() + first * words, count * words * sizeof(std::uint32_t));
-      },
-      [](VkCommandBuffer, const Buffer&) {});
+  SpectrumAccumulator acc(ctx, given, options);
+  return computeAll(acc, options);
 }
 
 }  // namespace stochspec

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "samplers/point_set.h"
@@ -47,6 +48,29 @@ struct SpectrumResult {
   // The spectrum computation proper (kSpectrumStages: not the sampler), over all realizations: the time
   // reported everywhere, per realization.
   double spectrumMs() const;
+};
+
+// Realizations added batch by batch to one Welford state on the device. computeSpectrum adds all M at once; the
+// live viewer adds a few per frame and reads the statistics between frames. Results do not depend on how the
+// realizations were split (accumulate.comp updates in realization order). options.realizations caps the batch.
+class SpectrumAccumulator {
+ public:
+  // Throws Error(Exit::usage) if one realization does not fit the device limits.
+  SpectrumAccumulator(vk::Context& ctx, const SamplerRun& run, const SpectrumOptions& options);
+  // The user's points: `points` must outlive the accumulator and hold every realization that will be added.
+  SpectrumAccumulator(vk::Context& ctx, const PointSet& points, const SpectrumOptions& options);
+  ~SpectrumAccumulator();
+  SpectrumAccumulator(const SpectrumAccumulator&) = delete;
+  SpectrumAccumulator& operator=(const SpectrumAccumulator&) = delete;
+
+  int add(int count);  // adds the next min(count, batch()) realizations in one submission; returns how many
+  int done() const;
+  int batch() const;
+  SpectrumResult result();  // statistics of the done() realizations so far (a readback), points and timings
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 // Throws Error(Exit::usage) if the workload cannot be batched within the device limits.

@@ -92,11 +92,12 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(VkDebugUtilsMessageSeverityFl
   return VK_FALSE;
 }
 
-VkInstance createInstance(bool validation, Context* messengerOwner, VkDebugUtilsMessengerEXT* messenger) {
+VkInstance createInstance(bool validation, Context* messengerOwner, VkDebugUtilsMessengerEXT* messenger,
+                          const std::vector<const char*>& extra = {}) {
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "stochspec";
   app.apiVersion = VK_API_VERSION_1_2;
-  std::vector<const char*> layers, extensions;
+  std::vector<const char*> layers, extensions = extra;
   if (validation) {
     if (!hasLayer(kValidationLayer))
       throw Error(Exit::noDevice,
@@ -183,7 +184,8 @@ std::vector<DeviceInfo> listDevices() {
 }
 
 void createContext(Context& ctx, const ContextOptions& options) {
-  ctx.instance = createInstance(options.validation || validationFromEnvironment(), &ctx, &ctx.messenger);
+  ctx.instance = createInstance(options.validation || validationFromEnvironment(), &ctx, &ctx.messenger,
+                                options.instanceExtensions);
   std::vector<VkPhysicalDevice> devices = physicalDevices(ctx.instance);
   std::vector<DeviceInfo> infos;
   for (size_t i = 0; i < devices.size(); ++i) infos.push_back(describe(devices[i], int(i)));
@@ -214,12 +216,13 @@ void createContext(Context& ctx, const ContextOptions& options) {
   VkPhysicalDeviceFeatures features{};
   features.shaderInt64 = VK_TRUE;
   features.shaderFloat64 = ctx.info.float64 ? VK_TRUE : VK_FALSE;
-  const char* extensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+  std::vector<const char*> extensions = options.deviceExtensions;
+  extensions.push_back(VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
   VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   info.queueCreateInfoCount = 1;
   info.pQueueCreateInfos = &queue;
-  info.enabledExtensionCount = 1;
-  info.ppEnabledExtensionNames = extensions;
+  info.enabledExtensionCount = uint32_t(extensions.size());
+  info.ppEnabledExtensionNames = extensions.data();
   info.pEnabledFeatures = &features;
   check(vkCreateDevice(ctx.physical, &info, nullptr, &ctx.device), "vkCreateDevice");
   vkGetDeviceQueue(ctx.device, ctx.queueFamily, 0, &ctx.queue);

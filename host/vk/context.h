@@ -1,4 +1,5 @@
-// Headless Vulkan: one instance, one physical device, one compute queue. No surface, no swapchain.
+// Vulkan: one instance, one physical device, one compute queue. Headless unless the caller (the viewer) asks for
+// the surface and swapchain extensions.
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -20,6 +21,7 @@ struct DeviceInfo {
 struct ContextOptions {
   std::string device;       // "" = automatic (a GPU if present, else lavapipe); an index or a name substring
   bool validation = false;  // enable VK_LAYER_KHRONOS_validation (also STOCHSPEC_VALIDATION=1)
+  std::vector<const char*> instanceExtensions, deviceExtensions;  // beyond those every verb needs
 };
 
 struct Context {

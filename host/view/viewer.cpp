@@ -1,0 +1,497 @@
+#include "view/viewer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "app/commands.h"
+#include "common/error.h"
+#include "common/scope_exit.h"
+#include "io/atomic_file.h"
+#include "io/experiment.h"
+#include "io/png_file.h"
+#include "io/spectrum_files.h"
+#include "view/present.h"
+#include "view_shared.h"
+#include "vk/program.h"
+
+namespace stochspec::view {
+
+const char* const kKeyHelp =
+    "Keys:\n"
+    "  1 2 3 4   show the periodogram N<|S|^2>, |<S>|, N V(S), or realization 0's points (tab: next)\n"
+    "  space     pause or resume the accumulation        r   reset (start again from M = 0)\n"
+    "  ] [       next or previous strategy                = -  N times or divided by 4\n"
+    "  . ,       sigma + or - 0.05 (gjitter, bjitter, ugjitter)\n"
+    "  o         radial average overlay on or off        s   save (what `spectrum` writes, plus a PNG)\n"
+    "  h         this help in the window                 q   quit (also escape)\n"
+    "Strategy, N and sigma changes restart the accumulation. With FILE.exr... the keys 1-3, ] [ (next or previous\n"
+    "file), o, s (the PNG only), h and q work.";
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Statistic {
+  const char* name;   // in the PNG's name
+  const char* label;  // what the HUD says it is
+};
+constexpr Statistic kStatistics[] = {{"periodogram", "PERIODOGRAM N<|S|^2>"},
+                                     {"amplitude", "AMPLITUDE |<S>|"},
+                                     {"variance", "VARIANCE N V(S)"},
+                                     {"points", "POINTS OF REALIZATION 0"}};
+
+// The strategies ] and [ step through; σ-taking ones get the current σ.
+const char* const kStrategies[] = {"random",     "jitter", "gjitter",    "bjitter", "ugjitter", "rotgrid",
+                                   "sobol.owen", "halton", "hammersley", "lhs",     "poisson"};
+
+std::string familyOf(const std::string& key) { return key.substr(0, key.find(':')); }
+
+std::string number(double v) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.4g", v);
+  return s;
+}
+
+// The key for `family` with the current σ (and β of ugjitter).
+std::string keyFor(const std::string& family, const SamplerSpec& current, double sigma) {
+  if (family == "gjitter" || family == "bjitter") return family + ":" + number(sigma);
+  if (family == "ugjitter")
+    return "ugjitter:" + number(current.family == Family::ugjitter ? current.beta : 1.0) + "," + number(sigma);
+  if (family == familyOf(current.key)) return current.key;
+  return family;
+}
+
+// A timed key event of --script: "wait SECONDS", "done" (until M realizations), "key NAME", "resize W H".
+struct ScriptLine {
+  std::string verb, arg;
+  int w = 0, h = 0;
+  double seconds = 0;
+  int line = 0;
+};
+
+int keyCode(const std::string& name) {
+  if (name == "space") return GLFW_KEY_SPACE;
+  if (name == "tab") return GLFW_KEY_TAB;
+  if (name == "escape") return GLFW_KEY_ESCAPE;
+  if (name.size() != 1) return -1;
+  const char c = name[0];
+  if (c >= 'a' && c <= 'z') return GLFW_KEY_A + (c - 'a');
+  if (c >= '0' && c <= '9') return GLFW_KEY_0 + (c - '0');
+  switch (c) {
+    case '[':
+      return GLFW_KEY_LEFT_BRACKET;
+    case ']':
+      return GLFW_KEY_RIGHT_BRACKET;
+    case '=':
+      return GLFW_KEY_EQUAL;
+    case '-':
+      return GLFW_KEY_MINUS;
+    case '.':
+      return GLFW_KEY_PERIOD;
+    case ',':
+      return GLFW_KEY_COMMA;
+    default:
+      return -1;
+  }
+}
+
+std::vector<ScriptLine> readScript(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(Exit::input, "cannot read the script " + path.string());
+  std::vector<ScriptLine> lines;
+  std::string text;
+  for (int number = 1; std::getline(in, text); ++number) {
+    if (const auto hash = text.find('#'); hash != std::string::npos) text.resize(hash);
+    std::istringstream words(text);
+    ScriptLine l;
+    l.line = number;
+    if (!(words >> l.verb)) continue;
+    bool ok = true;
+    if (l.verb == "wait")
+      ok = bool(words >> l.seconds) && l.seconds >= 0;
+    else if (l.verb == "key")
+      ok = bool(words >> l.arg) && keyCode(l.arg) >= 0;
+    else if (l.verb == "resize")
+      ok = bool(words >> l.w >> l.h) && l.w > 0 && l.h > 0;
+    else
+      ok = l.verb == "done";
+    std::string rest;
+    if (!ok || words >> rest)
+      throw Error(Exit::input, path.string(), number,
+                  "expected `wait SECONDS`, `done`, `key NAME` or `resize W H`, got '" + text + "'");
+    lines.push_back(l);
+  }
+  return lines;
+}
+
+// One cell per character of the HUD grid (view_shared.h's font: ASCII).
+struct TextGrid {
+  int cols = 0, rows = 0;
+  std::vector<std::uint32_t> cells;
+  void resize(int c, int r) { cols = c, rows = r, cells.assign(std::size_t(c) * std::size_t(r), 0); }
+  void put(int col, int row, const std::string& s) {
+    for (char ch : s) {
+      if (row < 0 || row >= rows || col < 0 || col >= cols) return;
+      const unsigned c = static_cast<unsigned char>(ch);
+      cells[std::size_t(row) * std::size_t(cols) + std::size_t(col++)] = c >= 32 && c <= 127 ? c : '?';
+    }
+  }
+};
+
+struct Viewer {
+  vk::Context& ctx;
+  ViewOptions o;
+  Window window;
+  vk::Program display;
+  vk::Buffer image, rings, text, pixels, screenshot;
+  TextGrid hud;
+  std::unique_ptr<SpectrumAccumulator> acc;
+  SpectrumStats shown;  // what the image holds now
+  std::vector<float> ringValues;
+  bool paused = false, help = false, radial = true, dirty = true, wantSave = false;
+  int slice = 1, file = 0;
+  double rate = 0, sigma = 0.25;
+  std::string status;
+  std::vector<ScriptLine> script;
+  std::size_t scriptAt = 0;
+  Clock::time_point scriptWait = Clock::now(), uploaded;
+
+  Viewer(vk::Context& c, const ViewOptions& options) : ctx(c), o(options) {
+    if (o.run.spec.family == Family::gjitter || o.run.spec.family == Family::bjitter ||
+        o.run.spec.family == Family::ugjitter)
+      sigma = o.run.spec.sigma;
+    if (!o.script.empty()) script = readScript(o.script);
+    for (const ScriptLine& l : script)
+      if (l.verb == "done" && o.target == 0 && o.files.empty())
+        throw Error(Exit::usage, o.script.string(), l.line, "`done` waits for -m realizations: give -m");
+  }
+
+  bool live() const { return o.files.empty(); }
+
+  void restart() {
+    acc.reset();
+    if (o.run.spec.gridBased() && gridSide(o.run.n) == 0) {
+      const int side = int(std::lround(std::sqrt(double(o.run.n))));
+      o.run.n = side * side;
+    }
+    SpectrumOptions options = o.spectrum;
+    // The batch cap a headless `spectrum -m M` uses, so that a save writes its manifest's batch too.
+    options.realizations = o.target > 0 ? o.target : 64;
+    acc = std::make_unique<SpectrumAccumulator>(ctx, o.run, options);
+    slice = 1, rate = 0, dirty = true;
+  }
+
+  void loadFile() {
+    shown = readSpectrumExr(o.files[std::size_t(file)]);
+    dirty = true;
+  }
+
+  void changeStrategy(const std::string& key) {
+    SamplerSpec spec = parseSamplerKey(key);
+    SamplerRun run = o.run;
+    run.spec = spec;
+    if (spec.gridBased() && gridSide(run.n) == 0) {
+      const int side = int(std::lround(std::sqrt(double(run.n))));
+      run.n = side * side;
+    }
+    validatePointCount(spec, run.n);
+    o.run = run;
+    restart();
+  }
+
+  void onKey(int key) {
+    const bool isLive = live();
+    if (key >= GLFW_KEY_1 && key <= GLFW_KEY_4 && (isLive || key != GLFW_KEY_4))
+      o.show = std::uint32_t(key - GLFW_KEY_1), dirty = true;
+    if (key == GLFW_KEY_TAB) o.show = (o.show + 1) % (isLive ? 4u : 3u), dirty = true;
+    if (key == GLFW_KEY_O) radial = !radial;
+    if (key == GLFW_KEY_H) help = !help;
+    if (key == GLFW_KEY_S) wantSave = true;
+    if (key == GLFW_KEY_Q || key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window.glfw, GLFW_TRUE);
+    try {
+      if (!isLive) {
+        const int files = int(o.files.size());
+        if (key == GLFW_KEY_RIGHT_BRACKET || key == GLFW_KEY_LEFT_BRACKET) {
+          file = (file + (key == GLFW_KEY_RIGHT_BRACKET ? 1 : files - 1)) % files;
+          loadFile();
+        }
+        return;
+      }
+      if (key == GLFW_KEY_SPACE) paused = !paused;
+      if (key == GLFW_KEY_R) restart();
+      if (key == GLFW_KEY_RIGHT_BRACKET || key == GLFW_KEY_LEFT_BRACKET) {
+        const int count = int(std::size(kStrategies));
+        const std::string family = familyOf(o.run.spec.key);
+        int at = 0;
+        while (at < count && family != kStrategies[at]) ++at;
+        at = (at == count ? 0 : at + (key == GLFW_KEY_RIGHT_BRACKET ? 1 : count - 1)) % count;
+        changeStrategy(keyFor(kStrategies[at], o.run.spec, sigma));
+      }
+      if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_MINUS) {
+        const long long n = key == GLFW_KEY_EQUAL ? 4ll * o.run.n : o.run.n / 4;
+        validatePointCount(o.run.spec, n);
+        o.run.n = int(n);
+        restart();
+      }
+      const bool takesSigma = o.run.spec.family == Family::gjitter || o.run.spec.family == Family::bjitter ||
+                              o.run.spec.family == Family::ugjitter;
+      if ((key == GLFW_KEY_PERIOD || key == GLFW_KEY_COMMA) && takesSigma) {
+        const double next = std::max(0.0, sigma + (key == GLFW_KEY_PERIOD ? 0.05 : -0.05));
+        changeStrategy(keyFor(familyOf(o.run.spec.key), o.run.spec, next));
+        sigma = next;
+      }
+    } catch (const Error& e) {
+      // A change the strategy cannot take (e.g. N out of range) is refused and said; the run goes on.
+      status = e.what();
+    }
+  }
+
+  // Plays the script's lines that are due. A save waits for the next frame's pixels, so the script waits for it.
+  void playScript() {
+    while (scriptAt < script.size() && !wantSave) {
+      const ScriptLine& l = script[scriptAt];
+      if (Clock::now() < scriptWait) return;
+      if (l.verb == "done" && (acc && acc->done() < o.target)) return;
+      ++scriptAt;
+      if (l.verb == "wait")
+        scriptWait =
+            Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(l.seconds));
+      if (l.verb == "key") onKey(keyCode(l.arg));
+      if (l.verb == "resize") glfwSetWindowSize(window.glfw, l.w, l.h);
+      if (l.verb == "resize") return;
+    }
+  }
+
+  // Adds the next slice of realizations, sized so that a frame stays near 40 ms.
+  void accumulate() {
+    if (!live() || paused || (o.target > 0 && acc->done() >= o.target)) return;
+    int want = slice;
+    if (o.target > 0) want = std::min(want, o.target - acc->done());
+    const auto start = Clock::now();
+    const int added = acc->add(want);
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    const double perRealization = seconds / added;
+    rate = rate == 0 ? 1 / perRealization : 0.8 * rate + 0.2 / perRealization;
+    slice = std::clamp(int(0.04 / perRealization), 1, acc->batch());
+    dirty = true;
+  }
+
+  const std::vector<double>& channel(const SpectrumStats& s) const {
+    return o.show == gpu::kShowAmplitude ? s.amplitude : o.show == gpu::kShowVariance ? s.variance : s.periodogram;
+  }
+
+  // The statistic on the device's image buffer, and its radial average.
+  void upload() {
+    SpectrumResult result;
+    if (live()) result = acc->result(), shown = result.stats;
+    const std::size_t k = std::size_t(shown.k);
+    if (image.size != k * k * sizeof(float)) {
+      if (image.buffer) vk::destroyBuffer(ctx, image), vk::destroyBuffer(ctx, rings);
+      image = vk::createBuffer(ctx, k * k * sizeof(float), vk::Memory::host);
+      rings = vk::createBuffer(ctx, k * sizeof(float), vk::Memory::host);
+    }
+    auto* values = static_cast<float*>(image.mapped);
+    ringValues.clear();
+    if (o.show == gpu::kShowPoints) {
+      std::fill(values, values + k * k, 0.0f);
+      const PointSet& p = result.points;
+      for (int j = 0; p.realizations > 0 && j < p.n; ++j)
+        values[std::size_t(toUnit(p.y(0, j)) * double(k)) * k + std::size_t(toUnit(p.x(0, j)) * double(k))] = 1.0f;
+    } else {
+      const std::vector<double>& c = channel(shown);
+      for (std::size_t i = 0; i < k * k; ++i) values[i] = float(c[i]);
+      for (const RadialRow& row : radialAverage(shown))
+        ringValues.push_back(float(o.show == gpu::kShowAmplitude  ? row.amplitude
+                                   : o.show == gpu::kShowVariance ? row.variance
+                                                                  : row.periodogram));
+      std::copy(ringValues.begin(), ringValues.end(), static_cast<float*>(rings.mapped));
+    }
+    dirty = false;
+    uploaded = Clock::now();
+  }
+
+  void resizeTargets() {
+    const std::size_t bytes = std::size_t(window.extent.width) * window.extent.height * 4;
+    if (pixels.size == bytes) return;
+    vkDeviceWaitIdle(ctx.device);
+    if (pixels.buffer) vk::destroyBuffer(ctx, pixels), vk::destroyBuffer(ctx, screenshot), vk::destroyBuffer(ctx, text);
+    pixels = vk::createBuffer(ctx, bytes, vk::Memory::device);
+    screenshot = vk::createBuffer(ctx, bytes, vk::Memory::host);
+    hud.resize(int(window.extent.width) / gpu::kCellW + 1, int(window.extent.height) / gpu::kCellH + 1);
+    text = vk::createBuffer(ctx, hud.cells.size() * 4, vk::Memory::host);
+  }
+
+  void writeHud() {
+    hud.resize(hud.cols, hud.rows);
+    const Statistic& st = kStatistics[o.show];
+    const int side = gpu::imageSide(int(window.extent.width), int(window.extent.height));
+    if (live()) {
+      hud.put(0, 0,
+              std::string(st.label) + "   " + o.run.spec.key + "   N " + std::to_string(o.run.n) + "   K " +
+                  std::to_string(o.spectrum.k) + "   SEED " + std::to_string(o.run.seed));
+      hud.put(0, 1,
+              "M " + std::to_string(acc->done()) + (o.target > 0 ? " OF " + std::to_string(o.target) : "") + "   " +
+                  number(rate) + " REALIZATIONS/S   " + precisionName(o.spectrum.precision) + "   " + ctx.info.name +
+                  (paused ? "   PAUSED" : ""));
+    } else {
+      hud.put(0, 0, std::string(st.label) + "   " + o.files[std::size_t(file)].filename().string());
+      hud.put(0, 1,
+              "M " + std::to_string(shown.realizations) + "   N " + std::to_string(shown.n) + "   K " +
+                  std::to_string(shown.k) + "   FILE " + std::to_string(file + 1) + " OF " +
+                  std::to_string(o.files.size()));
+    }
+    hud.put(0, 2, status.empty() ? "H: HELP" : status);
+    // Legend labels: one per decade, beside the bar.
+    const int col = (gpu::legendX0(side) + gpu::kLegendBar + gpu::kCellW) / gpu::kCellW;
+    const float lo = gpu::kShowLo[o.show], hi = gpu::kShowHi[o.show];
+    for (int d = int(lo); d <= int(hi) && side > 1; ++d) {
+      const float t = (float(d) - lo) / (hi - lo);
+      const int y = gpu::imageY0() + int(std::lround(float(1 - t) * float(side - 1)));
+      hud.put(col, std::min(y / gpu::kCellH, (gpu::imageY0() + side - 1) / gpu::kCellH),
+              o.show == gpu::kShowPoints ? std::to_string(d + 1) : "1E" + std::to_string(d));
+    }
+    if (help) {
+      std::istringstream lines(kKeyHelp);
+      std::string line;
+      for (int row = gpu::imageY0() / gpu::kCellH + 1; std::getline(lines, line); ++row) hud.put(2, row, line);
+    }
+    std::copy(hud.cells.begin(), hud.cells.end(), static_cast<std::uint32_t*>(text.mapped));
+  }
+
+  void save() {
+    wantSave = false;
+    if (live() && acc->done() == 0) {
+      status = "NOTHING TO SAVE: M = 0";
+      return;
+    }
+    try {
+      saveFiles();
+    } catch (const Error& e) {
+      status = e.what();
+      std::fprintf(stderr, "stochspec: %s\n", e.what());
+    }
+  }
+
+  // What `spectrum` writes for the same settings and M (live), and the window as a PNG.
+  void saveFiles() {
+    const std::string stem = live() ? stemForKey(o.run.spec.key) : o.files[std::size_t(file)].stem().string();
+    OutputSet outputs;
+    ensureWritableDir(o.outDir);
+    if (live()) {
+      SpectrumJob job;
+      job.run = o.run;
+      job.options = o.spectrum;
+      job.options.realizations = acc->done();
+      job.outDir = o.outDir;
+      job.stem = stem;
+      job.label = o.run.spec.key;
+      SpectrumResult result = acc->result();
+      CheckResult check = checkAgainstCpu(job.run, job.options, result);
+      writeSpectrumOutputs(ctx, samplerOutputs(job, job.options), job.options, result, check);
+    }
+    const auto* px = static_cast<const std::uint8_t*>(screenshot.mapped);
+    const int w = int(window.extent.width), h = int(window.extent.height);
+    std::vector<std::uint8_t> rgb(std::size_t(w) * std::size_t(h) * 3);
+    for (std::size_t i = 0; i < std::size_t(w) * std::size_t(h); ++i)
+      for (std::size_t c = 0; c < 3; ++c) rgb[3 * i + c] = px[4 * i + (window.bgra ? 2 - c : c)];
+    const std::filesystem::path png = o.outDir / (stem + "." + kStatistics[o.show].name + ".png");
+    writePngBytes(png, w, h, rgb);
+    commitOutputs();
+    status = "SAVED " + png.string();
+    std::fprintf(stderr, "stochspec: saved %s\n", png.c_str());
+  }
+
+  void frame() {
+    if (!window.swapchain || window.resized) {
+      if (!recreateSwapchain(ctx, window)) return;  // minimised
+    }
+    resizeTargets();
+    // A readback and finalize of K×K states costs as much as a realization at small N: at most ten a second while
+    // accumulating, and the final state always.
+    const bool idle = !live() || paused || (o.target > 0 && acc->done() >= o.target);
+    if (dirty && (idle || Clock::now() - uploaded > std::chrono::milliseconds(100))) upload();
+    writeHud();
+    gpu::ViewPush push{window.extent.width,
+                       window.extent.height,
+                       std::uint32_t(shown.k),
+                       std::uint32_t(ringValues.size()),
+                       gpu::kShowLo[o.show],
+                       gpu::kShowHi[o.show],
+                       (window.bgra ? gpu::kViewBgra : 0u) | (radial ? gpu::kViewRadial : 0u),
+                       std::uint32_t(hud.cols),
+                       std::uint32_t(hud.rows)};
+    const bool saving = wantSave;
+    const bool shownFrame = present(ctx, window, pixels, saving ? &screenshot : nullptr, [&](VkCommandBuffer cmd) {
+      vk::dispatch(ctx, cmd, display, {&image, &rings, &text, &pixels}, &push, (push.width + 7) / 8,
+                   (push.height + 7) / 8);
+    });
+    if (saving && shownFrame) save();
+  }
+
+  void run() {
+    if (live())
+      restart();
+    else
+      loadFile();
+    while (!glfwWindowShouldClose(window.glfw)) {
+      glfwPollEvents();
+      playScript();
+      accumulate();
+      frame();
+      if (!window.swapchain) glfwWaitEventsTimeout(0.05);
+    }
+  }
+
+  ~Viewer() {
+    if (ctx.device) vkDeviceWaitIdle(ctx.device);
+    acc.reset();
+    for (vk::Buffer* b : {&image, &rings, &text, &pixels, &screenshot})
+      if (b->buffer) vk::destroyBuffer(ctx, *b);
+    if (display.pipeline) vk::destroyProgram(ctx, display);
+    destroyWindow(ctx, window);
+  }
+};
+
+}  // namespace
+
+int runViewer(const vk::ContextOptions& contextOptions, const ViewOptions& options) {
+  const char* display = std::getenv("DISPLAY");
+  if (!display || !*display)
+    throw Error(Exit::noDevice,
+                "view needs a display: DISPLAY is unset (on a headless machine: xvfb-run -a stochspec view ...)");
+  if (!glfwInit()) throw Error(Exit::noDevice, std::string("cannot open the display DISPLAY=") + display);
+  ScopeExit terminate([] { glfwTerminate(); });
+  if (!glfwVulkanSupported()) throw Error(Exit::noDevice, "GLFW finds no Vulkan loader that can present to a window");
+  std::uint32_t count = 0;
+  const char** required = glfwGetRequiredInstanceExtensions(&count);
+  vk::ContextOptions co = contextOptions;
+  co.instanceExtensions.assign(required, required + count);
+  co.deviceExtensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+  vk::Context ctx;
+  vk::createContext(ctx, co);
+  ScopeExit destroy([&ctx] { vk::destroyContext(ctx); });
+  {
+    Viewer viewer(ctx, options);
+    createWindow(ctx, viewer.window, options.width, options.height, "stochspec view");
+    glfwSetWindowUserPointer(viewer.window.glfw, &viewer);
+    glfwSetKeyCallback(viewer.window.glfw, [](GLFWwindow* g, int key, int, int action, int) {
+      if (action == GLFW_PRESS) static_cast<Viewer*>(glfwGetWindowUserPointer(g))->onKey(key);
+    });
+    glfwSetFramebufferSizeCallback(viewer.window.glfw, [](GLFWwindow* g, int, int) {
+      static_cast<Viewer*>(glfwGetWindowUserPointer(g))->window.resized = true;
+    });
+    viewer.display = vk::createProgram(ctx, "display", 4, sizeof(gpu::ViewPush), {});
+    viewer.run();
+  }
+  if (ctx.validationMessages > 0)
+    throw Error(Exit::internal, std::to_string(ctx.validationMessages.load()) + " Vulkan validation message(s)");
+  return 0;
+}
+
+}  // namespace stochspec::view
