@@ -132,6 +132,20 @@ TEST_F(ViewTest, ScriptedSessionMatchesHeadlessRuns) {
     EXPECT_TRUE(colourIs(png, legend, y0 + side - 1, 0.0f)) << names[show] << ": legend bottom";
   }
   EXPECT_TRUE(fs::exists(live / "jitter.points.png"));
+
+  // The saved EXR in `view FILE.exr` shows the same image as the live run did.
+  const fs::path again = dir_ / "again.script";
+  std::ofstream(again) << "key s\nkey q\n";
+  const Outcome f = underXvfb("view --size 640x480 --script " + quoted(again) + " --out " + quoted(out_ / "file") +
+                              " " + quoted(live / "jitter.exr"));
+  ASSERT_EQ(f.code, 0) << f.err;
+  const Png fromLive = readPng(live / "jitter.periodogram.png"),
+            fromFile = readPng(out_ / "file" / "jitter.periodogram.png");
+  ASSERT_EQ(fromFile.width, 640);
+  const int side = gpu::imageSide(640, 480);
+  for (int y = gpu::imageY0(); y < gpu::imageY0() + side; ++y)
+    ASSERT_EQ(std::memcmp(fromLive.at(gpu::imageX0(), y), fromFile.at(gpu::imageX0(), y), 3 * std::size_t(side)), 0)
+        << "row " << y;
   const Png resized = readPng(live / "gjitter_0.25.periodogram.png");
   EXPECT_EQ(resized.width, 500);
   EXPECT_EQ(resized.height, 420);
