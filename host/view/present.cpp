@@ -116,7 +116,6 @@ bool recreateSwapchain(vk::Context& ctx, Window& w) {
   vk::check(vkCreateSwapchainKHR(ctx.device, &info, nullptr, &created), "vkCreateSwapchainKHR");
   destroySwapchain(ctx, w);
   w.swapchain = created;
-  w.format = chosen->format;
   w.bgra = chosen->format == VK_FORMAT_B8G8R8A8_UNORM;
   w.extent = extent;
   vkGetSwapchainImagesKHR(ctx.device, w.swapchain, &count, nullptr);

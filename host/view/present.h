@@ -22,7 +22,6 @@ struct Window {
   GLFWwindow* glfw = nullptr;
   VkSurfaceKHR surface = VK_NULL_HANDLE;
   VkSwapchainKHR swapchain = VK_NULL_HANDLE;
-  VkFormat format = VK_FORMAT_UNDEFINED;
   bool bgra = false;  // the format stores B, G, R, A
   VkExtent2D extent{};
   std::vector<VkImage> images;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -149,14 +150,14 @@ struct Viewer {
   ViewOptions o;
   Window window;
   vk::Program display;
-  vk::Buffer image, rings, text, pixels, screenshot;
+  vk::Buffer image, rings, text, pixels, screenshot, tables;
   TextGrid hud;
   std::unique_ptr<SpectrumAccumulator> acc;
   SpectrumStats shown;  // what the image holds now
   std::vector<float> ringValues;
   bool paused = false, help = false, radial = true, dirty = true, wantSave = false;
   int slice = 1, file = 0;
-  double rate = 0, sigma = 0.25;
+  double rate = 0, sigma = 0.25, frameMs = 0;
   std::string status;
   std::vector<ScriptLine> script;
   std::size_t scriptAt = 0;
@@ -337,8 +338,8 @@ struct Viewer {
                   std::to_string(o.spectrum.k) + "   SEED " + std::to_string(o.run.seed));
       hud.put(0, 1,
               "M " + std::to_string(acc->done()) + (o.target > 0 ? " OF " + std::to_string(o.target) : "") + "   " +
-                  number(rate) + " REALIZATIONS/S   " + precisionName(o.spectrum.precision) + "   " + ctx.info.name +
-                  (paused ? "   PAUSED" : ""));
+                  number(rate) + " REALIZATIONS/S   " + number(frameMs) + " MS/FRAME   " +
+                  precisionName(o.spectrum.precision) + "   " + ctx.info.name + (paused ? "   PAUSED" : ""));
     } else {
       hud.put(0, 0, std::string(st.label) + "   " + o.files[std::size_t(file)].filename().string());
       hud.put(0, 1,
@@ -428,7 +429,7 @@ struct Viewer {
                        std::uint32_t(hud.rows)};
     const bool saving = wantSave;
     const bool shownFrame = present(ctx, window, pixels, saving ? &screenshot : nullptr, [&](VkCommandBuffer cmd) {
-      vk::dispatch(ctx, cmd, display, {&image, &rings, &text, &pixels}, &push, (push.width + 7) / 8,
+      vk::dispatch(ctx, cmd, display, {&image, &rings, &text, &pixels, &tables}, &push, (push.width + 7) / 8,
                    (push.height + 7) / 8);
     });
     if (saving && shownFrame) save();
@@ -439,7 +440,11 @@ struct Viewer {
       restart();
     else
       loadFile();
-    while (!glfwWindowShouldClose(window.glfw)) {
+    for (auto last = Clock::now(); !glfwWindowShouldClose(window.glfw);) {
+      const auto now = Clock::now();
+      const double ms = std::chrono::duration<double, std::milli>(now - last).count();
+      frameMs = frameMs == 0 ? ms : 0.9 * frameMs + 0.1 * ms;
+      last = now;
       glfwPollEvents();
       playScript();
       accumulate();
@@ -451,7 +456,7 @@ struct Viewer {
   ~Viewer() {
     if (ctx.device) vkDeviceWaitIdle(ctx.device);
     acc.reset();
-    for (vk::Buffer* b : {&image, &rings, &text, &pixels, &screenshot})
+    for (vk::Buffer* b : {&image, &rings, &text, &pixels, &screenshot, &tables})
       if (b->buffer) vk::destroyBuffer(ctx, *b);
     if (display.pipeline) vk::destroyProgram(ctx, display);
     destroyWindow(ctx, window);
@@ -486,7 +491,10 @@ int runViewer(const vk::ContextOptions& contextOptions, const ViewOptions& optio
     glfwSetFramebufferSizeCallback(viewer.window.glfw, [](GLFWwindow* g, int, int) {
       static_cast<Viewer*>(glfwGetWindowUserPointer(g))->window.resized = true;
     });
-    viewer.display = vk::createProgram(ctx, "display", 4, sizeof(gpu::ViewPush), {});
+    viewer.display = vk::createProgram(ctx, "display", 5, sizeof(gpu::ViewPush), {});
+    viewer.tables = vk::createBuffer(ctx, sizeof gpu::kViridis + sizeof gpu::kFont, vk::Memory::host);
+    std::memcpy(viewer.tables.mapped, gpu::kViridis, sizeof gpu::kViridis);
+    std::memcpy(static_cast<char*>(viewer.tables.mapped) + sizeof gpu::kViridis, gpu::kFont, sizeof gpu::kFont);
     viewer.run();
   }
   if (ctx.validationMessages > 0)

@@ -78,20 +78,31 @@ SS_FN float logPosition(float value, float lo, float hi) {
   return t > 0.0f ? (t < 1.0f ? t : 1.0f) : 0.0f;
 }
 
+// The tables below are C++ arrays; the display shader reads them from a buffer filled from them (indexing a GLSL
+// constant array copies it per invocation on lavapipe, which made frames ten times slower).
+#ifdef __cplusplus
+#define SS_VIRIDIS(i) kViridis[i]
+#else
+#define SS_VIRIDIS(i) viridis[i]
+#endif
+
+#ifdef __cplusplus
 // Viridis (matplotlib's perceptually uniform map) at nine stops, 8-bit sRGB, interpolated linearly.
 SS_ARRAY(uint, kViridis, 27) = SS_INIT(uint)
     68u, 1u, 84u, 71u, 45u, 123u, 59u, 82u, 139u, 44u, 114u, 142u, 33u, 145u, 140u,
     40u, 174u, 128u, 94u, 201u, 98u, 173u, 220u, 48u, 253u, 231u, 37u SS_END;
+#endif
 
 // Channel c (0 red, 1 green, 2 blue) of the colormap at t ∈ [0, 1], as a byte.
 SS_FN uint colormapByte(float t, uint c) {
   float x = t * 8.0f;
   uint i = x < 7.0f ? uint(x) : 7u;
   float f = x - float(i);
-  float a = float(kViridis[3u * i + c]), b = float(kViridis[3u * i + 3u + c]);
+  float a = float(SS_VIRIDIS(3u * i + c)), b = float(SS_VIRIDIS(3u * i + 3u + c));
   return uint(a + (b - a) * f + 0.5f);
 }
 
+#ifdef __cplusplus
 // The HUD font: 5×7 glyphs for ASCII 32–127 (lower case drawn as upper case), bit y·5 + x of a glyph's 35 set
 // where it is inked, split over two words.
 SS_ARRAY(uint, kFont, 192) = SS_INIT(uint)
@@ -119,6 +130,7 @@ SS_ARRAY(uint, kFont, 192) = SS_INIT(uint)
     0x0842109fu, 0x00000001u, 0xa318c631u, 0x00000003u, 0x1518c631u, 0x00000001u, 0xab5ac631u, 0x00000002u,
     0x62a22a31u, 0x00000004u, 0x08422a31u, 0x00000001u, 0xc222221fu, 0x00000007u, 0x08411098u, 0x00000006u,
     0x08421084u, 0x00000001u, 0xc8441083u, 0x00000000u, 0x008a8800u, 0x00000000u, 0x00000000u, 0x00000000u SS_END;
+#endif
 
 #undef SS_CONST
 #undef SS_FN

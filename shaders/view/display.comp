@@ -3,6 +3,8 @@
 // The viewer's frame, one invocation per window pixel, written as packed 8-bit colour for a copy into the
 // swapchain image: the statistic through the log scale and colormap (view_shared.h), the legend bar, the radial
 // average overlay and the HUD text.
+// view_shared.h's colormap and font, filled from its C++ arrays.
+layout(std430, binding = 4) readonly buffer Tables { uint viridis[27]; uint font[192]; };
 #include "view_shared.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -25,7 +27,7 @@ float ringHeight(float f, int bottom, int plotH) {
 bool glyphInk(uint c, int x, int y) {
   if (c < 32u || c > 127u || x < 0 || x >= 5 || y < 0 || y >= 7) return false;
   uint bit = uint(y * 5 + x);
-  uint word = kFont[2u * (c - 32u) + (bit >> 5u)];
+  uint word = font[2u * (c - 32u) + (bit >> 5u)];
   return ((word >> (bit & 31u)) & 1u) != 0u;
 }
 
