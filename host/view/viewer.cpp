@@ -155,7 +155,7 @@ struct Viewer {
   std::unique_ptr<SpectrumAccumulator> acc;
   SpectrumStats shown;  // what the image holds now
   std::vector<float> ringValues;
-  bool paused = false, help = false, radial = true, dirty = true, wantSave = false;
+  bool paused = false, help = false, radial = true, dirty = true, wantSave = false, saved = false;
   int slice = 1, file = 0;
   double rate = 0, sigma = 0.25, frameMs = 0;
   std::string status;
@@ -367,6 +367,7 @@ struct Viewer {
 
   void save() {
     wantSave = false;
+    saved = true;
     if (live() && acc->done() == 0) {
       status = "NOTHING TO SAVE: M = 0";
       return;
@@ -443,7 +444,9 @@ struct Viewer {
     for (auto last = Clock::now(); !glfwWindowShouldClose(window.glfw);) {
       const auto now = Clock::now();
       const double ms = std::chrono::duration<double, std::milli>(now - last).count();
-      frameMs = frameMs == 0 ? ms : 0.9 * frameMs + 0.1 * ms;
+      // A save's frame (the CPU check, the files) is not what the window costs per frame.
+      if (!saved) frameMs = frameMs == 0 ? ms : 0.9 * frameMs + 0.1 * ms;
+      saved = false;
       last = now;
       glfwPollEvents();
       playScript();
