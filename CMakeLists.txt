@@ -44,6 +44,7 @@ stochspec_add_shaders(stochspec_shaders
   shaders/integrate/evaluate.comp
   shaders/bench/fma_peak.comp
   shaders/render/render.comp
+  shaders/view/display.comp
   # Precision variants (shaders/common/precision.glsl; README, "Precision modes").
   "shaders/spectrum/phasors.comp|phasors_exact32"
   "shaders/spectrum/phasors.comp|phasors_naive32|SS_NAIVE"
@@ -111,8 +112,8 @@ target_link_libraries(stochspec_core PUBLIC stochspec_shaders Vulkan::Vulkan glm
   CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG ZLIB::ZLIB)
 stochspec_warnings(stochspec_core)
 
-add_executable(stochspec
-  host/app/main.cpp
+# The verbs, shared by the stochspec binary and the viewer (which saves what `spectrum` writes).
+add_library(stochspec_app STATIC
   host/app/progress.cpp
   host/app/cmd_devices.cpp
   host/app/cmd_spectrum.cpp
@@ -127,13 +128,26 @@ add_executable(stochspec
   host/app/cmd_render.cpp
   host/app/cmd_merge.cpp
   host/app/spectrum_job.cpp
+  host/app/cmd_view.cpp
 )
-target_link_libraries(stochspec PRIVATE stochspec_core)
+target_link_libraries(stochspec_app PUBLIC stochspec_core)
+stochspec_warnings(stochspec_app)
+
+add_executable(stochspec host/app/main.cpp)
+target_link_libraries(stochspec PRIVATE stochspec_app)
 stochspec_warnings(stochspec)
 
-# `cmake --install build --prefix P`: the binary, and the data it finds next to it (io/suite_data.h): the experiment
-# files, scenes and plot scripts, and the bench's plot script.
-install(TARGETS stochspec RUNTIME DESTINATION bin)
+# The live viewer: its own executable, because GLFW links libX11 and the headless verbs must load no X library.
+# `stochspec view` execs it from beside itself (host/app/cmd_view.cpp).
+find_package(glfw3 REQUIRED)
+add_executable(stochspec-view host/view/main.cpp host/view/viewer.cpp host/view/present.cpp)
+target_link_libraries(stochspec-view PRIVATE stochspec_app glfw)
+stochspec_warnings(stochspec-view)
+add_dependencies(stochspec stochspec-view)
+
+# `cmake --install build --prefix P`: the binaries, and the data they find next to them (io/suite_data.h): the
+# experiment files, scenes and plot scripts, and the bench's plot script.
+install(TARGETS stochspec stochspec-view RUNTIME DESTINATION bin)
 install(DIRECTORY experiments DESTINATION share/stochspec)
 install(FILES bench/plot_pareto.py DESTINATION share/stochspec/bench)
 

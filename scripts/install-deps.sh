@@ -9,6 +9,7 @@ packages=(
   libglm-dev libglfw3-dev libopenexr-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libgtest-dev
   libpng-dev zlib1g-dev
   slurmctld slurmd slurm-client munge  # tests/slurm: the job-array recipe against a real Slurm
+  xvfb xauth  # the viewer's tests (tests/test_view.cpp) start their own X server
   python3 python3-matplotlib python3-numpy
   clang-format
   clang libclang-rt-14-dev llvm  # scripts/sanitize.sh, scripts/fuzz.sh: sanitizers, libFuzzer, llvm-symbolizer

@@ -53,6 +53,10 @@ add_dependencies(stochspec_shard_tests stochspec)
 add_test(NAME slurm.job_array COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh $<TARGET_FILE:stochspec>
                                       ${CMAKE_SOURCE_DIR})
 set_tests_properties(slurm.job_array PROPERTIES LABELS slurm TIMEOUT 300)
+# The viewer under an Xvfb server each test starts (docs/view.md); its own label, in the final ctest stage.
+stochspec_test(stochspec_view_tests view test_view.cpp)
+target_compile_definitions(stochspec_view_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>")
+add_dependencies(stochspec_view_tests stochspec stochspec-view)
 
 # Integration experiments (host/integrate): CPU twins and statistics, then the device stage.
 stochspec_test(stochspec_integrate_tests unit test_integrate.cpp)

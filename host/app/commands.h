@@ -47,6 +47,7 @@ int runIntegrationFile(const GlobalOptions& global, const FileOptions& options);
 int runSheetFile(const GlobalOptions& global, const FileOptions& options);
 // A scene rendered with the render verb's defaults (random sampling, 16 spp, a 1024 spp reference).
 int runSceneFile(const GlobalOptions& global, const FileOptions& options);
+Command addViewCommand(CLI::App& app, const GlobalOptions& global);
 
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
 // into Error(Exit::internal): a run that the layer complains about is not a clean run.
@@ -117,5 +118,7 @@ nlohmann::json writeSpectrumOutputs(const std::vector<vk::DeviceInfo>& devices, 
 // The manifest's "sampler" object and the CSV's origin line for a sampler run of M realizations on K.
 nlohmann::json samplerJson(const SamplerRun& run);
 std::string samplerComment(const SamplerRun& run, int realizations, int k);
+// What runSpectrumJob passes to writeSpectrumOutputs for `job` computed with `options` (also the viewer's save).
+SpectrumOutputs samplerOutputs(const SpectrumJob& job, const SpectrumOptions& options);
 
 }  // namespace stochspec

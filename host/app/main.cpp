@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "stochspec: %s\n", unknownVerbMessage(app, argv[2]).c_str());
     return int(Exit::usage);
   }
+  add(addViewCommand);
   // CLI11 would only say "A subcommand is required" for a misspelt verb: the first word that is neither an option
   // nor --device's value must be one.
   for (int i = 1; i < argc; ++i) {

@@ -122,6 +122,21 @@ std::string samplerComment(const SamplerRun& run, int realizations, int k) {
          "  seed: " + std::to_string(run.seed);
 }
 
+SpectrumOutputs samplerOutputs(const SpectrumJob& job, const SpectrumOptions& options) {
+  SpectrumOutputs out;
+  out.outDir = job.outDir;
+  out.dumpPoints = job.dumpPoints;
+  out.stem = job.stem;
+  out.label = job.label;
+  out.gallery = job.gallery;
+  out.rings = job.rings;
+  out.originKey = "sampler";
+  out.origin = samplerJson(job.run);
+  out.originComment = samplerComment(job.run, options.realizations, options.k);
+  out.extraColumns = radialTheoryColumns(job.run.spec, job.run.n, options.k);
+  return out;
+}
+
 nlohmann::json writeSpectrumOutputs(const std::vector<vk::DeviceInfo>& devices, bool timestamps,
                                     const SpectrumOutputs& out, const SpectrumOptions& options,
                                     const SpectrumResult& result, const CheckResult& check) {
@@ -276,17 +291,7 @@ nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const Sp
     std::fprintf(stderr, "stochspec: %s: realizations [%d, %d) of %d; check %s\n", path.c_str(), range.first,
                  range.first + range.count, m, check.passed ? "passed" : "FAILED");
   } else {
-    SpectrumOutputs out;
-    out.outDir = job.outDir;
-    out.dumpPoints = job.dumpPoints;
-    out.stem = job.stem;
-    out.label = job.label;
-    out.gallery = job.gallery;
-    out.rings = job.rings;
-    out.originKey = "sampler";
-    out.origin = samplerJson(job.run);
-    out.originComment = samplerComment(job.run, m, job.options.k);
-    out.extraColumns = radialTheoryColumns(job.run.spec, job.run.n, job.options.k);
+    SpectrumOutputs out = samplerOutputs(job, job.options);
     out.extra = {{"devices", partsJson}, {"layout", {{"parts", parts}}}};
     manifest = writeSpectrumOutputs(infos, timestamps, out, job.options, whole, check);
     if (job.keepState)
