@@ -46,8 +46,10 @@ void expectWellFormed(const SpectrumStats& s, int k, int n, int m) {
   for (const auto* c : {&s.meanRe, &s.meanIm, &s.amplitude, &s.periodogram, &s.variance}) ASSERT_EQ(c->size(), cells);
   int bad = 0;
   for (std::size_t i = 0; i < cells; ++i) {
+    // One realization has no variance: NaN, by definition, everywhere.
+    const bool varianceOk = m < 2 ? std::isnan(s.variance[i]) : std::isfinite(s.variance[i]) && s.variance[i] >= 0;
     const bool ok = std::isfinite(s.meanRe[i]) && std::isfinite(s.meanIm[i]) && std::isfinite(s.periodogram[i]) &&
-                    std::isfinite(s.variance[i]) && s.variance[i] >= 0 && s.periodogram[i] >= 0 && s.amplitude[i] >= 0;
+                    varianceOk && s.periodogram[i] >= 0 && s.amplitude[i] >= 0;
     if (!ok && bad++ < 5)
       ADD_FAILURE() << "pixel " << i << ": mean (" << s.meanRe[i] << ", " << s.meanIm[i] << ") periodogram "
                     << s.periodogram[i] << " variance " << s.variance[i];

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstring>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -302,7 +303,9 @@ TEST_P(HardCase, C15_ShuffleAndRerun) {
     worst = std::max(worst, std::hypot(a.meanRe[i] - shuffled.meanRe[i], a.meanIm[i] - shuffled.meanIm[i]));
   EXPECT_LE(worst, 2e-6);
   EXPECT_EQ(a.meanRe, again.meanRe);
-  EXPECT_EQ(a.variance, again.variance);
+  // Bit patterns: one realization's variance is NaN, which compares unequal to itself.
+  ASSERT_EQ(a.variance.size(), again.variance.size());
+  EXPECT_EQ(std::memcmp(a.variance.data(), again.variance.data(), a.variance.size() * sizeof(double)), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, HardCase, ::testing::Values(Precision::exact32acc64, Precision::fp64),
