@@ -87,6 +87,7 @@ add_library(stochspec_core STATIC
   host/integrate/integrands.cpp
   host/integrate/gpu_integrate.cpp
   host/integrate/convergence.cpp
+  host/integrate/hypotheses.cpp
   host/integrate/predict.cpp
   host/integrate/integrate_experiment.cpp
   host/render/geometry.cpp

@@ -46,6 +46,11 @@ add_dependencies(stochspec_robustness_tests stochspec)
 # Integration experiments (host/integrate): CPU twins and statistics, then the device stage.
 stochspec_test(stochspec_integrate_tests unit test_integrate.cpp)
 stochspec_test(stochspec_integrate_gpu_tests gpu test_integrate_gpu.cpp)
+# The Figure 6 hypotheses (experiments/fig6-hypotheses.toml): pieces, then a small run through the binary.
+stochspec_test(stochspec_hypotheses_tests "integrate;cli" test_hypotheses.cpp)
+target_compile_definitions(stochspec_hypotheses_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>"
+                           STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(stochspec_hypotheses_tests stochspec)
 
 # The numerical hard cases (README, "Hard cases") for every accurate precision mode.
 stochspec_test(stochspec_hard_tests "hard;gpu" test_hard_cases.cpp)

@@ -146,7 +146,8 @@ TEST_P(GpuVsReference, PointsAndEveryFrequencyOfA512GridMatchTheFp64Reference) {
 INSTANTIATE_TEST_SUITE_P(Samplers, GpuVsReference,
                          ::testing::Values("random", "grid", "ujitter", "jitter", "gjitter:0.1", "poisson",
                                            "bjitter:0.3", "ugjitter:1,0.25", "ugjitter:0.5,0", "rotgrid", "sobol.owen",
-                                           "halton", "hammersley", "lhs"),
+                                           "halton", "hammersley", "lhs", "sobol", "sobol.skip", "sobol.shift",
+                                           "sobol.lms", "gjitter.unit.clamp:0.2", "bjitter.clamp:1"),
                          testNameOf);
 
 // Grid sizes around the tiling (tiles of 4 × 8 over K/2 + 1 rows and columns) and the mirrors (±ωx from one

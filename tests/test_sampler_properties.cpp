@@ -38,6 +38,71 @@ TEST(SamplerProperties, SobolOwenAndHammersleyAreZeroM2Nets) {
     }
 }
 
+TEST(SamplerProperties, EverySobolRandomizationButTheSkipKeepsTheNet) {
+  // Unscrambled realizations are successive blocks of 2^m points, nets because Sobol is a (0, 2)-sequence; a
+  // digital shift, a linear scramble (unit lower-triangular) and Owen's permute whole elementary boxes.
+  for (const char* key : {"sobol", "sobol.shift", "sobol.lms", "sobol.owen"})
+    for (int m : {4, 8, 10}) {
+      SCOPED_TRACE(key);
+      const PointSet set = generatePoints(makeRun(key, 1 << m), 0, 3);
+      for (int r = 0; r < 3; ++r) expectNet(set, r, m);
+    }
+  // A random start index is a block of the sequence that is not aligned: not a net in general.
+  const PointSet skip = generatePoints(makeRun("sobol.skip", 256), 0, 4);
+  int nets = 0;
+  for (int r = 0; r < 4; ++r) {
+    std::set<std::pair<std::uint32_t, std::uint32_t>> cells;
+    for (int j = 0; j < 256; ++j) cells.insert({skip.x(r, j) >> 28, skip.y(r, j) >> 28});
+    nets += cells.size() == 256;
+  }
+  EXPECT_LT(nets, 4);
+}
+
+TEST(SamplerProperties, SobolVariantsDifferPerRealizationAndFromEachOther) {
+  const PointSet plain = generatePoints(makeRun("sobol", 64), 0, 2);
+  EXPECT_EQ(plain.x(0, 1), 0x80000000u);                                           // point 1 of van der Corput: ½
+  EXPECT_EQ(plain.x(1, 0), generatePoints(makeRun("sobol", 128), 0, 1).x(0, 64));  // the next block
+  for (const char* key : {"sobol.skip", "sobol.shift", "sobol.lms"}) {
+    const PointSet set = generatePoints(makeRun(key, 64), 0, 2);
+    EXPECT_NE(set.x(0, 0), set.x(1, 0)) << key;
+    EXPECT_NE(set.xy, plain.xy) << key;
+  }
+  // A shift alone moves every point by the same XOR: differences between points are those of the sequence.
+  const PointSet shift = generatePoints(makeRun("sobol.shift", 64), 0, 1);
+  for (int j = 1; j < 64; ++j) EXPECT_EQ(shift.x(0, j) ^ shift.x(0, 0), plain.x(0, j) ^ plain.x(0, 0));
+}
+
+TEST(SamplerProperties, JitterReadingsScaleSigmaAndClampKeepsPointsInTheSquare) {
+  EXPECT_DOUBLE_EQ(samplerJitterScale(makeRun("gjitter:0.5", 256)), 0.5 / 16);
+  EXPECT_DOUBLE_EQ(samplerJitterScale(makeRun("gjitter.n:0.5", 256)), 0.5 / 256);
+  EXPECT_DOUBLE_EQ(samplerJitterScale(makeRun("bjitter.unit:0.5", 256)), 0.5);
+  EXPECT_DOUBLE_EQ(samplerJitterScale(makeRun("gjitter.radial:1", 256)), 1 / (16 * std::sqrt(2.0)));
+  // Box jitter below half a cell never leaves the square: clamping changes nothing.
+  EXPECT_EQ(generatePoints(makeRun("bjitter.clamp:0.45", 64), 0, 3).xy,
+            generatePoints(makeRun("bjitter:0.45", 64), 0, 3).xy);
+  // A wide Gaussian: every clamped coordinate equals the wrapped one or sits on the border, and some do.
+  const PointSet clamped = generatePoints(makeRun("gjitter.clamp:2", 64), 0, 4);
+  const PointSet wrapped = generatePoints(makeRun("gjitter:2", 64), 0, 4);
+  int border = 0;
+  for (std::size_t i = 0; i < clamped.xy.size(); ++i) {
+    const bool onBorder = clamped.xy[i] == 0 || clamped.xy[i] == 0xffffffffu;
+    border += onBorder;
+    EXPECT_TRUE(onBorder || clamped.xy[i] == wrapped.xy[i]) << i;
+  }
+  EXPECT_GT(border, 0);
+}
+
+TEST(SamplerProperties, JitterModifiersParseToOneCanonicalKey) {
+  EXPECT_EQ(parseSamplerKey("gjitter.clamp.unit:0.10").key, "gjitter.unit.clamp:0.1");
+  EXPECT_EQ(parseSamplerKey("gjitter.radial.n:1").key, "gjitter.n.radial:1");
+  EXPECT_EQ(parseSamplerKey("bjitter.clamp:0.1").key, "bjitter.clamp:0.1");
+  const SamplerSpec s = parseSamplerKey("gjitter.unit.radial.clamp:0.2");
+  EXPECT_TRUE(s.radial && s.clamp && s.sigmaUnit == SigmaUnit::unit && s.sigma == 0.2);
+  for (const char* bad : {"bjitter.radial:0.1", "gjitter.n.unit:0.1", "gjitter.clamp.clamp:1", "gjitter.x:1",
+                          "gjitter.:1", "jitter.clamp", "sobol.foo"})
+    EXPECT_THROW(parseSamplerKey(bad), Error) << bad;
+}
+
 TEST(SamplerProperties, SobolPrefixesOfAPowerOfTwoAreNetsToo) {
   // The first 2^m points of a 2^(m+2)-point Sobol set are a (0, m, 2)-net: the sequence property.
   const PointSet set = generatePoints(makeRun("sobol.owen", 1024), 0, 1);

@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "io/spectrum_files.h"
+#include "samplers/cpu_samplers.h"
 #include "temp_dir.h"
 #include "theory/jitter_theory.h"
 #include "theory/theory_experiment.h"
@@ -202,6 +203,53 @@ TEST(JitterTheory, KeysMapToTheirModels) {
   EXPECT_NEAR(varianceN(ug, 8, 0), varianceN(g, 8, 0) + 64 * phi * phi * (1 - shift * shift), 1e-12);
   EXPECT_NEAR(std::abs(expectedSpectrum(ug, 8, 0)), phi * shift, 1e-15);
   EXPECT_EQ(varianceN(ug, 3, 5), varianceN(g, 3, 5));
+  // The readings of σ are rescalings of the per-axis σ in grid spacings (k = 8 for N = 64); a clamped border has
+  // no closed form on the torus.
+  EXPECT_DOUBLE_EQ(modelOf("gjitter.n:0.8", 64).sigma, 0.1);
+  EXPECT_DOUBLE_EQ(modelOf("bjitter.unit:0.01", 64).sigma, 0.08);
+  EXPECT_DOUBLE_EQ(modelOf("gjitter.radial:0.5", 64).sigma, 0.5 / std::sqrt(2.0));
+  EXPECT_EQ(modelOf("bjitter.unit:0.01", 64).offset, Offset::box);
+  EXPECT_FALSE(jitterModel(parseSamplerKey("gjitter.clamp:0.1"), 64).has_value());
+}
+
+TEST(JitterTheory, ClampedBorderMeasuresItsMomentsAndNotTheTorus) {
+  // ⟨S⟩ and N·V of the CPU twin's points (identical to the device's) against clampedMoments: ⟨S⟩ within 5 SE,
+  // N·V within 15% (its relative sd is √(2/M) ≈ 2%); and the torus forms are off by more than 10 SE somewhere.
+  const int n = 16, m = 4000;
+  const std::pair<int, int> freqs[] = {{1, 0}, {4, 0}, {3, 2}, {4, 4}, {0, 8}, {2, 5}};
+  for (const char* key : {"gjitter.clamp:1", "bjitter.clamp:1", "gjitter.unit.clamp:0.1"}) {
+    SCOPED_TRACE(key);
+    const SamplerSpec spec = parseSamplerKey(key);
+    const PointSet set = generatePoints({spec, n, 5}, 0, m);
+    SamplerSpec wrapped = spec;
+    wrapped.clamp = false;
+    int distinguished = 0;
+    for (const auto& [wx, wy] : freqs) {
+      std::vector<std::complex<double>> s(m);
+      std::complex<double> mean = 0;
+      for (int r = 0; r < m; ++r) {
+        for (int j = 0; j < n; ++j)
+          s[r] += std::polar(1.0, -2 * kPi * (wx * (set.x(r, j) * 0x1p-32) + wy * (set.y(r, j) * 0x1p-32))) / double(n);
+        mean += s[r] / double(m);
+      }
+      double variance = 0;
+      for (const auto& v : s) variance += std::norm(v - mean) / (m - 1);
+      const SpectrumMoments t = clampedMoments(spec, n, wx, wy);
+      const double se = std::sqrt(t.varianceN / n / m);
+      EXPECT_LT(std::abs(mean - t.mean), 5 * se + 1e-9) << wx << "," << wy << ": " << mean << " vs " << t.mean;
+      EXPECT_NEAR(n * variance, t.varianceN, 0.15 * t.varianceN) << wx << "," << wy;
+      distinguished += std::abs(expectedSpectrum(*jitterModel(wrapped, n), wx, wy) - t.mean) > 10 * se;
+    }
+    EXPECT_GT(distinguished, 0);
+  }
+  // Where no sample leaves the square, clamping changes nothing and the moments are the torus's.
+  const SamplerSpec inside = parseSamplerKey("bjitter.clamp:0.4");
+  const JitterModel torus = modelOf("bjitter:0.4", 64);
+  for (const auto& [wx, wy] : freqs) {
+    const SpectrumMoments t = clampedMoments(inside, 64, wx * 2, wy * 2);
+    EXPECT_LT(std::abs(t.mean - expectedSpectrum(torus, wx * 2, wy * 2)), 1e-12);
+    EXPECT_NEAR(t.varianceN, varianceN(torus, wx * 2, wy * 2), 1e-12);
+  }
 }
 
 TEST(JitterTheory, RadialTheoryColumnsAreRingMeansAndAppearInTheCsv) {

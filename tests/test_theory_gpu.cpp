@@ -110,7 +110,11 @@ TEST_P(JitterAgainstTheory, MeanOnTheAliasesAndVarianceOnTheRingsMatchTheExactFo
 INSTANTIATE_TEST_SUITE_P(Samplers, JitterAgainstTheory,
                          ::testing::Values("gjitter:0.05", "gjitter:0.1", "gjitter:0.25", "gjitter:0.5", "gjitter:1",
                                            "bjitter:0.05", "bjitter:0.1", "bjitter:0.25", "bjitter:0.5", "bjitter:1",
-                                           "jitter", "ugjitter:0.5,0.25", "ugjitter:1,0.1"),
+                                           "jitter", "ugjitter:0.5,0.25", "ugjitter:1,0.1",
+                                           // the other readings of σ (docs/hypotheses.md): 1/N, the unit
+                                           // square, a 2D radius
+                                           "gjitter.n:8", "gjitter.unit:0.01", "gjitter.radial:0.5", "bjitter.n:4",
+                                           "bjitter.unit:0.02"),
                          testNameOf);
 
 TEST_F(TheoryGpu, TinyGaussianJitterMeasuresTheExpm1Variance) {

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -23,6 +24,7 @@
 #include "common/limits.h"
 #include "integrate/convergence.h"
 #include "integrate/gpu_integrate.h"
+#include "integrate/hypotheses.h"
 #include "integrate/integrands.h"
 #include "integrate/integrate_experiment.h"
 #include "integrate/predict.h"
@@ -34,15 +36,6 @@
 
 namespace stochspec {
 namespace {
-
-// Figure 6 of the paper: exponents of the variance's convergence O(N^slope), test cases I, II, III.
-const std::map<std::string, std::array<double, 3>> kPaperSlopes = {
-    {"random", {-1.0020, -0.9745, -1.0098}},      {"poisson", {-1.0605, -1.1902, -1.3629}},
-    {"jitter", {-1.4171, -1.1877, -1.5003}},      {"sobol.owen", {-1.0200, -1.0374, -1.0879}},
-    {"halton", {-1.4233, -1.2927, -1.5890}},      {"lhs", {-1.0112, -1.1255, -1.0903}},
-    {"hammersley", {-1.3813, -1.2324, -1.7772}},  {"bjitter:0.1", {-1.8969, -1.6161, -1.7370}},
-    {"gjitter:0.1", {-2.2478, -2.1373, -2.6781}}, {"gjitter:0.25", {-2.1368, -1.9015, -2.5759}},
-    {"gjitter:0.5", {-1.9464, -1.7070, -2.3969}}, {"gjitter:1", {-1.7542, -1.5311, -2.0955}}};
 
 using Config = IntegrateExperiment;
 
@@ -106,32 +99,48 @@ void runPlot(const Config& c, const std::filesystem::path& outDir, const std::st
   std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
 }
 
-// Why a slope may differ from the paper's, by strategy family (the suite's reading, see README).
-std::string reason(const std::string& key, double ours, double paper) {
-  const bool steeper = ours < paper;
-  if (key.rfind("gjitter", 0) == 0 || key.rfind("bjitter", 0) == 0)
-    return steeper ? "the jitter's grid bias is not part of the variance; over this N range the variance falls "
-                     "faster than the paper measured"
-                   : "every stratum that an edge of f crosses adds independent variance of order 1/N² and there "
-                     "are O(√N) of them, so with edges (I, II) no per-stratum jitter can beat N^-1.5 at any N, and a "
-                     "piecewise linear f (III) gives N^-2; the paper's steeper values exceed those bounds, which "
-                     "points at its fit (few N, no error bars) rather than at the strategy";
-  if (key == "halton" || key == "hammersley" || key == "sobol.owen")
-    return steeper ? "Owen scrambling here is nested uniform (variance N^-1.5 for discontinuous, up to N^-3 for "
-                     "smooth integrands); the paper's Matlab scrambling was a cheaper random-linear one"
-                   : "our N are squares, not powers of the base: the low-discrepancy sequences are full nets only at "
-                     "some N, which flattens the fit";
-  if (key == "poisson")
-    return "our Poisson disk is dart throwing with relative radius 0.75 on the torus; the paper used Gamito and "
-           "Maddock's method, whose density of the packing differs, and Poisson disk has no single asymptotic rate";
-  if (key == "lhs") return "Latin hypercube stratifies only the marginals: its rate depends on how separable f is";
-  if (key == "jitter")
-    return steeper ? "jittered sampling's variance falls as N^-1.5 with edges and up to N^-2 for piecewise linear "
-                     "integrands (hard case 17); our slope is the closer to those rates, the paper's fit "
-                     "over fewer N, without error bars, is shallower"
-                   : "jittered sampling's variance falls as N^-1.5 with edges and up to N^-2 for piecewise linear "
-                     "integrands; the paper's steeper fit is within those bounds and ours is flattened at small N";
-  return "statistical: the paper's fit had no error bars, and its own values scatter by about this much";
+// Where a (strategy, test case) disagreeing with the paper is discussed: a sentence after its numbers.
+using DisagreementNote = std::function<std::string(const std::string& key, IntegrandFamily testcase)>;
+
+// convergence.csv and convergence.md: the slopes fits[s][k] of strategy s on test case k beside Figure 6's.
+void writeConvergenceReport(vk::Context& ctx, const Config& c, const std::vector<std::vector<SlopeFit>>& fits,
+                            const std::filesystem::path& outDir, const DisagreementNote& note) {
+  std::ostringstream conv, md;
+  conv << csvHeader(ctx, c)
+       << "# slope: weighted least squares of log rel_variance on log N; slope_se scaled by sqrt(chi2/dof) when > 1\n"
+       << "strategy,testcase,slope,slope_se,n_min,n_max,paper_slope\n";
+  md << "# Convergence of the variance, O(N^slope): this suite beside the paper's Figure 6\n\n"
+     << "Device: " << ctx.info.name << " (" << ctx.info.driver << " " << ctx.info.driverInfo << "). " << c.m
+     << " realizations × " << c.instances << " instances per test case, N ∈ {";
+  for (std::size_t i = 0; i < c.ns.size(); ++i) md << (i ? ", " : "") << c.ns[i];
+  md << "}, seed " << c.seed << ". Ours: slope ± standard error (weighted least squares on log–log axes).\n\n"
+     << "| strategy |";
+  for (IntegrandFamily f : c.integrands) md << " " << integrandName(f) << " ours | " << integrandName(f) << " paper |";
+  md << "\n|---|";
+  for (std::size_t k = 0; k < c.integrands.size(); ++k) md << "---|---|";
+  md << "\n";
+  std::vector<std::string> notes;
+  for (std::size_t s = 0; s < c.strategies.size(); ++s) {
+    const std::string& key = c.strategies[s];
+    md << "| " << key << " |";
+    for (std::size_t k = 0; k < c.integrands.size(); ++k) {
+      const SlopeFit& fit = fits[s][k];
+      const double p = paperSlope(key, c.integrands[k]);
+      conv << csvKey(key) << "," << integrandName(c.integrands[k]) << "," << g(fit.slope) << "," << g(fit.slopeSe)
+           << "," << c.ns.front() << "," << c.ns.back() << "," << (std::isnan(p) ? std::string() : g(p)) << "\n";
+      md << " " << g(fit.slope, 3) << " ± " << g(fit.slopeSe, 2) << " | " << (std::isnan(p) ? "–" : g(p, 5)) << " |";
+      if (!std::isnan(p) && std::abs(fit.slope - p) > 2 * fit.slopeSe)
+        notes.push_back("- **" + key + ", " + integrandName(c.integrands[k]) + "**: ours " + g(fit.slope, 3) + " ± " +
+                        g(fit.slopeSe, 2) + ", paper " + g(p, 5) + " (" + g(std::abs(fit.slope - p) / fit.slopeSe, 2) +
+                        " SE). " + note(key, c.integrands[k]));
+    }
+    md << "\n";
+  }
+  md << "\n## Disagreements by more than 2 standard errors\n\n";
+  if (notes.empty()) md << "None.\n";
+  for (const std::string& n : notes) md << n << "\n";
+  writeTextFile(outDir / "convergence.csv", conv.str());
+  writeTextFile(outDir / "convergence.md", md.str());
 }
 
 int runConvergence(vk::Context& ctx, const Config& c, const std::filesystem::path& outDir) {
@@ -161,54 +170,124 @@ int runConvergence(vk::Context& ctx, const Config& c, const std::filesystem::pat
   writeTextFile(outDir / (c.name + ".csv"), csv.str());
   nlohmann::json outputs = {{"estimates_csv", c.name + ".csv"}};
   if (c.slopes) {
-    std::ostringstream conv, md;
-    conv << csvHeader(ctx, c)
-         << "# slope: weighted least squares of log rel_variance on log N; slope_se scaled by sqrt(chi2/dof) when > 1\n"
-         << "strategy,testcase,slope,slope_se,n_min,n_max,paper_slope\n";
-    md << "# Convergence of the variance, O(N^slope): this suite beside the paper's Figure 6\n\n"
-       << "Device: " << ctx.info.name << " (" << ctx.info.driver << " " << ctx.info.driverInfo << "). " << c.m
-       << " realizations × " << c.instances << " instances per test case, N ∈ {";
-    for (std::size_t i = 0; i < c.ns.size(); ++i) md << (i ? ", " : "") << c.ns[i];
-    md << "}, seed " << c.seed << ". Ours: slope ± standard error (weighted least squares on log–log axes).\n\n"
-       << "| strategy |";
-    for (IntegrandFamily f : c.integrands)
-      md << " " << integrandName(f) << " ours | " << integrandName(f) << " paper |";
-    md << "\n|---|";
-    for (std::size_t k = 0; k < c.integrands.size(); ++k) md << "---|---|";
-    md << "\n";
-    std::vector<std::string> notes;
-    for (std::size_t s = 0; s < c.strategies.size(); ++s) {
-      const std::string& key = c.strategies[s];
-      const auto paper = kPaperSlopes.find(key);
-      md << "| " << key << " |";
-      for (std::size_t k = 0; k < integrands.size(); ++k) {
-        std::vector<double> ns(c.ns.begin(), c.ns.end()), v, se;
-        for (const EstimateSummary& e : summaries[s][k]) v.push_back(e.relVariance), se.push_back(e.relVarianceLogSe);
-        const SlopeFit fit = fitLogLog(ns, v, se);
-        const int caseIndex = int(c.integrands[k]);  // occlusion, constant, linear = I, II, III
-        const double p = paper != kPaperSlopes.end() && caseIndex < 3 ? paper->second[std::size_t(caseIndex)] : NAN;
-        conv << csvKey(key) << "," << integrandName(c.integrands[k]) << "," << g(fit.slope) << "," << g(fit.slopeSe)
-             << "," << c.ns.front() << "," << c.ns.back() << "," << (std::isnan(p) ? std::string() : g(p)) << "\n";
-        md << " " << g(fit.slope, 3) << " ± " << g(fit.slopeSe, 2) << " | " << (std::isnan(p) ? "–" : g(p, 5)) << " |";
-        if (!std::isnan(p) && std::abs(fit.slope - p) > 2 * fit.slopeSe)
-          notes.push_back("- **" + key + ", " + integrandName(c.integrands[k]) + "**: ours " + g(fit.slope, 3) + " ± " +
-                          g(fit.slopeSe, 2) + ", paper " + g(p, 5) + " (" +
-                          g(std::abs(fit.slope - p) / fit.slopeSe, 2) +
-                          " SE). Likely reason: " + reason(key, fit.slope, p) + ".");
-      }
-      md << "\n";
-    }
-    md << "\n## Disagreements by more than 2 standard errors\n\n";
-    if (notes.empty()) md << "None.\n";
-    for (const std::string& n : notes) md << n << "\n";
-    writeTextFile(outDir / "convergence.csv", conv.str());
-    writeTextFile(outDir / "convergence.md", md.str());
+    std::vector<std::vector<SlopeFit>> fits(c.strategies.size());
+    for (std::size_t st = 0; st < c.strategies.size(); ++st)
+      for (std::size_t k = 0; k < integrands.size(); ++k)
+        fits[st].push_back(fitSubset(c.ns, summaries[st][k], c.ns, true));
+    writeConvergenceReport(ctx, c, fits, outDir, [](const std::string&, IntegrandFamily) {
+      return std::string("Its causes are tested by `stochspec run experiments/fig6-hypotheses.toml` (hypotheses.md).");
+    });
     outputs["convergence_csv"] = "convergence.csv";
     outputs["convergence_md"] = "convergence.md";
   }
   const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (!c.plotScript.empty()) outputs["png"] = c.name + ".png";
   writeJsonFile(outDir / (c.name + ".json"), manifestJson(ctx, c, wallMs, integrator.gpuMs(), outputs));
+  std::fprintf(stderr, "stochspec: %s: %.1f s on %s\n", c.name.c_str(), wallMs / 1000, ctx.info.name.c_str());
+  return 0;
+}
+
+// The tests of Figure 6's disagreements (kind "hypotheses"): the baseline as fig6.toml, then each hypothesis for
+// every (strategy, test case) whose baseline slope is more than 2 SE from the paper's. Estimates are made once
+// per (sampler, N) for all the baseline's instances; a hypothesis with fewer instances uses the first ones.
+int runHypotheses(vk::Context& ctx, const Config& c, const std::filesystem::path& outDir) {
+  const auto start = std::chrono::steady_clock::now();
+  Integrator integrator(ctx);
+  std::vector<std::vector<Integrand>> integrands;
+  for (IntegrandFamily f : c.integrands) integrands.push_back(instancesOf(f, c));
+  std::map<std::pair<std::string, int>, std::vector<std::vector<double>>> estimates;
+  auto summariesOf = [&](const std::string& key, const std::vector<int>& ns, int instances) {
+    std::vector<std::vector<EstimateSummary>> out(integrands.size());
+    for (int n : ns) {
+      auto& est = estimates[{key, n}];
+      if (est.empty()) est = integrator.estimate(validatedRun(key, n, c.seed), c.m, integrands);
+      for (std::size_t k = 0; k < integrands.size(); ++k) {
+        const std::vector<double> first(est[k].begin(), est[k].begin() + std::ptrdiff_t(instances) * c.m);
+        const std::vector<Integrand> used(integrands[k].begin(), integrands[k].begin() + instances);
+        out[k].push_back(summarizeEstimates(first, c.m, references(used)));
+      }
+    }
+    std::fprintf(stderr, "stochspec: %s: %zu values of N done\n", key.c_str(), ns.size());
+    return out;
+  };
+  auto row = [&](const std::string& strategy, std::size_t k, const std::string& name, const std::string& key,
+                 const std::vector<int>& ns, int instances, bool weighted, const SlopeFit& fit) {
+    HypothesisRow r{strategy,
+                    integrandName(c.integrands[k]),
+                    name,
+                    key,
+                    int(ns.size()),
+                    *std::min_element(ns.begin(), ns.end()),
+                    *std::max_element(ns.begin(), ns.end()),
+                    instances,
+                    weighted};
+    r.slope = fit.slope, r.slopeSe = fit.slopeSe, r.paper = paperSlope(strategy, c.integrands[k]);
+    r.z = (r.slope - r.paper) / r.slopeSe;
+    return r;
+  };
+  std::vector<HypothesisRow> rows;
+  std::vector<std::vector<SlopeFit>> fits(c.strategies.size());
+  std::map<std::string, std::vector<bool>> disagrees;  // per strategy, per test case
+  for (std::size_t s = 0; s < c.strategies.size(); ++s) {
+    const auto sums = summariesOf(c.strategies[s], c.ns, c.instances);
+    for (std::size_t k = 0; k < integrands.size(); ++k) {
+      fits[s].push_back(fitSubset(c.ns, sums[k], c.ns, true));
+      rows.push_back(row(c.strategies[s], k, "baseline", c.strategies[s], c.ns, c.instances, true, fits[s][k]));
+      rows.back().baselineSlope = rows.back().slope;
+      disagrees[c.strategies[s]].push_back(std::abs(rows.back().z) > 2);
+    }
+  }
+  const std::vector<HypothesisRow> baselines = rows;
+  for (const Hypothesis& h : c.hypotheses)
+    for (const std::string& strategy : h.strategies.empty() ? c.strategies : h.strategies) {
+      const std::vector<bool>& d = disagrees[strategy];
+      if (std::none_of(d.begin(), d.end(), [](bool b) { return b; })) continue;
+      const std::string key = canonicalKey(parseSamplerKey(variantKey(h, strategy)));
+      const std::vector<int>& ns = h.ns.empty() ? c.ns : h.ns;
+      const int instances = h.instances == 0 ? c.instances : h.instances;
+      const auto sums = summariesOf(key, ns, instances);
+      for (std::size_t k = 0; k < integrands.size(); ++k) {
+        if (!d[k]) continue;
+        rows.push_back(
+            row(strategy, k, h.name, key, ns, instances, h.weighted, fitSubset(ns, sums[k], ns, h.weighted)));
+        for (const HypothesisRow& b : baselines)
+          if (b.strategy == strategy && b.testcase == rows.back().testcase) rows.back().baselineSlope = b.slope;
+      }
+    }
+  std::map<std::pair<std::string, std::string>, std::string> conclusions;
+  for (const HypothesisRow& b : baselines) {
+    std::vector<HypothesisRow> tested;
+    for (const HypothesisRow& r : rows)
+      if (r.hypothesis != "baseline" && r.strategy == b.strategy && r.testcase == b.testcase) tested.push_back(r);
+    conclusions[{b.strategy, b.testcase}] = hypothesisConclusion(b, tested, c.hypotheses);
+  }
+
+  std::ostringstream csv, preamble;
+  csv << csvHeader(ctx, c) << "# z = (slope - paper) / slope_se; verdict: reproduces (|z| <= 2, slope moved at least "
+      << "half way to the paper's), wider-error (|z| <= 2 only by a larger slope_se), no\n"
+      << hypothesesCsvHeader();
+  for (const HypothesisRow& r : rows) csv << hypothesesCsvRow(r);
+  preamble << "# Figure 6's disagreements with the paper, tested by experiment\n\n"
+           << "Produced by `" << commandLine() << "` (stochspec " << STOCHSPEC_VERSION << ", " << kGitCommit << ") on "
+           << ctx.info.name << " (" << ctx.info.driver << " " << ctx.info.driverInfo << "). Baseline: " << c.m
+           << " realizations × " << c.instances << " instances per test case, N ∈ {";
+  for (std::size_t i = 0; i < c.ns.size(); ++i) preamble << (i ? ", " : "") << c.ns[i];
+  preamble << "}, seed " << c.seed << ", weighted least squares (as experiments/fig6.toml). For each (strategy, "
+           << "test case) whose baseline slope is more than 2 SE from the paper's, every hypothesis about that "
+           << "strategy is refitted; z = (slope − paper) / SE. A hypothesis *reproduces* the paper's slope when "
+           << "|z| ≤ 2 and it moved the slope at least half way from the baseline's to the paper's; *wider-error* "
+           << "when |z| ≤ 2 only because its SE is larger. Rows: hypotheses.csv. Method: docs/hypotheses.md.\n";
+  writeTextFile(outDir / "hypotheses.csv", csv.str());
+  writeTextFile(outDir / "hypotheses.md", hypothesesMarkdown(preamble.str(), rows, c.hypotheses));
+  writeConvergenceReport(ctx, c, fits, outDir, [&](const std::string& key, IntegrandFamily f) {
+    return "Tested (hypotheses.md): " + conclusions[{key, integrandName(f)}];
+  });
+  const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  writeJsonFile(outDir / (c.name + ".json"), manifestJson(ctx, c, wallMs, integrator.gpuMs(),
+                                                          {{"hypotheses_csv", "hypotheses.csv"},
+                                                           {"hypotheses_md", "hypotheses.md"},
+                                                           {"convergence_csv", "convergence.csv"},
+                                                           {"convergence_md", "convergence.md"}}));
   std::fprintf(stderr, "stochspec: %s: %.1f s on %s\n", c.name.c_str(), wallMs / 1000, ctx.info.name.c_str());
   return 0;
 }
@@ -314,6 +393,22 @@ int runFig10(vk::Context& ctx, const Config& c, const std::filesystem::path& out
   return 0;
 }
 
+int runIntegration(const GlobalOptions& global, const Config& c, const std::filesystem::path& outDir) {
+  ensureWritableDir(outDir);
+  const int code = withContext(global, [&](vk::Context& ctx) {
+    if (c.kind == "fig10") return runFig10(ctx, c, outDir);
+    if (c.kind == "hypotheses") return runHypotheses(ctx, c, outDir);
+    const int r = runConvergence(ctx, c, outDir);
+    if (c.predict) {
+      Integrator integrator(ctx);
+      runPrediction(ctx, c, outDir, integrator);
+    }
+    return r;
+  });
+  if (code == 0) runPlot(c, outDir, c.kind == "fig10" ? "fig10" : "fig5");
+  return code;
+}
+
 std::vector<std::string> splitKeys(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream in(s);
@@ -328,6 +423,11 @@ std::vector<std::string> splitKeys(const std::string& s) {
 }
 
 }  // namespace
+
+int runHypothesesFile(const GlobalOptions& global, const std::string& file, const std::filesystem::path& outDir) {
+  const Config c = loadIntegrateExperiment(file);
+  return runIntegration(global, c, outDir.empty() ? std::filesystem::path(outputRoot()) / c.name : outDir);
+}
 
 Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd =
@@ -380,18 +480,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
     const std::filesystem::path outDir =
         !out->empty() ? std::filesystem::path(*out)
                       : std::filesystem::path(outputRoot()) / (experiment->empty() ? "integrate" : "integration");
-    ensureWritableDir(outDir);
-    const int code = withContext(global, [&](vk::Context& ctx) {
-      if (c.kind == "fig10") return runFig10(ctx, c, outDir);
-      const int r = runConvergence(ctx, c, outDir);
-      if (c.predict) {
-        Integrator integrator(ctx);
-        runPrediction(ctx, c, outDir, integrator);
-      }
-      return r;
-    });
-    if (code == 0) runPlot(c, outDir, c.kind == "fig10" ? "fig10" : "fig5");
-    return code;
+    return runIntegration(global, c, outDir);
   };
 }
 

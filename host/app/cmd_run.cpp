@@ -4,6 +4,7 @@
 #include "app/options.h"
 #include "app/plot_script.h"
 #include "common/error.h"
+#include "integrate/integrate_experiment.h"
 #include "io/atomic_file.h"
 #include "io/experiment.h"
 #include "io/manifest.h"
@@ -21,6 +22,7 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--no-plot", *noPlot, "Skip the experiment's plot script");
   addPlotScriptOption(cmd, plotScript);
   return [=, &global] {
+    if (isHypothesesFile(*file)) return runHypothesesFile(global, *file, *out);
     Experiment ex = loadExperiment(*file);
     if (!plotScript->empty()) ex.plotScript = *plotScript;
     const std::filesystem::path outDir =

@@ -33,6 +33,10 @@ Command addTheoryCommand(CLI::App& app, const GlobalOptions& global);
 Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global);
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
 
+// `stochspec run` on an integration experiment of kind "hypotheses" (experiments/fig6-hypotheses.toml): as
+// `stochspec integrate FILE`, into `outDir` or, when empty, outputRoot()/<name>.
+int runHypothesesFile(const GlobalOptions& global, const std::string& file, const std::filesystem::path& outDir);
+
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
 // into Error(Exit::internal): a run that the layer complains about is not a clean run.
 int withContext(const GlobalOptions& global, const std::function<int(vk::Context&)>& body);

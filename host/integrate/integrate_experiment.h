@@ -1,5 +1,6 @@
-// Integration experiments: the files of Figures 5, 6 and 10 (experiments/fig5.toml, fig6.toml, fig10.toml), or
-// the same fields from `stochspec integrate`'s command line.
+// Integration experiments: the files of Figures 5, 6 and 10 (experiments/fig5.toml, fig6.toml, fig10.toml), the
+// tests of Figure 6's disagreements (kind "hypotheses": fig6-hypotheses.toml), or the same fields from
+// `stochspec integrate`'s command line.
 #pragma once
 
 #include <cstdint>
@@ -7,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "integrate/hypotheses.h"
 #include "integrate/integrands.h"
 #include "samplers/sampler_key.h"
 
@@ -24,6 +26,7 @@ struct IntegrateExperiment {
   bool slopes = false, predict = false;
   std::vector<double> betas, sigmas;  // fig10
   std::string referenceStrategy = "poisson";
+  std::vector<Hypothesis> hypotheses;  // kind "hypotheses": [[hypothesis]] tables
   std::filesystem::path plotScript;
   std::string plotTitle;
 };
@@ -37,6 +40,9 @@ SamplerRun validatedRun(const std::string& key, int n, std::uint32_t seed);
 
 // Everything that can be checked before the device starts (Error(Exit::usage)).
 void validateIntegrateExperiment(const IntegrateExperiment& c);
+
+// Whether `file` parses as TOML with kind = "hypotheses" (what `stochspec run` hands to the integration stage).
+bool isHypothesesFile(const std::filesystem::path& file);
 
 // Parses and validates an experiment file: Error(Exit::input) for unreadable or malformed TOML, Error(Exit::usage)
 // for bad values.

@@ -1,7 +1,9 @@
 #include "samplers/cpu_samplers.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
+#include <numbers>
 
 #include "common/exact_math.h"
 #include "common/rng.h"
@@ -22,6 +24,12 @@ std::uint32_t centre(std::uint32_t i, std::uint32_t k) { return std::uint32_t((s
 
 // x + d on the torus, d rounded to fixed point (modulo 2³² is the wrap).
 std::uint32_t wrapAdd(std::uint32_t u, double d) { return std::uint32_t(std::int64_t(u) + std::llrint(d * 0x1p32)); }
+
+// x + d wrapped on the torus or, with `clamp`, clamped into [0, 1 − 2⁻³²] (the jitter's border option).
+std::uint32_t offsetAdd(std::uint32_t u, double d, bool clamp) {
+  const std::int64_t v = std::int64_t(u) + std::llrint(d * 0x1p32);
+  return clamp ? std::uint32_t(std::clamp<std::int64_t>(v, 0, 0xffffffff)) : std::uint32_t(v);
+}
 
 // Base-2 nested uniform (Owen) scramble by hashing (Burley 2020): on the bit-reversed value every step changes
 // a bit only as a function of less significant bits there, i.e. of the more significant digits of the value.
@@ -61,6 +69,22 @@ std::uint32_t sobol(std::uint32_t j, std::uint32_t d) {
     if ((j >> k) & 1) r ^= m[k] << (31 - k);
   }
   return r;
+}
+
+// Matoušek's random linear scrambling: output digit p (bit 31 − p) is digit p of x plus a random combination of
+// the more significant digits (a random lower-triangular matrix with unit diagonal over GF(2), which keeps every
+// (t, m, s)-net a net), then a random digital shift. Rows and shift come from randomWords(seed, block, …).
+std::uint32_t linearScramble(std::uint32_t x, std::uint32_t seed) {
+  std::uint32_t y = 0;
+  for (std::uint32_t block = 0; block < 8; ++block) {
+    const auto rows = randomWords(seed, block, kRealizationDraw, 0);
+    for (std::uint32_t i = 0; i < 4; ++i) {
+      const std::uint32_t p = 4 * block + i, bit = 1u << (31 - p);
+      const std::uint32_t row = (rows[i] & ~(2 * bit - 1)) | bit;  // digits above p, and p itself
+      y |= std::uint32_t(std::popcount(x & row) & 1) << (31 - p);
+    }
+  }
+  return y ^ randomWords(seed, 8, kRealizationDraw, 0)[0];
 }
 
 // Radical inverse of i in base 3 with 20 digits (3²⁰ < 2³²), digit d permuted by one of the six permutations
@@ -127,12 +151,12 @@ std::array<std::uint32_t, 2> stratifiedPoint(const SamplerSpec& spec, std::uint3
       return {inStratum(cx, w[0], k), inStratum(cy, w[1], k)};
     case Family::gjitter: {
       const auto [gx, gy] = gaussianPair64(w[0], w[1]);
-      return {wrapAdd(centre(cx, k), gx * g.jitter), wrapAdd(centre(cy, k), gy * g.jitter)};
+      return {offsetAdd(centre(cx, k), gx * g.jitter, spec.clamp), offsetAdd(centre(cy, k), gy * g.jitter, spec.clamp)};
     }
     case Family::bjitter: {  // uniform offset (2t − 1)·σ/k per axis, t = w·2⁻³²
       const double scale = g.jitter * 0x1p-32;
-      return {wrapAdd(centre(cx, k), double(2 * std::int64_t(w[0]) - (std::int64_t(1) << 32)) * scale),
-              wrapAdd(centre(cy, k), double(2 * std::int64_t(w[1]) - (std::int64_t(1) << 32)) * scale)};
+      return {offsetAdd(centre(cx, k), double(2 * std::int64_t(w[0]) - (std::int64_t(1) << 32)) * scale, spec.clamp),
+              offsetAdd(centre(cy, k), double(2 * std::int64_t(w[1]) - (std::int64_t(1) << 32)) * scale, spec.clamp)};
     }
     case Family::ugjitter: {  // β × one shift in [0, 1/k)² per realization, then Gaussian σ per sample
       const auto [gx, gy] = gaussianPair64(w[0], w[1]);
@@ -154,6 +178,14 @@ std::uint32_t sequenceCoord(const SamplerSpec& spec, std::uint32_t seed, std::ui
   const auto seeds = randomWords(seed, realization, kRealizationDraw, 1 + d / 2);
   const std::uint32_t scramble = d % 2 == 0 ? seeds[0] : seeds[1];
   switch (spec.family) {
+    case Family::sobol:  // realization r: points [r·n, (r + 1)·n) of the sequence, a stream's successive draws
+      return sobol(j + realization * n, d);
+    case Family::sobolSkip:  // one start index for all dimensions: the draw of dimension 0
+      return sobol(j + randomWords(seed, realization, kRealizationDraw, 1)[0], d);
+    case Family::sobolShift:
+      return sobol(j, d) ^ scramble;
+    case Family::sobolLinear:
+      return linearScramble(sobol(j, d), scramble);
     case Family::sobolOwen:
       return owenBase2(sobol(j, d), scramble);
     case Family::halton:
@@ -183,7 +215,14 @@ std::uint32_t reverseBits(std::uint32_t x) {
   return (x >> 16) | (x << 16);
 }
 
-double samplerJitterScale(const SamplerRun& run) { return run.spec.sigma / std::max(1, gridSide(run.n)); }
+double samplerJitterScale(const SamplerRun& run) {
+  const SamplerSpec& s = run.spec;
+  const double unit = s.sigmaUnit == SigmaUnit::unit   ? 1.0
+                      : s.sigmaUnit == SigmaUnit::perN ? double(std::max(1, run.n))
+                                                       : double(std::max(1, gridSide(run.n)));
+  // A 2D RMS length σ is σ/√2 per axis: E|ψ|² = 2·(σ/√2)².
+  return (s.radial ? s.sigma * std::numbers::sqrt2 / 2 : s.sigma) / unit;
+}
 double samplerShiftScale(const SamplerRun& run) { return run.spec.beta / std::max(1, gridSide(run.n)); }
 
 PointSet generatePoints(const SamplerRun& run, std::uint32_t first, int count) {

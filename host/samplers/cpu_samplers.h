@@ -11,7 +11,8 @@
 namespace stochspec {
 
 // The scales both the device and the twin multiply by (computed once, in fp64): σ/k for the per-sample
-// offsets of gjitter, bjitter and ugjitter, and β/k for the shift of ugjitter.
+// offsets of gjitter, bjitter and ugjitter (σ/N or σ for the `.n` and `.unit` readings, per axis σ/√2 more for
+// `.radial`), and β/k for the shift of ugjitter.
 double samplerJitterScale(const SamplerRun& run);
 double samplerShiftScale(const SamplerRun& run);
 

@@ -21,6 +21,7 @@ gpu::SamplerPush samplerPush(const SamplerRun& run, std::uint32_t first) {
   const std::uint64_t shift = std::bit_cast<std::uint64_t>(samplerShiftScale(run));
   push.jitterLo = std::uint32_t(jitter), push.jitterHi = std::uint32_t(jitter >> 32);
   push.shiftLo = std::uint32_t(shift), push.shiftHi = std::uint32_t(shift >> 32);
+  push.clamp = run.spec.clamp ? 1 : 0;
   switch (run.spec.family) {
     case Family::grid:
       push.family = gpu::kStratGrid;
@@ -42,6 +43,18 @@ gpu::SamplerPush samplerPush(const SamplerRun& run, std::uint32_t first) {
       break;
     case Family::rotgrid:
       push.family = gpu::kStratRotGrid;
+      break;
+    case Family::sobol:
+      push.family = gpu::kSeqSobol;
+      break;
+    case Family::sobolSkip:
+      push.family = gpu::kSeqSobolSkip;
+      break;
+    case Family::sobolShift:
+      push.family = gpu::kSeqSobolShift;
+      break;
+    case Family::sobolLinear:
+      push.family = gpu::kSeqSobolLinear;
       break;
     case Family::sobolOwen:
       push.family = gpu::kSeqSobolOwen;

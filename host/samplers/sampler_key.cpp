@@ -1,5 +1,6 @@
 #include "samplers/sampler_key.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -41,10 +42,14 @@ constexpr FamilyName kFamilies[] = {
     {"grid", Family::grid, 0, "grid"},
     {"ujitter", Family::ujitter, 0, "ujitter"},
     {"jitter", Family::jitter, 0, "jitter"},
-    {"gjitter", Family::gjitter, 1, "gjitter:σ"},
-    {"bjitter", Family::bjitter, 1, "bjitter:σ"},
+    {"gjitter", Family::gjitter, 1, "gjitter[.n|.unit][.radial][.clamp]:σ"},
+    {"bjitter", Family::bjitter, 1, "bjitter[.n|.unit][.clamp]:σ"},
     {"ugjitter", Family::ugjitter, 2, "ugjitter:β,σ"},
     {"rotgrid", Family::rotgrid, 0, "rotgrid"},
+    {"sobol", Family::sobol, 0, "sobol"},
+    {"sobol.skip", Family::sobolSkip, 0, "sobol.skip"},
+    {"sobol.shift", Family::sobolShift, 0, "sobol.shift"},
+    {"sobol.lms", Family::sobolLinear, 0, "sobol.lms"},
     {"sobol.owen", Family::sobolOwen, 0, "sobol.owen"},
     {"halton", Family::halton, 0, "halton"},
     {"hammersley", Family::hammersley, 0, "hammersley"},
@@ -59,6 +64,42 @@ std::string unalias(const std::string& family) {
   return family;
 }
 
+// The modifiers of gjitter and bjitter in their canonical order.
+std::string jitterModifiers(const SamplerSpec& spec) {
+  std::string m = spec.sigmaUnit == SigmaUnit::perN ? ".n" : spec.sigmaUnit == SigmaUnit::unit ? ".unit" : "";
+  if (spec.radial) m += ".radial";
+  if (spec.clamp) m += ".clamp";
+  return m;
+}
+
+// Splits `gjitter.unit.clamp` into the family name and sets the modifiers on `spec`; other names are returned
+// whole. Throws Error(Exit::usage) for a modifier the family does not have.
+std::string takeJitterModifiers(const std::string& key, const std::string& name, SamplerSpec& spec) {
+  const size_t dot = name.find('.');
+  const std::string family = name.substr(0, dot);
+  if (dot == std::string::npos || (family != "gjitter" && family != "bjitter")) return name;
+  for (size_t start = dot + 1; start <= name.size();) {
+    const size_t next = std::min(name.find('.', start), name.size());
+    const std::string m = name.substr(start, next - start);
+    const bool unitSet = spec.sigmaUnit != SigmaUnit::spacing;
+    if (m == "n" && !unitSet)
+      spec.sigmaUnit = SigmaUnit::perN;
+    else if (m == "unit" && !unitSet)
+      spec.sigmaUnit = SigmaUnit::unit;
+    else if (m == "radial" && family == "gjitter" && !spec.radial)
+      spec.radial = true;
+    else if (m == "clamp" && !spec.clamp)
+      spec.clamp = true;
+    else
+      throw Error(Exit::usage,
+                  "sampler '" + key + "': unknown or repeated modifier '." + m + "' (expected " +
+                      (family == "gjitter" ? "gjitter[.n|.unit][.radial][.clamp]:σ" : "bjitter[.n|.unit][.clamp]:σ") +
+                      ")");
+    start = next + 1;
+  }
+  return family;
+}
+
 }  // namespace
 
 std::string canonicalKey(const SamplerSpec& spec) {
@@ -67,7 +108,7 @@ std::string canonicalKey(const SamplerSpec& spec) {
     switch (spec.family) {
       case Family::gjitter:
       case Family::bjitter:
-        return std::string(f.name) + ":" + shortest(spec.sigma);
+        return std::string(f.name) + jitterModifiers(spec) + ":" + shortest(spec.sigma);
       case Family::ugjitter:
         return "ugjitter:" + shortest(spec.beta) + "," + shortest(spec.sigma);
       case Family::poisson:
@@ -87,7 +128,8 @@ std::vector<std::string> knownFamilies() {
 
 SamplerSpec parseSamplerKey(const std::string& key) {
   const size_t colon = key.find(':');
-  const std::string name = unalias(key.substr(0, colon));
+  SamplerSpec spec;
+  const std::string name = takeJitterModifiers(key, unalias(key.substr(0, colon)), spec);
   std::vector<double> values;
   if (colon != std::string::npos) {
     for (size_t start = colon + 1;;) {
@@ -108,7 +150,6 @@ SamplerSpec parseSamplerKey(const std::string& key) {
   const bool optional = found->family == Family::poisson;
   if (int(values.size()) != found->params && !(optional && values.empty()))
     throw Error(Exit::usage, "sampler '" + key + "': expected " + found->usage);
-  SamplerSpec spec;
   spec.family = found->family;
   if (found->params > 0 && found->family != Family::poisson) {
     const double sigma = values.back();

@@ -1,5 +1,6 @@
-// Sampler keys: family[:params], e.g. `random`, `jitter`, `gjitter:0.1`, `ugjitter:1,0.25`, `sobol.owen`,
-// `poisson:0.7`. Numbers are written back in their shortest round-trip form (canonicalKey).
+// Sampler keys: family[.modifiers][:params], e.g. `random`, `jitter`, `gjitter:0.1`, `gjitter.unit.clamp:0.01`,
+// `ugjitter:1,0.25`, `sobol.owen`, `sobol.lms`, `poisson:0.7`. Numbers are written back in their shortest
+// round-trip form (canonicalKey). docs/hypotheses.md lists the variants that test readings of the paper.
 #pragma once
 
 #include <cstdint>
@@ -17,7 +18,11 @@ enum class Family {
   bjitter,
   ugjitter,
   rotgrid,
-  sobolOwen,
+  sobol,        // unscrambled: realization r is points [r·N, (r + 1)·N) of the sequence
+  sobolSkip,    // unscrambled, from a random start index per realization
+  sobolShift,   // random digital shift (XOR with one random word per dimension)
+  sobolLinear,  // random linear matrix scrambling (Matoušek) and a digital shift
+  sobolOwen,    // nested uniform (Owen) scrambling
   halton,
   hammersley,
   lhs,
@@ -26,10 +31,17 @@ enum class Family {
 
 inline constexpr double kDefaultPoissonRadius = 0.75;
 
+// What σ of gjitter and bjitter is a fraction of: the grid spacing 1/√N (the suite's reading of the paper), 1/N,
+// or the unit square. Key modifiers: none, `.n`, `.unit`.
+enum class SigmaUnit { spacing, perN, unit };
+
 struct SamplerSpec {
   Family family = Family::random;
-  double sigma = 0;          // gjitter, bjitter, ugjitter: σ as a fraction of the grid spacing 1/√N
-  double beta = 0;           // ugjitter: the fraction of one uniform grid shift applied per realization
+  double sigma = 0;  // gjitter, bjitter, ugjitter: σ as a fraction of `sigmaUnit`
+  SigmaUnit sigmaUnit = SigmaUnit::spacing;
+  bool radial = false;  // gjitter `.radial`: σ is the RMS length of the 2D offset (σ/√2 per axis), not per axis
+  bool clamp = false;   // gjitter, bjitter `.clamp`: points clamped into the square instead of wrapped (torus)
+  double beta = 0;      // ugjitter: the fraction of one uniform grid shift applied per realization
   double poissonRadius = 0;  // poisson: minimum distance as a fraction of the densest (hexagonal) packing's
   std::string key;           // canonical key, as written to outputs
 
@@ -39,8 +51,11 @@ struct SamplerSpec {
            family == Family::rotgrid;
   }
   bool sequence() const {
-    return family == Family::sobolOwen || family == Family::halton || family == Family::hammersley ||
-           family == Family::lhs;
+    return sobolFamily() || family == Family::halton || family == Family::hammersley || family == Family::lhs;
+  }
+  bool sobolFamily() const {
+    return family == Family::sobol || family == Family::sobolSkip || family == Family::sobolShift ||
+           family == Family::sobolLinear || family == Family::sobolOwen;
   }
   bool onGpu() const { return family != Family::poisson; }
 };

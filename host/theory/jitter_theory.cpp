@@ -1,9 +1,11 @@
 #include "theory/jitter_theory.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "common/error.h"
+#include "integrate/quadrature.h"
 
 namespace stochspec {
 namespace {
@@ -60,6 +62,21 @@ std::complex<double> shiftCharacteristic(const JitterModel& m, int wx, int wy) {
   const double turns = double(wx + wy) * (m.shiftLow + m.beta / 2) / m.k;
   const double amplitude = characteristicOf(Offset::box, kPi * m.beta * wx / m.k, kPi * m.beta * wy / m.k);
   return std::polar(amplitude, -2 * kPi * (turns - std::floor(turns)));
+}
+
+// σ of a gjitter or bjitter key as a per-axis fraction of the grid spacing 1/k: ×k/N for `.n`, ×k for `.unit`,
+// ×1/√2 for `.radial` (an RMS length σ of the 2D offset).
+double spacingSigma(const SamplerSpec& spec, int k) {
+  const double perAxis = spec.radial ? spec.sigma * std::numbers::sqrt2 / 2 : spec.sigma;
+  switch (spec.sigmaUnit) {
+    case SigmaUnit::perN:
+      return perAxis / k;
+    case SigmaUnit::unit:
+      return perAxis * k;
+    case SigmaUnit::spacing:
+      break;
+  }
+  return perAxis;
 }
 
 }  // namespace
@@ -120,15 +137,68 @@ std::optional<JitterModel> jitterModel(const SamplerSpec& spec, int n) {
       return JitterModel{k, Offset::none, 0, 1, -0.5};
     case Family::jitter:  // uniform in the stratum: centres plus a box of half-width ½ spacing
       return JitterModel{k, Offset::box, 0.5, 0, 0};
-    case Family::gjitter:
-      return JitterModel{k, Offset::gaussian, spec.sigma, 0, 0};
+    case Family::gjitter:  // the readings of σ rescale it: the model's σ is per axis, in grid spacings
+      if (spec.clamp) return std::nullopt;
+      return JitterModel{k, Offset::gaussian, spacingSigma(spec, k), 0, 0};
     case Family::bjitter:  // uniform in [−σ, σ)/k per axis
-      return JitterModel{k, Offset::box, spec.sigma, 0, 0};
+      if (spec.clamp) return std::nullopt;
+      return JitterModel{k, Offset::box, spacingSigma(spec, k), 0, 0};
     case Family::ugjitter:  // centres + β·[0, 1)/k, one draw per realization, + Gaussian σ/k per sample
       return JitterModel{k, Offset::gaussian, spec.sigma, spec.beta, 0};
     default:
       return std::nullopt;
   }
+}
+
+namespace {
+
+// E exp(−2πiω·clamp(c + ψ, 0, 1)) for the per-axis offset ψ of scale s (Gaussian N(0, s²) or uniform [−s, s]).
+std::complex<double> clampedAxis(Offset offset, double s, double c, int w) {
+  const auto phase = [w](double x) { return std::polar(1.0, -2 * kPi * w * x); };
+  if (s == 0) return phase(c);
+  // The density's support inside (−c, 1 − c), and the masses below −c (at 0) and above 1 − c (at 1).
+  const double reach = offset == Offset::gaussian ? 9 * s : s;
+  const double lo = std::max(-c, -reach), hi = std::min(1 - c, reach);
+  double below = 0, above = 0;
+  if (offset == Offset::gaussian) {
+    below = 0.5 * std::erfc(c / (s * std::numbers::sqrt2));
+    above = 0.5 * std::erfc((1 - c) / (s * std::numbers::sqrt2));
+  } else {
+    below = std::clamp((s - c) / (2 * s), 0.0, 1.0);
+    above = std::clamp((s - (1 - c)) / (2 * s), 0.0, 1.0);
+  }
+  const auto density = [&](double t) {
+    return offset == Offset::gaussian ? std::exp(-0.5 * t * t / (s * s)) / (s * std::sqrt(2 * kPi)) : 0.5 / s;
+  };
+  std::complex<double> inside = 0;
+  if (hi > lo) {
+    const int panels = 16 + int(std::ceil(4 * std::abs(w) * (hi - lo)));
+    inside = integrate1d([&](double t) { return phase(c + t) * density(t); }, lo, hi, panels);
+  }
+  return below + above * phase(1.0) + inside;
+}
+
+}  // namespace
+
+SpectrumMoments clampedMoments(const SamplerSpec& spec, int n, int wx, int wy) {
+  const int k = gridSide(n);
+  if (k == 0 || (spec.family != Family::gjitter && spec.family != Family::bjitter))
+    throw Error(Exit::usage, "clampedMoments: '" + spec.key + "' is not Gaussian or box jitter on a square grid");
+  SamplerSpec wrapped = spec;
+  wrapped.clamp = false;
+  const JitterModel m = *jitterModel(wrapped, n);
+  const double s = m.sigma / k;
+  std::complex<double> a[2];
+  double b[2];
+  for (int axis = 0; axis < 2; ++axis) {
+    a[axis] = 0, b[axis] = 0;
+    for (int i = 0; i < k; ++i) {
+      const std::complex<double> e = clampedAxis(m.offset, s, (i + 0.5) / k, axis == 0 ? wx : wy);
+      a[axis] += e / double(k);
+      b[axis] += std::norm(e) / k;
+    }
+  }
+  return {a[0] * a[1], 1 - b[0] * b[1]};
 }
 
 std::vector<CsvColumn> radialTheoryColumns(const SamplerSpec& spec, int n, int k) {

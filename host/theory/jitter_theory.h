@@ -58,9 +58,21 @@ double varianceN(const JitterModel& model, int wx, int wy);
 // |⟨S⟩|, periodogram = N·⟨|S|²⟩, variance = N·V(S); realizations = 0 (an expectation, not a measurement).
 SpectrumStats expectedStats(const JitterModel& model, int k);
 
-// The model of a sampler key, where an exact form exists: grid, ujitter, jitter (box with σ = ½), gjitter,
-// bjitter, ugjitter; nothing for the others (not a jittered grid, or no closed form: rotgrid, poisson, …).
+// The model of a sampler key, where an exact form exists: grid, ujitter, jitter (box with σ = ½), gjitter and
+// bjitter in every reading of σ (`.n`, `.unit`, `.radial`), ugjitter; nothing for the others (not a jittered
+// grid, or no closed form on the torus: `.clamp`, rotgrid, poisson, …).
 std::optional<JitterModel> jitterModel(const SamplerSpec& spec, int n);
+
+// ⟨S(ω)⟩ and N·V(S(ω)) of gjitter or bjitter with the clamped border (`.clamp`), where the torus forms do not
+// hold: per axis, E exp(−2πiωX) of the clamped coordinate X = clamp(c + ψ, 0, 1) is the border masses plus a
+// Gauss–Legendre integral over the offset's density; ⟨S⟩ = Ax·Ay with A the mean over the k cells, and
+// N·V = 1 − Bx·By with B the mean of |E exp(−2πiωX)|² (independent samples and axes). Also exact for the wrapped
+// key where no sample can leave the square. Throws Error(Exit::usage) for other keys or n ≠ k².
+struct SpectrumMoments {
+  std::complex<double> mean;
+  double varianceN = 0;
+};
+SpectrumMoments clampedMoments(const SamplerSpec& spec, int n, int wx, int wy);
 
 // Extra columns for a radial CSV: theory_amplitude and theory_variance, the ring means of the exact |⟨S⟩| and
 // N·V over the same frequencies as radialAverage, for the jitter families with a parameter (gjitter, bjitter,

@@ -26,6 +26,10 @@ SS_CONST uint kSeqSobolOwen = 0u;   // Sobol (0, 2)-sequence, Owen scrambled per
 SS_CONST uint kSeqHalton = 1u;      // Halton bases 2, 3, Owen scrambled per realization
 SS_CONST uint kSeqHammersley = 2u;  // (i/N, radical inverse of i), Owen scrambled per realization
 SS_CONST uint kSeqLhs = 3u;         // Latin hypercube: x in stratum j, y in stratum π(j), jittered
+SS_CONST uint kSeqSobol = 4u;       // Sobol, unscrambled: realization r is points [r·n, (r + 1)·n)
+SS_CONST uint kSeqSobolSkip = 5u;   // Sobol, unscrambled, from a random start index per realization
+SS_CONST uint kSeqSobolShift = 6u;  // Sobol, random digital shift
+SS_CONST uint kSeqSobolLinear = 7u; // Sobol, random linear matrix scrambling and digital shift
 
 // Counter-based random numbers: value = hash(seed, realization, sample, dimension). A draw made once per
 // realization (e.g. the shift of uniform jitter) uses this sample index.
@@ -68,6 +72,7 @@ struct SamplerPush {
   uint jitterHi;
   uint shiftLo;  // β/k: shift scale of ugjitter
   uint shiftHi;
+  uint clamp;  // gjitter, bjitter: 1 clamps offsets into the square, 0 wraps them on the torus
 };
 
 // Phasor tables of one sample chunk: table[(r·samples + i)·width + f] = exp(−2πi (f + freq0)·u·2⁻³²) for the

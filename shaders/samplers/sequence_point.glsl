@@ -37,6 +37,21 @@ uint sobol(uint j, uint d) {
   return r;
 }
 
+// Matoušek's random linear scrambling and a digital shift: output digit p (bit 31 − p) is digit p of x plus a
+// random GF(2) combination of the more significant digits (unit lower-triangular matrix: nets stay nets).
+uint linearScramble(uint x, uint seed) {
+  uint y = 0u;
+  for (uint block = 0u; block < 8u; ++block) {
+    uvec4 rows = randomWords(seed, block, kRealizationDraw, 0u);
+    for (uint i = 0u; i < 4u; ++i) {
+      uint p = 4u * block + i, bit = 1u << (31u - p);
+      uint row = (rows[i] & ~(2u * bit - 1u)) | bit;
+      y |= (uint(bitCount(x & row)) & 1u) << (31u - p);
+    }
+  }
+  return y ^ randomWords(seed, 8u, kRealizationDraw, 0u).x;
+}
+
 // Owen-scrambled radical inverse of i in base 3, as fixed point floor(x·2³²).
 uint halton3(uint i, uint seed) {
   uint rest = i, prefix = 0u, numerator = 0u;
@@ -92,6 +107,10 @@ uint sequenceCoord(SamplerPush p, uint j, uint realization, uint d) {
   uvec4 seeds = randomWords(p.seed, realization, kRealizationDraw, 1u + d / 2u);
   uint seed = scrambleSeed(seeds, d);
   if (p.family == kSeqSobolOwen) return owenBase2(sobol(j, d), seed);
+  if (p.family == kSeqSobol) return sobol(j + realization * p.n, d);  // successive blocks of the sequence
+  if (p.family == kSeqSobolSkip) return sobol(j + randomWords(p.seed, realization, kRealizationDraw, 1u).x, d);
+  if (p.family == kSeqSobolShift) return sobol(j, d) ^ seed;
+  if (p.family == kSeqSobolLinear) return linearScramble(sobol(j, d), seed);
   if (p.family == kSeqHalton) return haltonCoord(j, d, seed);
   if (p.family == kSeqHammersley)
     return d == 0u ? owenBase2(uint((uint64_t(j) << 32) / uint64_t(p.n)), seed) : haltonCoord(j, d - 1u, seed);

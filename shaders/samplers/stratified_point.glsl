@@ -10,6 +10,13 @@
 // Offset d (in units of the unit square) rounded to fixed point and added modulo one turn.
 uint wrapAdd(uint u, double d) { return uint(int64_t(u) + roundHalfEven(d * 4294967296.0LF)); }
 
+// x + d wrapped or, with `clampToSquare`, clamped into [0, 1 − 2⁻³²] (the jitter's border option).
+uint offsetAdd(uint u, double d, uint clampToSquare) {
+  int64_t v = int64_t(u) + roundHalfEven(d * 4294967296.0LF);
+  if (clampToSquare == 0u) return uint(v);
+  return uint(v < 0l ? 0l : (v > 4294967295l ? 4294967295l : v));
+}
+
 double unpackScale(uint lo, uint hi) { return packDouble2x32(uvec2(lo, hi)); }
 
 uvec2 stratifiedPoint(SamplerPush p, uint j, uint realization) {
@@ -26,7 +33,7 @@ uvec2 stratifiedPoint(SamplerPush p, uint j, uint realization) {
   if (p.family == kStratGJitter) {
     dvec2 g = gaussianPair64(randomWords(p.seed, realization, j, 0u).xy);
     precise dvec2 d = g * unpackScale(p.jitterLo, p.jitterHi);
-    return uvec2(wrapAdd(centre(cell.x, p.k), d.x), wrapAdd(centre(cell.y, p.k), d.y));
+    return uvec2(offsetAdd(centre(cell.x, p.k), d.x, p.clamp), offsetAdd(centre(cell.y, p.k), d.y, p.clamp));
   }
   if (p.family == kStratBJitter) {
     // Uniform in [−σ/k, σ/k): (2w − 2³²)·2⁻³²·σ/k, exact in fp64 up to the one rounding of the product.
@@ -34,7 +41,7 @@ uvec2 stratifiedPoint(SamplerPush p, uint j, uint realization) {
     double scale = unpackScale(p.jitterLo, p.jitterHi) * 2.3283064365386963e-10LF;
     precise double dx = double(int64_t(w.x) * 2l - 4294967296l) * scale;
     precise double dy = double(int64_t(w.y) * 2l - 4294967296l) * scale;
-    return uvec2(wrapAdd(centre(cell.x, p.k), dx), wrapAdd(centre(cell.y, p.k), dy));
+    return uvec2(offsetAdd(centre(cell.x, p.k), dx, p.clamp), offsetAdd(centre(cell.y, p.k), dy, p.clamp));
   }
   if (p.family == kStratUGJitter) {
     uvec2 t = randomWords(p.seed, realization, kRealizationDraw, 0u).xy;
