@@ -57,12 +57,6 @@ std::string g(double v, int digits = 17) {
   return buf;
 }
 
-// Keys with parameter lists (ugjitter:1,0.25) are written with ';' in CSV cells.
-std::string csvKey(std::string key) {
-  std::replace(key.begin(), key.end(), ',', ';');
-  return key;
-}
-
 std::string csvHeader(vk::Context& ctx, const Config& c) {
   return "# stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")\n# device: " + ctx.info.name + " (" +
          ctx.info.driver + " " + ctx.info.driverInfo + ")\n# command: " + commandLine() +
@@ -113,7 +107,8 @@ void writeConvergenceReport(vk::Context& ctx, const Config& c, const std::vector
      << "Device: " << ctx.info.name << " (" << ctx.info.driver << " " << ctx.info.driverInfo << "). " << c.m
      << " realizations × " << c.instances << " instances per test case, N ∈ {";
   for (std::size_t i = 0; i < c.ns.size(); ++i) md << (i ? ", " : "") << c.ns[i];
-  md << "}, seed " << c.seed << ". Ours: slope ± standard error (weighted least squares on log–log axes).\n\n"
+  md << "}, seed " << c.seed << ". Ours: slope ± standard error (weighted least squares on log–log axes). "
+     << "Produced by `" << commandLine() << "`.\n\n"
      << "| strategy |";
   for (IntegrandFamily f : c.integrands) md << " " << integrandName(f) << " ours | " << integrandName(f) << " paper |";
   md << "\n|---|";

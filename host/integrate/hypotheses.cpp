@@ -25,11 +25,6 @@ std::string g(double v, int digits) {
   return buf;
 }
 
-std::string csvCell(std::string key) {  // parameter lists (ugjitter:1,0.25) use ';' inside a cell
-  std::replace(key.begin(), key.end(), ',', ';');
-  return key;
-}
-
 const Hypothesis* findHypothesis(const std::vector<Hypothesis>& hs, const std::string& name) {
   for (const Hypothesis& h : hs)
     if (h.name == name) return &h;
@@ -43,6 +38,11 @@ std::string join(const std::vector<std::string>& parts, const std::string& last)
 }
 
 }  // namespace
+
+std::string csvKey(std::string key) {
+  std::replace(key.begin(), key.end(), ',', ';');
+  return key;
+}
 
 double paperSlope(const std::string& strategy, IntegrandFamily testcase) {
   const auto found = kPaperSlopes.find(strategy);
@@ -80,7 +80,7 @@ std::string hypothesesCsvHeader() {
 
 std::string hypothesesCsvRow(const HypothesisRow& r) {
   std::ostringstream s;
-  s << csvCell(r.strategy) << "," << r.testcase << "," << r.hypothesis << "," << csvCell(r.sampler) << "," << r.nCount
+  s << csvKey(r.strategy) << "," << r.testcase << "," << r.hypothesis << "," << csvKey(r.sampler) << "," << r.nCount
     << "," << r.nMin << "," << r.nMax << "," << r.instances << "," << (r.weighted ? "true" : "false") << ","
     << g(r.slope, 17) << "," << g(r.slopeSe, 17) << "," << g(r.paper, 17) << "," << g(r.z, 17) << ","
     << g(r.baselineSlope, 17) << "," << verdict(r) << "\n";
@@ -108,8 +108,8 @@ std::string hypothesisConclusion(const HypothesisRow& baseline, const std::vecto
     s = "none of the tested causes reproduces the paper's slope (hypotheses.csv rows " + baseline.strategy + "/" +
         baseline.testcase + "/…)";
   }
-  if (!wider.empty()) s += (reproduce.empty() ? " (" : "; ") + join(wider, " and ") + " reach it only by a wider error";
-  if (!wider.empty() && reproduce.empty()) s += ")";
+  if (!wider.empty())
+    s += "; " + join(wider, " and ") + (wider.size() == 1 ? " reaches" : " reach") + " 2 SE only by a wider error";
   if (!no.empty()) s += "; not within 2 SE: " + join(no, " and ");
   return s + ".";
 }

@@ -47,6 +47,9 @@ struct HypothesisRow {
 // within 2 SE ("no"). A baseline row "agrees" or "disagrees".
 std::string verdict(const HypothesisRow& row);
 
+// A sampler key in a CSV cell: parameter lists (ugjitter:1,0.25) are written with ';'.
+std::string csvKey(std::string key);
+
 std::string hypothesesCsvHeader();
 std::string hypothesesCsvRow(const HypothesisRow& row);
 
