@@ -22,14 +22,14 @@ SS_CONST uint kStratUGJitter = 5u;  // grid shifted by β × one uniform offset 
 SS_CONST uint kStratRotGrid = 6u;   // the grid rotated by one random angle and shifted, per realization
 
 // Index-based families of samplers/sequences.comp.
-SS_CONST uint kSeqSobolOwen = 0u;   // Sobol (0, 2)-sequence, Owen scrambled per realization
-SS_CONST uint kSeqHalton = 1u;      // Halton bases 2, 3, Owen scrambled per realization
-SS_CONST uint kSeqHammersley = 2u;  // (i/N, radical inverse of i), Owen scrambled per realization
-SS_CONST uint kSeqLhs = 3u;         // Latin hypercube: x in stratum j, y in stratum π(j), jittered
-SS_CONST uint kSeqSobol = 4u;       // Sobol, unscrambled: realization r is points [r·n, (r + 1)·n)
-SS_CONST uint kSeqSobolSkip = 5u;   // Sobol, unscrambled, from a random start index per realization
-SS_CONST uint kSeqSobolShift = 6u;  // Sobol, random digital shift
-SS_CONST uint kSeqSobolLinear = 7u; // Sobol, random linear matrix scrambling and digital shift
+SS_CONST uint kSeqSobolOwen = 0u;    // Sobol (0, 2)-sequence, Owen scrambled per realization
+SS_CONST uint kSeqHalton = 1u;       // Halton bases 2, 3, Owen scrambled per realization
+SS_CONST uint kSeqHammersley = 2u;   // (i/N, radical inverse of i), Owen scrambled per realization
+SS_CONST uint kSeqLhs = 3u;          // Latin hypercube: x in stratum j, y in stratum π(j), jittered
+SS_CONST uint kSeqSobol = 4u;        // Sobol, unscrambled: realization r is points [r·n, (r + 1)·n)
+SS_CONST uint kSeqSobolSkip = 5u;    // Sobol, unscrambled, from a random start index per realization
+SS_CONST uint kSeqSobolShift = 6u;   // Sobol, random digital shift
+SS_CONST uint kSeqSobolLinear = 7u;  // Sobol, random linear matrix scrambling and digital shift
 
 // Counter-based random numbers: value = hash(seed, realization, sample, dimension). A draw made once per
 // realization (e.g. the shift of uniform jitter) uses this sample index.
