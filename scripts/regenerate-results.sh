@@ -21,6 +21,8 @@ theory() {
 integration() {
   $s integrate experiments/fig5.toml --out results/integration
   $s integrate experiments/fig6.toml --out results/integration
+  # After fig6: its convergence.md, with each disagreement's tested causes, replaces fig6's.
+  $s run experiments/fig6-hypotheses.toml --out results/integration
   $s integrate experiments/fig10.toml --out results/integration
   $s integrate -s random,jitter,ujitter,sobol.owen,poisson,grid,bjitter:0.1,gjitter:0.1,gjitter:0.25,gjitter:0.5,gjitter:1 \
     --integrand trig -n 64 256 1024 -m 400 --instances 1 --predict --out results/integration/predict

@@ -40,7 +40,7 @@ std::optional<FileKind> recognizeFile(const toml::table& root) {
   if (root.contains("camera")) return FileKind::scene;
   if (const auto kind = root["kind"].value<std::string>()) {
     if (*kind == "fig4" || *kind == "fig11" || *kind == "departures") return FileKind::theory;
-    if (*kind == "convergence" || *kind == "fig10") return FileKind::integration;
+    if (*kind == "convergence" || *kind == "fig10" || *kind == "hypotheses") return FileKind::integration;
     return std::nullopt;
   }
   // Integration files may leave out kind = "convergence" (fig6.toml does).
@@ -54,7 +54,7 @@ FileKind classifyFile(const std::string& file, const toml::table& root) {
   const long line = root.contains("kind") ? long(root["kind"].node()->source().begin.line) : 1;
   throw Error(Exit::usage, file, line,
               "cannot tell what this file describes: expected [[spectrum]] runs, kind = fig4, fig11, departures, "
-              "convergence or fig10, a [sheet] or a scene's [camera]");
+              "convergence, fig10 or hypotheses, a [sheet] or a scene's [camera]");
 }
 
 void requireVerb(const std::string& file, const toml::table& root, const std::string& verb) {

@@ -4,7 +4,7 @@
 //   [sheet]                          a render comparison sheet (experiments/fig7.toml)   → render
 //   [camera]                         a scene (experiments/scenes/*.toml)                 → render
 //   kind = fig4 | fig11 | departures the paper's theory against measurement              → theory
-//   kind = convergence | fig10       integration experiments (fig5, fig6, fig10)          → integrate
+//   kind = convergence | fig10 | hypotheses  integration experiments (fig5, fig6, fig10, fig6-hypotheses) → integrate
 //   [[spectrum]]                     a list of spectrum runs (fig2, samplers)             → run
 #pragma once
 
