@@ -1,0 +1,109 @@
+// What a newcomer meets first, end to end through the binary: `run` dispatches every file kind, a file or flag of
+// the wrong kind says what to run instead, verbs are suggested, --version and `help VERB` answer, M = 1 writes
+// NaN variance with a warning, and --rings psa bins as PSA does.
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_harness.h"
+
+namespace stochspec {
+namespace {
+
+class Newcomer : public CliTest {};
+
+// Rows of a radial CSV: (radius, count, anisotropy text).
+struct Ring {
+  int radius = 0;
+  long count = 0;
+  std::string variance, anisotropy;
+};
+std::vector<Ring> rings(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::vector<Ring> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("radius", 0) == 0) continue;
+    std::vector<std::string> f;
+    for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
+      b = line.find(',', a);
+      if (b == std::string::npos) b = line.size();
+      f.push_back(line.substr(a, b - a));
+    }
+    rows.push_back({std::stoi(f[0]), std::stol(f[1]), f[4], f[5]});
+  }
+  return rows;
+}
+
+TEST_F(Newcomer, RunDispatchesTheoryAndIntegrationFilesByKind) {
+  const fs::path fig11 = fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig11.toml";
+  const Outcome theory = run("run " + quoted(fig11) + " --no-plot" + outArg("theory"));
+  ASSERT_EQ(theory.code, 0) << theory.err;
+  EXPECT_TRUE(fs::is_regular_file(out_ / "theory" / "fig11.csv"));
+  const fs::path integration = write("conv.toml", R"(name = "conv"
+kind = "convergence"
+strategies = ["random", "jitter"]
+integrands = ["I"]
+n = [16, 64, 256]
+realizations = 4
+instances = 2
+)");
+  const Outcome r = run("run " + quoted(integration) + " --no-plot" + outArg("integration"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(out_ / "integration" / "conv.csv"));
+}
+
+TEST_F(Newcomer, AFileForAnotherVerbSaysWhatToRunInstead) {
+  const fs::path fig2 = fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig2.toml";
+  const fs::path fig6 = fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig6.toml";
+  const fs::path fig7 = fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig7.toml";
+  expectFailure("theory " + quoted(fig2) + outArg(), 2, "is a spectrum experiment, not for `theory`: run it with");
+  expectFailure("render " + quoted(fig6) + outArg(), 2, "is an integration experiment, not for `render`");
+  expectFailure("render " + quoted(fig7) + " --explain", 2, "--explain does not apply to a render sheet");
+  expectFailure("render " + quoted(fig7) + " --spp 4" + outArg(), 2, "--spp does not apply to a render sheet");
+  expectFailure("integrate " + quoted(fig6) + " -n 16" + outArg(), 2, "--points does not apply to an experiment file");
+  expectFailure("run " + quoted(fig6) + " --shard 0/2" + outArg(), 2, "--shard applies to spectrum lists only");
+  const fs::path odd = write("odd.toml", "name = \"odd\"\n");
+  expectFailure("run " + quoted(odd) + outArg(), 2, "odd.toml:1: cannot tell what this file describes");
+  EXPECT_EQ(outputFiles(), 0u);
+}
+
+TEST_F(Newcomer, VersionHelpAndVerbSuggestions) {
+  const Outcome version = run("--version");
+  EXPECT_EQ(version.code, 0);
+  EXPECT_EQ(version.out.rfind("stochspec " STOCHSPEC_VERSION "\ndata: ", 0), 0u) << version.out;
+  const Outcome help = run("help integrate");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--instances"), std::string::npos) << help.out;
+  expectFailure("help spectrun", 2, "did you mean 'spectrum'?");
+  expectFailure("rnu x.toml", 2, "unknown verb 'rnu'; did you mean 'run'?");
+}
+
+TEST_F(Newcomer, OneRealizationWritesNanVarianceWithAWarning) {
+  const Outcome r = run("spectrum -s jitter -n 64 -m 1 -r 16" + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: jitter: M = 1, so the variance of the spectrum is undefined"), std::string::npos)
+      << r.err;
+  for (const Ring& ring : rings(out_ / "jitter.radial.csv")) EXPECT_EQ(ring.variance, "nan") << ring.radius;
+}
+
+TEST_F(Newcomer, PsaRingsAreFloorBinsAndRingZeroHasNoAnisotropy) {
+  expectFailure("spectrum -s random --rings square" + outArg(), 2, "--rings takes centred or psa");
+  const Outcome r = run("spectrum -s random -n 64 -m 2 -r 16 --rings psa" + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto psa = rings(out_ / "random.radial.csv");
+  ASSERT_EQ(psa.size(), 8u);
+  // |ω| ∈ [r, r + 1) on the integer grid, counted here independently.
+  for (const Ring& ring : psa) {
+    long expected = 0;
+    for (int wy = -8; wy < 8; ++wy)
+      for (int wx = -8; wx < 8; ++wx) expected += long(std::floor(std::sqrt(double(wx * wx + wy * wy)))) == ring.radius;
+    EXPECT_EQ(ring.count, expected) << ring.radius;
+  }
+  EXPECT_EQ(psa[0].anisotropy, "nan");
+  const auto manifest = nlohmann::json::parse(readAll(out_ / "random.json"));
+  EXPECT_EQ(manifest["config"]["rings"], "psa");
+}
+
+}  // namespace
+}  // namespace stochspec
