@@ -441,11 +441,14 @@ struct Viewer {
       restart();
     else
       loadFile();
+    int frames = 0;
+    double sumMs = 0, worstMs = 0;
     for (auto last = Clock::now(); !glfwWindowShouldClose(window.glfw);) {
       const auto now = Clock::now();
       const double ms = std::chrono::duration<double, std::milli>(now - last).count();
       // A save's frame (the CPU check, the files) is not what the window costs per frame.
       if (!saved) frameMs = frameMs == 0 ? ms : 0.9 * frameMs + 0.1 * ms;
+      if (!saved && frames++ > 0) sumMs += ms, worstMs = std::max(worstMs, ms);
       saved = false;
       last = now;
       glfwPollEvents();
@@ -454,6 +457,10 @@ struct Viewer {
       frame();
       if (!window.swapchain) glfwWaitEventsTimeout(0.05);
     }
+    // What the window cost, for the record (docs/view.md): frames other than the first and the saves'.
+    if (frames > 1)
+      std::fprintf(stderr, "stochspec: view: %d frames, %.1f ms per frame on average, %.1f ms at most, on %s\n",
+                   frames - 1, sumMs / (frames - 1), worstMs, ctx.info.name.c_str());
   }
 
   ~Viewer() {
