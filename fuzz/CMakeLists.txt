@@ -19,6 +19,8 @@ add_library(stochspec_parsers STATIC
   ${src}/theory/theory_experiment.cpp
   ${src}/integrate/integrands.cpp
   ${src}/integrate/integrate_experiment.cpp
+  ${src}/integrate/hypotheses.cpp
+  ${src}/integrate/convergence.cpp
   ${src}/render/geometry.cpp
   ${src}/render/scene.cpp
   ${src}/render/sheet.cpp
