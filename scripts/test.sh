@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Command 2 of the README: install what is missing, build, run the whole test suite. GPU tests run on lavapipe
 # when no GPU is present; they fail, never skip, without a Vulkan device.
-#   scripts/test.sh            every stage below (what CI runs): 21 minutes on 2 cores from a cold build
+#   scripts/test.sh            every stage below (what CI runs): 24 minutes on 2 cores from a cold build
 #   scripts/test.sh ARGS…      only the native ctest run, with ARGS passed to ctest (e.g. -L unit)
 set -euo pipefail
 cd "$(dirname "$0")/.."
