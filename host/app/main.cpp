@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
 #include "io/manifest.h"
@@ -103,13 +104,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "stochspec: %s\n", unknownVerbMessage(app, arg).c_str());
     return int(Exit::usage);
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "stochspec: %s\n", e.what());
-    return int(Exit::usage);
-  }
+  if (const std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
   try {
     for (const auto& [sub, run] : commands)
       if (sub->parsed()) {

@@ -1,9 +1,23 @@
 #include "app/options.h"
 
 #include <charconv>
+#include <cstdio>
 #include <cstdlib>
 
+#include "common/error.h"
+
 namespace stochspec {
+
+std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "stochspec: %s\n", e.what());
+    return int(Exit::usage);
+  }
+  return std::nullopt;
+}
 
 CLI::Validator inBound(const IntBound& bound) {
   return CLI::Validator(

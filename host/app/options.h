@@ -5,11 +5,16 @@
 
 #include <CLI/CLI.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "common/limits.h"
 
 namespace stochspec {
+
+// Parses the command line; the exit code when parsing ends the program (0 after --help or --version, Exit::usage
+// with one "stochspec: message" line for a bad command line), nothing when the program goes on.
+std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv);
 
 // An integer in `bound`.
 CLI::Validator inBound(const IntBound& bound);

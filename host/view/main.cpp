@@ -42,13 +42,7 @@ int main(int argc, char** argv) {
   addOutOption(&app, out, "Folder that `s` writes to")->capture_default_str();
   app.add_option("files", files, "Saved spectra (.exr from `spectrum` or `run`) to show instead of a live run")
       ->check(CLI::ExistingFile);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "stochspec: %s\n", e.what());
-    return int(Exit::usage);
-  }
+  if (const std::optional<int> code = parseCommandLine(app, argc, argv)) return *code;
   try {
     if (std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 64 || o.height < 64 ||
         o.width > 8192 || o.height > 8192)
