@@ -44,7 +44,11 @@ stochspec_add_shaders(stochspec_shaders
   shaders/integrate/evaluate.comp
   shaders/bench/fma_peak.comp
   shaders/render/render.comp
-  shaders/view/display.comp
+  # The viewer's display passes (shaders/view/display.comp).
+  "shaders/view/display.comp|display_image|SS_VIEW_IMAGE"
+  "shaders/view/display.comp|display_rings|SS_VIEW_RINGS"
+  "shaders/view/display.comp|display_legend|SS_VIEW_LEGEND"
+  "shaders/view/display.comp|display_text|SS_VIEW_TEXT"
   # Precision variants (shaders/common/precision.glsl; README, "Precision modes").
   "shaders/spectrum/phasors.comp|phasors_exact32"
   "shaders/spectrum/phasors.comp|phasors_naive32|SS_NAIVE"

@@ -149,15 +149,19 @@ struct Viewer {
   vk::Context& ctx;
   ViewOptions o;
   Window window;
-  vk::Program display;
+  // The display passes (shaders/view/display.comp), in drawing order.
+  vk::Program imagePass, ringsPass, legendPass, textPass;
   vk::Buffer image, rings, text, pixels, screenshot, tables;
   TextGrid hud;
   std::unique_ptr<SpectrumAccumulator> acc;
   SpectrumStats shown;  // what the image holds now
   std::vector<float> ringValues;
   bool paused = false, help = false, radial = true, dirty = true, wantSave = false, saved = false;
+  bool redraw = true;                         // the whole window is out of date, not just the HUD band
+  std::uint32_t textCells = 0, hudCells = 0;  // cells that hold a character: all of them, those in the HUD band
   int slice = 1, file = 0;
   double rate = 0, sigma = 0.25, frameMs = 0;
+  double drawSeconds = 0;  // what a frame costs besides accumulation (upload, draw, present), smoothed
   std::string status;
   std::vector<ScriptLine> script;
   std::size_t scriptAt = 0;
@@ -207,6 +211,7 @@ struct Viewer {
   }
 
   void onKey(int key) {
+    redraw = true;
     const bool isLive = live();
     if (key >= GLFW_KEY_1 && key <= GLFW_KEY_4 && (isLive || key != GLFW_KEY_4))
       o.show = std::uint32_t(key - GLFW_KEY_1), dirty = true;
@@ -269,7 +274,7 @@ struct Viewer {
     }
   }
 
-  // Adds the next slice of realizations, sized so that a frame stays near 40 ms.
+  // Adds the next slice of realizations, sized so that a frame, with its upload and drawing, stays near 40 ms.
   void accumulate() {
     if (!live() || paused || (o.target > 0 && acc->done() >= o.target)) return;
     int want = slice;
@@ -279,7 +284,8 @@ struct Viewer {
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     const double perRealization = seconds / added;
     rate = rate == 0 ? 1 / perRealization : 0.8 * rate + 0.2 / perRealization;
-    slice = std::clamp(int(0.04 / perRealization), 1, acc->batch());
+    const double budget = std::max(0.005, 0.04 - drawSeconds);
+    slice = std::clamp(int(budget / perRealization), 1, acc->batch());
     dirty = true;
   }
 
@@ -292,21 +298,25 @@ struct Viewer {
     SpectrumResult result;
     if (live()) result = acc->result(), shown = result.stats;
     const std::size_t k = std::size_t(shown.k);
-    if (image.size != k * k * sizeof(float)) {
+    if (image.size != k * k * sizeof(std::uint32_t)) {
       if (image.buffer) vk::destroyBuffer(ctx, image), vk::destroyBuffer(ctx, rings);
-      image = vk::createBuffer(ctx, k * k * sizeof(float), vk::Memory::host);
+      image = vk::createBuffer(ctx, k * k * sizeof(std::uint32_t), vk::Memory::host);
       rings = vk::createBuffer(ctx, k * sizeof(float), vk::Memory::host);
     }
-    auto* values = static_cast<float*>(image.mapped);
+    // The image through the log scale and colormap, here once per upload rather than per window pixel per frame:
+    // on lavapipe the colormap cost more than the rest of the frame.
+    auto* colours = static_cast<std::uint32_t*>(image.mapped);
+    const float lo = gpu::kShowLo[o.show], hi = gpu::kShowHi[o.show];
     ringValues.clear();
     if (o.show == gpu::kShowPoints) {
-      std::fill(values, values + k * k, 0.0f);
+      std::fill(colours, colours + k * k, gpu::colormapRgba(gpu::logPosition(0.0f, lo, hi)));
       const PointSet& p = result.points;
       for (int j = 0; p.realizations > 0 && j < p.n; ++j)
-        values[std::size_t(toUnit(p.y(0, j)) * double(k)) * k + std::size_t(toUnit(p.x(0, j)) * double(k))] = 1.0f;
+        colours[std::size_t(toUnit(p.y(0, j)) * double(k)) * k + std::size_t(toUnit(p.x(0, j)) * double(k))] =
+            gpu::colormapRgba(gpu::logPosition(1.0f, lo, hi));
     } else {
       const std::vector<double>& c = channel(shown);
-      for (std::size_t i = 0; i < k * k; ++i) values[i] = float(c[i]);
+      for (std::size_t i = 0; i < k * k; ++i) colours[i] = gpu::colormapRgba(gpu::logPosition(float(c[i]), lo, hi));
       for (const RadialRow& row : radialAverage(shown))
         ringValues.push_back(float(o.show == gpu::kShowAmplitude  ? row.amplitude
                                    : o.show == gpu::kShowVariance ? row.variance
@@ -314,6 +324,7 @@ struct Viewer {
       std::copy(ringValues.begin(), ringValues.end(), static_cast<float*>(rings.mapped));
     }
     dirty = false;
+    redraw = true;
     uploaded = Clock::now();
   }
 
@@ -323,9 +334,10 @@ struct Viewer {
     vkDeviceWaitIdle(ctx.device);
     if (pixels.buffer) vk::destroyBuffer(ctx, pixels), vk::destroyBuffer(ctx, screenshot), vk::destroyBuffer(ctx, text);
     pixels = vk::createBuffer(ctx, bytes, vk::Memory::device);
+    redraw = true;
     screenshot = vk::createBuffer(ctx, bytes, vk::Memory::host);
     hud.resize(int(window.extent.width) / gpu::kCellW + 1, int(window.extent.height) / gpu::kCellH + 1);
-    text = vk::createBuffer(ctx, hud.cells.size() * 4, vk::Memory::host);
+    text = vk::createBuffer(ctx, 2 * hud.cells.size() * 4, vk::Memory::host);  // the cells, then the list
   }
 
   void writeHud() {
@@ -362,7 +374,15 @@ struct Viewer {
       std::string line;
       for (int row = gpu::imageY0() / gpu::kCellH + 1; std::getline(lines, line); ++row) hud.put(2, row, line);
     }
-    std::copy(hud.cells.begin(), hud.cells.end(), static_cast<std::uint32_t*>(text.mapped));
+    // The cells, then the indices of those that hold a character, in order: the HUD band's come first.
+    auto* cells = static_cast<std::uint32_t*>(text.mapped);
+    std::copy(hud.cells.begin(), hud.cells.end(), cells);
+    textCells = hudCells = 0;
+    for (std::size_t i = 0; i < hud.cells.size(); ++i) {
+      if (hud.cells[i] == 0) continue;
+      cells[hud.cells.size() + textCells++] = std::uint32_t(i);
+      if (i < std::size_t(gpu::kHudRows * hud.cols)) ++hudCells;
+    }
   }
 
   void save() {
@@ -409,15 +429,37 @@ struct Viewer {
     std::fprintf(stderr, "stochspec: saved %s\n", png.c_str());
   }
 
+  // Records the frame's passes. Between uploads only the HUD's numbers change, so only its band is redrawn: a full
+  // frame costs tens of milliseconds of CPU on lavapipe, the band well under one (docs/view.md).
+  void draw(VkCommandBuffer cmd, const gpu::ViewPush& push) {
+    const std::initializer_list<const vk::Buffer*> buffers{&image, &rings, &text, &pixels, &tables};
+    const std::uint32_t width = push.width, background = 0xff181818u;  // grey 24, opaque: the same in BGRA
+    const std::uint32_t bandRows = std::min(push.height, std::uint32_t(gpu::kHudRows * gpu::kCellH));
+    vkCmdFillBuffer(cmd, pixels.buffer, 0, redraw ? VK_WHOLE_SIZE : VkDeviceSize(width) * bandRows * 4, background);
+    vk::computeBarrier(cmd);
+    const std::uint32_t side = std::uint32_t(gpu::imageSide(int(width), int(push.height)));
+    if (redraw && side > 1) {
+      vk::dispatch(ctx, cmd, imagePass, buffers, &push, (side + 7) / 8, (side + 7) / 8);
+      vk::dispatch(ctx, cmd, legendPass, buffers, &push, (gpu::kLegendBar + 7) / 8, (side + 7) / 8);
+      vk::computeBarrier(cmd);
+      if (radial && push.rings > 1) {
+        vk::dispatch(ctx, cmd, ringsPass, buffers, &push, (side + 63) / 64);
+        vk::computeBarrier(cmd);
+      }
+    }
+    if (const std::uint32_t cells = redraw ? textCells : hudCells; cells > 0)
+      vk::dispatch(ctx, cmd, textPass, buffers, &push, cells);
+  }
+
   void frame() {
     if (!window.swapchain || window.resized) {
       if (!recreateSwapchain(ctx, window)) return;  // minimised
     }
     resizeTargets();
-    // A readback and finalize of K×K states costs as much as a realization at small N: at most ten a second while
+    // A readback and finalize of K×K states costs as much as a realization at small N: at most four a second while
     // accumulating, and the final state always.
     const bool idle = !live() || paused || (o.target > 0 && acc->done() >= o.target);
-    if (dirty && (idle || Clock::now() - uploaded > std::chrono::milliseconds(100))) upload();
+    if (dirty && (idle || Clock::now() - uploaded > std::chrono::milliseconds(250))) upload();
     writeHud();
     gpu::ViewPush push{window.extent.width,
                        window.extent.height,
@@ -429,10 +471,9 @@ struct Viewer {
                        std::uint32_t(hud.cols),
                        std::uint32_t(hud.rows)};
     const bool saving = wantSave;
-    const bool shownFrame = present(ctx, window, pixels, saving ? &screenshot : nullptr, [&](VkCommandBuffer cmd) {
-      vk::dispatch(ctx, cmd, display, {&image, &rings, &text, &pixels, &tables}, &push, (push.width + 7) / 8,
-                   (push.height + 7) / 8);
-    });
+    const bool shownFrame =
+        present(ctx, window, pixels, saving ? &screenshot : nullptr, [&](VkCommandBuffer cmd) { draw(cmd, push); });
+    if (shownFrame) redraw = false;
     if (saving && shownFrame) save();
   }
 
@@ -454,7 +495,10 @@ struct Viewer {
       glfwPollEvents();
       playScript();
       accumulate();
+      const auto drawn = Clock::now();
       frame();
+      const double seconds = std::chrono::duration<double>(Clock::now() - drawn).count();
+      if (!saved) drawSeconds = drawSeconds == 0 ? seconds : 0.8 * drawSeconds + 0.2 * seconds;
       if (!window.swapchain) glfwWaitEventsTimeout(0.05);
     }
     // What the window cost, for the record (docs/view.md): frames other than the first and the saves'.
@@ -468,7 +512,8 @@ struct Viewer {
     acc.reset();
     for (vk::Buffer* b : {&image, &rings, &text, &pixels, &screenshot, &tables})
       if (b->buffer) vk::destroyBuffer(ctx, *b);
-    if (display.pipeline) vk::destroyProgram(ctx, display);
+    for (vk::Program* pass : {&imagePass, &ringsPass, &legendPass, &textPass})
+      if (pass->pipeline) vk::destroyProgram(ctx, *pass);
     destroyWindow(ctx, window);
   }
 };
@@ -501,7 +546,10 @@ int runViewer(const vk::ContextOptions& contextOptions, const ViewOptions& optio
     glfwSetFramebufferSizeCallback(viewer.window.glfw, [](GLFWwindow* g, int, int) {
       static_cast<Viewer*>(glfwGetWindowUserPointer(g))->window.resized = true;
     });
-    viewer.display = vk::createProgram(ctx, "display", 5, sizeof(gpu::ViewPush), {});
+    viewer.imagePass = vk::createProgram(ctx, "display_image", 5, sizeof(gpu::ViewPush), {});
+    viewer.ringsPass = vk::createProgram(ctx, "display_rings", 5, sizeof(gpu::ViewPush), {});
+    viewer.legendPass = vk::createProgram(ctx, "display_legend", 5, sizeof(gpu::ViewPush), {});
+    viewer.textPass = vk::createProgram(ctx, "display_text", 5, sizeof(gpu::ViewPush), {});
     viewer.tables = vk::createBuffer(ctx, sizeof gpu::kViridis + sizeof gpu::kFont, vk::Memory::host);
     std::memcpy(viewer.tables.mapped, gpu::kViridis, sizeof gpu::kViridis);
     std::memcpy(static_cast<char*>(viewer.tables.mapped) + sizeof gpu::kViridis, gpu::kFont, sizeof gpu::kFont);

@@ -102,6 +102,11 @@ SS_FN uint colormapByte(float t, uint c) {
   return uint(a + (b - a) * f + 0.5f);
 }
 
+// The colormap at t ∈ [0, 1] as packed bytes R, G, B and an opaque alpha, lowest first.
+SS_FN uint colormapRgba(float t) {
+  return colormapByte(t, 0u) | (colormapByte(t, 1u) << 8u) | (colormapByte(t, 2u) << 16u) | (255u << 24u);
+}
+
 #ifdef __cplusplus
 // The HUD font: 5×7 glyphs for ASCII 32–127 (lower case drawn as upper case), bit y·5 + x of a glyph's 35 set
 // where it is inked, split over two words.
