@@ -7,12 +7,16 @@ Reads every RUN_DIR/*.radial.csv written by stochspec ('# key: value' comment li
 radius,count,periodogram,amplitude,variance,anisotropy_db) and draws three panels against radial frequency:
 (a) the periodogram N<|S|^2>, (b) the amplitude of the expected spectrum |<S>|, (c) the variance N V(S).
 Where a CSV also has theory_amplitude and theory_variance (the exact closed forms of jittered grids), they are
-drawn dashed in the run's colour over panels (b) and (c).
+drawn dashed in the run's colour over panels (b) and (c). Panel (b) also shows the noise floor of M realizations:
+for white noise the estimate of <S> at a frequency is complex Gaussian with variance 1/(N M), so its magnitude
+averages sqrt(pi / (4 N M)) (a Rayleigh mean); no |<S>| below that line is resolved by the run.
 """
 
 import argparse
 import json
+import math
 import os
+import re
 import signal
 import sys
 from pathlib import Path
@@ -75,6 +79,13 @@ def read_radial(path):
     return meta, {name: columns[name] for name in COLUMNS + THEORY if name in columns}
 
 
+def run_size(meta):
+    """(N, M) from a radial CSV's '# sampler: KEY  n: N  realizations: M ...' line, or None."""
+    n = re.search(r"\bn: (\d+)", meta.get("sampler", ""))
+    m = re.search(r"\brealizations: (\d+)", meta.get("sampler", ""))
+    return (int(n.group(1)), int(m.group(1))) if n and m else None
+
+
 def save_figure(fig, out, dpi, fail=fail):
     """Writes `fig` to `out` (format from its suffix, PNG by default), atomically like every stochspec output: a
     temp name beside the target, then rename. The temp name goes however the script ends, interrupted included."""
@@ -115,8 +126,11 @@ def main():
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
     devices, commands = [], []
     with_theory = False
+    sizes = set()
     for path in paths:
         meta, col = read_radial(path)
+        if run_size(meta):
+            sizes.add(run_size(meta))
         label = meta.get("label") or path.name[: -len(".radial.csv")]
         for seen, key in ((devices, "device"), (commands, "command")):
             if meta.get(key) and meta[key] not in seen:
@@ -150,6 +164,13 @@ def main():
             ax.set_ylim(AMPLITUDE_FLOOR * 0.8, 2)
         else:
             ax.set_ylim(0, 2.5)  # white noise is 1; peaks above 2.5 (grid aliases reach N) are clipped
+    for n, m in sorted(sizes):
+        floor = math.sqrt(math.pi / (4 * n * m))
+        label = f"noise floor √(π/4NM), N={n}, M={m}" if len(sizes) > 1 else f"noise floor of M = {m}: √(π/4NM)"
+        axes[1].axhline(floor, color="black", lw=1.4, ls=":", zorder=4, label=label)
+    if sizes:
+        axes[1].legend(handles=[h for h in axes[1].get_lines() if h.get_label().startswith("noise floor")],
+                       fontsize=8, loc="lower right")
     axes[0].legend(fontsize=8, loc="best")
     if with_theory:
         (proxy,) = axes[2].plot([], [], color="0.3", lw=0.9, ls=(0, (4, 2)), label="exact theory (dashed)")

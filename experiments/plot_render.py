@@ -6,6 +6,8 @@ Usage: plot_render.py SUMMARY_JSON
 Writes beside SUMMARY_JSON:
   sheet.png       the renders (renders/*.npy, linear RGB float32 H×W×3) in a grid, rows = spp, columns =
                   strategies, each clamped to [0, 1], sRGB-encoded and labelled with strategy, spp and MSE.
+  error.png       the same grid of per-pixel errors |render - reference| (mean over R, G, B, linear) on one log
+                  colour scale with its colour bar, where the summary names the reference's image.
   error_time.png  MSE against render time (log-log), one line per strategy, one marker per spp.
 """
 
@@ -46,7 +48,21 @@ def footer(summary):
             f"{ref.get('strategy', '?')} at {ref.get('spp', '?')} spp\ncommand: {summary.get('command', '')}")
 
 
-def sheet(summary, rows, base, out):
+def load_image(path):
+    try:
+        img = np.load(path)
+    except (OSError, ValueError) as e:
+        fail(f"{path}: {e}")
+    if img.ndim != 3 or img.shape[2] != 3:
+        fail(f"{path}: expected H×W×3, got {img.shape}")
+    return img.astype(np.float64)
+
+
+# The error maps' log10 range: a tenth of a percent of full scale to full scale.
+ERROR_LO, ERROR_HI = -3.0, 0.0
+
+
+def sheet(summary, rows, base, out, reference=None):
     strategies = list(dict.fromkeys(r["strategy"] for r in rows))
     spps = sorted({int(r["spp"]) for r in rows})
     cell = {(r["strategy"], int(r["spp"])): r for r in rows}
@@ -61,20 +77,27 @@ def sheet(summary, rows, base, out):
             if r is None:
                 ax.set_axis_off()
                 continue
-            path = base / r["image"]
-            try:
-                img = np.load(path)
-            except (OSError, ValueError) as e:
-                fail(f"{path}: {e}")
-            if img.ndim != 3 or img.shape[2] != 3:
-                fail(f"{path}: expected H×W×3, got {img.shape}")
-            ax.imshow(srgb(img.astype(np.float64)), interpolation="nearest")
+            img = load_image(base / r["image"])
+            if reference is None:
+                ax.imshow(srgb(img), interpolation="nearest")
+            else:
+                if img.shape != reference.shape:
+                    fail(f"{base / r['image']}: {img.shape} differs from the reference's {reference.shape}")
+                error = np.abs(img - reference).mean(axis=2)
+                mesh = ax.imshow(np.log10(np.maximum(error, 10.0**ERROR_LO)), cmap="magma", vmin=ERROR_LO,
+                                 vmax=ERROR_HI, interpolation="nearest")
             mse = r.get("mse")
             mse_text = f"MSE {mse:.2e}" if mse is not None and mse >= 0 else "MSE -"
             ax.set_title(f"{key}, {spp} spp\n{mse_text}", fontsize=7)
-    fig.suptitle(summary.get("title", summary.get("sheet", "")), fontsize=10)
+    title = summary.get("title", summary.get("sheet", ""))
+    fig.suptitle(title if reference is None else f"{title}: per-pixel error against the reference", fontsize=10)
     fig.text(0.01, 0.003, footer(summary), fontsize=5, family="monospace", va="bottom")
-    fig.tight_layout(rect=(0, 0.035, 1, 0.985))
+    fig.tight_layout(rect=(0, 0.035, 0.93 if reference is not None else 1, 0.985))
+    if reference is not None:
+        bar = fig.colorbar(mesh, cax=fig.add_axes((0.945, 0.1, 0.012, 0.8)), extend="both",
+                           ticks=np.arange(ERROR_LO, ERROR_HI + 0.5))
+        bar.set_label("log10 |render − reference| (linear RGB, mean of channels)", fontsize=7)
+        bar.ax.tick_params(labelsize=7)
     save(fig, out, 110)
 
 
@@ -121,6 +144,9 @@ def main():
         fail(f"{path}: no renders")
     base = path.parent
     sheet(summary, rows, base, base / "sheet.png")
+    reference = summary.get("reference", {}).get("image")
+    if reference:
+        sheet(summary, rows, base, base / "error.png", load_image(base / reference))
     error_time(summary, rows, base / "error_time.png")
 
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/error.h"
 #include "gpu_fixture.h"
 #include "samplers/cpu_samplers.h"
 #include "spectrum/check.h"
@@ -427,6 +428,29 @@ TEST_F(Gpu, MoreRealizationsThanOneBatchHolds) {
   expectBitwiseEqual(a.stats, b.stats);
   ASSERT_EQ(a.points.realizations, m);
   expectMatchesReference(a.stats, referenceStats(a.points, k), kMeanTolerance, kMomentTolerance);
+}
+
+// A Vulkan failure names the call and the result; running out of memory has its own code and says what to do.
+TEST(VulkanErrors, NameTheCallAndSeparateOutOfMemory) {
+  const auto failure = [](VkResult result) {
+    try {
+      vk::check(result, "vkAllocateMemory");
+    } catch (const Error& e) {
+      return std::make_pair(e.code(), std::string(e.what()));
+    }
+    return std::make_pair(Exit::ok, std::string());
+  };
+  EXPECT_EQ(failure(VK_SUCCESS).first, Exit::ok);
+  for (VkResult oom : {VK_ERROR_OUT_OF_DEVICE_MEMORY, VK_ERROR_OUT_OF_HOST_MEMORY}) {
+    const auto [code, message] = failure(oom);
+    EXPECT_EQ(code, Exit::outOfMemory);
+    EXPECT_NE(message.find("vkAllocateMemory failed (" + std::string(vk::resultName(oom))), std::string::npos)
+        << message;
+    EXPECT_NE(message.find("smaller K, N or batch"), std::string::npos) << message;
+  }
+  const auto [code, message] = failure(VK_ERROR_DEVICE_LOST);
+  EXPECT_EQ(code, Exit::noDevice);
+  EXPECT_NE(message.find("vkAllocateMemory failed (VK_ERROR_DEVICE_LOST -4)"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -208,6 +208,8 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
   GpuRenderer renderer(ctx);
   // Every render of the sheet has the scene's own effects, so one reference serves them all.
   const Reference ref = referenceImage(renderer, scene, base, sheet.referenceSpp, out / "renders");
+  // Beside the renders, for the error maps of the sheet's plot.
+  writeNpyFloat32(out / "renders" / "reference.npy", ref.image.rgb, {ref.image.height, ref.image.width, 3});
   Progress progress(sheet.name);
   int done = 0;
   const int total = int(sheet.spps.size() * sheet.strategies.size());
@@ -255,7 +257,8 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
                   {"resolution", {scene.camera.width, scene.camera.height}},
                   {"light_samples", scene.lightSamples},
                   {"sampling", effectsJson(setup)},
-                  {"reference", {{"strategy", kReferenceStrategy}, {"spp", sheet.referenceSpp}}},
+                  {"reference",
+                   {{"strategy", kReferenceStrategy}, {"spp", sheet.referenceSpp}, {"image", "renders/reference.npy"}}},
                   {"renders", rows},
                   {"effect_costs", {{"strategy", parseSamplerKey(c.strategy).key}, {"spp", c.spp}, {"effects", costs}}},
                   {"checks_passed", passed}});

@@ -16,6 +16,7 @@ enum class Exit : int {
   noDevice = 5,     // no usable Vulkan device / driver failure
   checkFailed = 6,  // a GPU result disagreed with its CPU reference
   plot = 7,         // the results were written but the plot script failed
+  outOfMemory = 8,  // the device (or the driver's host memory) ran out of memory
 };
 
 class Error : public std::runtime_error {

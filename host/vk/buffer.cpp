@@ -42,13 +42,15 @@ Buffer createBuffer(Context& ctx, VkDeviceSize size, Memory memory) {
                            VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
                            VK_MEMORY_PROPERTY_HOST_CACHED_BIT)
           : findMemoryType(ctx, req.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VkResult result = vkAllocateMemory(ctx.device, &alloc, nullptr, &b.memory);
-  if (result != VK_SUCCESS) {
-    vkDestroyBuffer(ctx.device, b.buffer, nullptr);
-    check(result, "vkAllocateMemory");
-  }
-  check(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0), "vkBindBufferMemory");
-  if (memory == Memory::host) check(vkMapMemory(ctx.device, b.memory, 0, size, 0, &b.mapped), "vkMapMemory");
+  // A failed allocation, bind or map leaves nothing behind.
+  auto checkOrFree = [&](VkResult result, const char* call) {
+    if (result == VK_SUCCESS) return;
+    destroyBuffer(ctx, b);
+    check(result, call);
+  };
+  checkOrFree(vkAllocateMemory(ctx.device, &alloc, nullptr, &b.memory), "vkAllocateMemory");
+  checkOrFree(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0), "vkBindBufferMemory");
+  if (memory == Memory::host) checkOrFree(vkMapMemory(ctx.device, b.memory, 0, size, 0, &b.mapped), "vkMapMemory");
   return b;
 }
 

@@ -51,6 +51,9 @@ void destroyContext(Context& ctx);
 void submitAndWait(Context& ctx, const std::function<void(VkCommandBuffer)>& record);
 
 // Throws Error(Exit::noDevice) naming the call when result is not VK_SUCCESS.
+// Throws unless VK_SUCCESS, naming `what` (the failing call) and the result: Exit::outOfMemory for the two
+// out-of-memory results, Exit::noDevice for the rest.
 void check(VkResult result, const char* what);
+const char* resultName(VkResult result);
 
 }  // namespace stochspec::vk
