@@ -30,6 +30,30 @@ find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
+# The Python module (python/, docs/python.md), linked against the same stochspec_core as the binary, which is then
+# compiled position-independent. ON when Python's headers and pybind11 are found. The main build uses Debian's
+# interpreter unless told otherwise (-DPython_EXECUTABLE=…): scripts/install-deps.sh gives it numpy and pytest,
+# which the module's tests (label `python`) need. `pip install ./python` (scikit-build-core) sets SKBUILD and
+# builds only the module.
+if(NOT SKBUILD AND NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 CONFIG)
+endif()
+set(python_default OFF)
+if(Python_FOUND AND pybind11_FOUND)
+  set(python_default ON)
+endif()
+option(STOCHSPEC_PYTHON "Build the Python module (python/) against stochspec_core" ${python_default})
+if(SKBUILD)
+  set(STOCHSPEC_PYTHON ON)
+endif()
+if(STOCHSPEC_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # The commit is read at every build, not at configure time (cmake/git_commit.cmake).
 set(git_commit_cpp ${CMAKE_CURRENT_BINARY_DIR}/git_commit.cpp)
 add_custom_target(stochspec_git_commit
@@ -140,22 +164,33 @@ stochspec_warnings(stochspec)
 
 # The live viewer: its own executable, because GLFW links libX11 and the headless verbs must load no X library.
 # `stochspec view` execs it from beside itself (host/app/cmd_view.cpp).
-find_package(glfw3 REQUIRED)
-add_executable(stochspec-view host/view/main.cpp host/view/viewer.cpp host/view/present.cpp)
-target_link_libraries(stochspec-view PRIVATE stochspec_app glfw)
-stochspec_warnings(stochspec-view)
-add_dependencies(stochspec stochspec-view)
+if(NOT SKBUILD)
+  find_package(glfw3 REQUIRED)
+  add_executable(stochspec-view host/view/main.cpp host/view/viewer.cpp host/view/present.cpp)
+  target_link_libraries(stochspec-view PRIVATE stochspec_app glfw)
+  stochspec_warnings(stochspec-view)
+  add_dependencies(stochspec stochspec-view)
+endif()
 
 # `cmake --install build --prefix P`: the binaries, and the data they find next to them (io/suite_data.h): the
 # experiment files, scenes and plot scripts, and the bench's plot script.
-install(TARGETS stochspec stochspec-view RUNTIME DESTINATION bin)
-install(DIRECTORY experiments DESTINATION share/stochspec)
-install(FILES bench/plot_pareto.py DESTINATION share/stochspec/bench)
+if(NOT SKBUILD)
+  install(TARGETS stochspec stochspec-view RUNTIME DESTINATION bin)
+  install(DIRECTORY experiments DESTINATION share/stochspec)
+  install(FILES bench/plot_pareto.py DESTINATION share/stochspec/bench)
+endif()
+
+if(STOCHSPEC_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(STOCHSPEC_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+if(SKBUILD)
+  set(BUILD_TESTING OFF CACHE BOOL "" FORCE)  # a wheel holds the module alone
+endif()
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -133,14 +133,9 @@ template <class Subject>
 std::uint32_t toFixed(double x, const Source& src, std::size_t position, Subject subject) {
   if (std::isnan(x)) src.fail(position, "NaN coordinate: " + subject());
   if (std::isinf(x)) src.fail(position, "infinite coordinate: " + subject());
-  const double scaled = std::floor(x * 0x1p32);
-  if (x >= 0 && x < 1) return std::uint32_t(scaled);
-  if (src.wrap == WrapPolicy::reject)
-    src.fail(position, "coordinate outside [0, 1): " + subject() + " (--wrap takes coordinates modulo 1)");
-  if (std::abs(x) >= 0x1p52) return 0;  // an integer: x·2³² might not even be finite
-  double r = std::fmod(scaled, 0x1p32);
-  if (r < 0) r += 0x1p32;
-  return std::uint32_t(r);
+  const std::optional<std::uint32_t> u = unitToFixed(x, src.wrap);
+  if (!u) src.fail(position, "coordinate outside [0, 1): " + subject() + " (--wrap takes coordinates modulo 1)");
+  return *u;
 }
 
 // Appends realizations to `set`, checking that each has the first one's N.
@@ -380,6 +375,17 @@ void putLittleEndian(std::string& out, std::uint64_t v, std::size_t bytes) {
 const char* const kFormatNames[] = {"auto", "utk", "utk-bin", "psa", "raw"};
 
 }  // namespace
+
+std::optional<std::uint32_t> unitToFixed(double x, WrapPolicy wrap) {
+  if (std::isnan(x) || std::isinf(x)) return std::nullopt;
+  const double scaled = std::floor(x * 0x1p32);
+  if (x >= 0 && x < 1) return std::uint32_t(scaled);
+  if (wrap == WrapPolicy::reject) return std::nullopt;
+  if (std::abs(x) >= 0x1p52) return 0;  // an integer: x·2³² might not even be finite
+  double r = std::fmod(scaled, 0x1p32);
+  if (r < 0) r += 0x1p32;
+  return std::uint32_t(r);
+}
 
 PointFormat parsePointFormat(const std::string& name) {
   for (std::size_t i = 0; i < std::size(kFormatNames); ++i)

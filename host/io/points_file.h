@@ -21,7 +21,9 @@
 // be read at all is Error(Exit::input, "cannot read …"), without a position, like the other readers here.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +37,10 @@ enum class WrapPolicy { reject, wrap };
 // "auto", "utk", "utk-bin", "psa", "raw"; throws Error(Exit::usage) for anything else.
 PointFormat parsePointFormat(const std::string& name);
 const char* pointFormatName(PointFormat format);
+
+// One coordinate x → u = floor(x·2³²) under `wrap`, as every reader converts it; nothing for NaN, ±Inf and (under
+// reject) x outside [0, 1). The Python module converts arrays with it.
+std::optional<std::uint32_t> unitToFixed(double x, WrapPolicy wrap);
 
 // automatic: from the extension: .bin → utk-bin; .rps, .raw → raw; .txt → psa when the first non-empty line is a
 // single integer, else utk; anything else → utk.

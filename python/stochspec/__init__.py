@@ -1,0 +1,178 @@
+"""stochspec from Python: the suite's device pipelines one import away (docs/python.md).
+
+Every function calls the code the ``stochspec`` binary runs, with its validation and its numbers: ``points`` is
+``stochspec points``, ``spectrum`` of a key is ``stochspec spectrum`` and of an array ``stochspec analyze``, and
+``load`` reads what they write. Errors: ``ValueError`` for a bad value, ``OSError`` for a file, ``DeviceError``
+for Vulkan, ``KeyboardInterrupt`` when Ctrl-C arrives between two batches of realizations.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _stochspec
+from ._stochspec import DeviceError
+
+__all__ = ["DeviceError", "Spectrum", "devices", "points", "spectrum", "load", "precisions", "__version__"]
+
+__version__ = _stochspec.version
+precisions = tuple(_stochspec.precisions)
+DEFAULT_PRECISION = "exact32-acc64"
+
+
+@dataclass
+class Spectrum:
+    """The paper's statistics on the K x K grid; pixel [y, x] holds w = (x - K/2, y - K/2).
+
+    mean (complex128) = <S>, amplitude = |<S>|, periodogram = N <|S|^2>, variance = N (V(Re S) + V(Im S)),
+    unbiased (NaN for M = 1). radial: the radial CSV's columns (radius, count, periodogram, amplitude, variance,
+    anisotropy_db and, for sampler keys with a closed form, the theory columns). A field a loaded file does not
+    hold is None.
+    """
+
+    k: int
+    n: int
+    realizations: int
+    mean: np.ndarray | None = None
+    amplitude: np.ndarray | None = None
+    periodogram: np.ndarray | None = None
+    variance: np.ndarray | None = None
+    radial: dict = field(default_factory=dict)
+    manifest: dict = field(default_factory=dict)
+    rings: str = "centred"
+
+    @property
+    def check_passed(self) -> bool | None:
+        """Whether the device result agreed with the CPU twin (None when the manifest has no check)."""
+        return self.manifest.get("check", {}).get("passed")
+
+
+def _spectrum(d: dict) -> Spectrum:
+    manifest = d.pop("manifest", None)
+    s = Spectrum(**d)
+    if manifest is not None:
+        s.manifest = json.loads(manifest)
+    return s
+
+
+def _checked(s: Spectrum) -> Spectrum:
+    if s.check_passed is False:
+        warnings.warn("stochspec: the device result disagreed with its CPU twin: " +
+                      "; ".join(s.manifest["check"]["failures"]), RuntimeWarning, stacklevel=3)
+    return s
+
+
+def devices() -> list[dict]:
+    """The Vulkan devices the loader sees, as ``stochspec devices`` lists them."""
+    return _stochspec.devices()
+
+
+def points(key: str, n: int, m: int = 1, seed: int = 1, *, device: str = "") -> np.ndarray:
+    """Realizations 0..m-1 of sampler ``key`` as the device generates them: shape (m, n, 2), float64, exactly the
+    fixed-point coordinates u / 2^32 that ``spectrum(key, ...)`` analyzes (``stochspec points``)."""
+    return _stochspec.points(key, _int(n, "n"), _int(m, "m"), _int(seed, "seed"), device)
+
+
+def spectrum(points_or_key, *, n: int | None = None, m: int | None = None, k: int = 512,
+             precision: str = DEFAULT_PRECISION, seed: int = 1, rings: str = "centred", batch: int = 0,
+             wrap: bool = False, device: str = "") -> Spectrum:
+    """The spectrum of a sampler key (``stochspec spectrum``: n defaults to 256, m to 20) or of points shaped
+    (n, 2) or (m, n, 2) with coordinates in [0, 1) (``stochspec analyze``; ``wrap=True`` takes them modulo 1).
+    The arrays are the float64 statistics the CLI computes before it stores them as float32 EXR."""
+    k = _int(k, "k")
+    batch = _int(batch, "batch")
+    if isinstance(points_or_key, str):
+        if wrap:
+            raise ValueError("wrap: only for points given as an array")
+        d = _stochspec.spectrum_of_sampler(points_or_key, 256 if n is None else _int(n, "n"),
+                                           20 if m is None else _int(m, "m"), k, precision, _int(seed, "seed"),
+                                           rings, batch, device)
+        return _checked(_spectrum(d))
+    array = np.asarray(points_or_key)
+    if array.dtype.kind not in "fiu":
+        raise TypeError(f"points: expected real numbers, got dtype {array.dtype}")
+    shape = array.shape
+    if array.ndim in (2, 3):
+        given_n, given_m = (shape[0], 1) if array.ndim == 2 else (shape[1], shape[0])
+        if n is not None and n != given_n:
+            raise ValueError(f"n = {n} but the points hold n = {given_n} per realization")
+        if m is not None and m != given_m:
+            raise ValueError(f"m = {m} but the points hold m = {given_m} realizations")
+    d = _stochspec.spectrum_of_points(array, k, precision, rings, batch, bool(wrap), device)
+    return _checked(_spectrum(d))
+
+
+def load(path: str | os.PathLike, *, rings: str = "centred") -> Spectrum:
+    """Reads what the suite writes into a Spectrum: ``<stem>.exr`` (float32 values), ``<stem>.radial.csv`` or
+    ``<stem>.json``, each with whichever of the other two lie beside it, or a shard, checkpoint or run state file
+    (``.state``: the fp64 statistics of its realizations, radial rings recomputed)."""
+    path = os.fspath(path)
+    if path.endswith(".state"):
+        return _spectrum(_stochspec.load_state(path, rings))
+    for suffix in (".radial.csv", ".exr", ".json"):
+        if path.endswith(suffix):
+            stem = path[: -len(suffix)]
+            break
+    else:
+        raise ValueError(f"{path}: not a stochspec output (expected .exr, .radial.csv, .json or .state)")
+    if not os.path.exists(path):
+        raise FileNotFoundError(2, "no such file", path)
+    s = None
+    if os.path.exists(stem + ".exr"):
+        s = _spectrum(_stochspec.load_exr(stem + ".exr"))
+        s.radial = {}
+    radial, rings_line = {}, None
+    if os.path.exists(stem + ".radial.csv"):
+        radial, rings_line = _read_radial_csv(stem + ".radial.csv")
+    manifest = {}
+    if os.path.exists(stem + ".json"):
+        with open(stem + ".json", encoding="utf-8") as f:
+            manifest = json.load(f)
+    config = manifest.get("config", {})
+    if s is None:
+        origin = manifest.get("sampler", manifest.get("input", {}))
+        s = Spectrum(k=config.get("k", 0), n=origin.get("n", 0), realizations=config.get("realizations", 0))
+    s.radial = radial
+    s.manifest = manifest
+    s.rings = config.get("rings", rings_line or "centred")
+    return s
+
+
+def _read_radial_csv(path: str) -> tuple[dict, str | None]:
+    rings = None
+    with open(path, encoding="utf-8") as f:
+        lines = [line for line in f]
+    body = []
+    for line in lines:
+        if line.startswith("#"):
+            if line.startswith("# rings: "):
+                rings = "psa" if "(PSA's rings)" in line else "centred"
+        elif line.strip():
+            body.append(line)
+    if not body:
+        raise OSError(f"{path}: no header line")
+    rows = list(csv.reader(body))
+    header, data = rows[0], rows[1:]
+    out = {}
+    for i, name in enumerate(header):
+        values = [r[i] for r in data]
+        if name in ("radius", "count"):
+            out[name] = np.array([int(v) for v in values], dtype=np.int64)
+        else:
+            out[name] = np.array([float(v) for v in values], dtype=np.float64)
+    return out, rings
+
+
+def _int(value, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name}: expected an integer, got {value!r}")
+    value = int(value)
+    if not -(2**62) <= value < 2**62:
+        raise ValueError(f"{name}: {value} is out of range")
+    return value
