@@ -1,0 +1,94 @@
+"""Bad input is refused before any device work, with the CLI's message and a Python exception of the right kind."""
+
+import threading
+import time
+import _thread
+
+import numpy as np
+import pytest
+
+import stochspec
+
+
+def cli_message(cli, *args):
+    p = cli(*args, check=False)
+    assert p.returncode == 2, p.stderr
+    line = p.stderr.strip().splitlines()[-1]
+    assert line.startswith("stochspec: ")
+    return line[len("stochspec: "):]
+
+
+def test_bad_values_raise_value_error_with_the_cli_message(cli):
+    with pytest.raises(ValueError) as e:
+        stochspec.spectrum("nosuchsampler", n=16, m=2, k=32)
+    assert str(e.value) == cli_message(cli, "spectrum", "-s", "nosuchsampler", "-n", 16, "-m", 2, "-r", 32)
+    with pytest.raises(ValueError) as e:
+        stochspec.spectrum("jitter", n=16, m=2, k=33)
+    assert str(e.value) == cli_message(cli, "spectrum", "-s", "jitter", "-n", 16, "-m", 2, "-r", 33)
+    with pytest.raises(ValueError) as e:
+        stochspec.points("jitter", 15)
+    assert str(e.value) == cli_message(cli, "points", "-s", "jitter", "-n", 15, "-o", "/tmp/never.txt")
+    with pytest.raises(ValueError, match="unknown precision mode 'fp16'"):
+        stochspec.spectrum("random", n=4, m=2, k=8, precision="fp16")
+    with pytest.raises(ValueError, match="the frequency grid K"):
+        stochspec.spectrum("random", n=4, m=2, k=16384)
+    with pytest.raises(ValueError, match="seed"):
+        stochspec.points("random", 4, seed=2**32)
+    with pytest.raises(ValueError, match="rings"):
+        stochspec.spectrum("random", n=4, m=2, k=8, rings="square")
+
+
+def test_bad_arrays():
+    good = np.full((2, 8, 2), 0.5)
+    for bad, where in [(1.0, "[1, 3, 0] = 1:"), (-1e-300, "[1, 3, 0] = -1e-300:"), (np.nan, "NaN"), (np.inf, "infinite")]:
+        p = good.copy()
+        p[1, 3, 0] = bad
+        with pytest.raises(ValueError, match=where.replace("[", r"\[").replace("]", r"\]")):
+            stochspec.spectrum(p, k=16)
+    with pytest.raises(ValueError, match=r"shape \(n, 2\) or \(m, n, 2\)"):
+        stochspec.spectrum(np.zeros((8, 3)), k=16)
+    with pytest.raises(ValueError, match="shape"):
+        stochspec.spectrum(np.zeros(8), k=16)
+    with pytest.raises(ValueError, match="n = 9"):
+        stochspec.spectrum(good, n=9, k=16)
+    with pytest.raises(ValueError, match=r"n must be in \[1, 2\^24\] \(got 0\)"):
+        stochspec.spectrum(np.zeros((0, 2)), k=16)
+    with pytest.raises(TypeError):
+        stochspec.spectrum(good.astype(np.complex128), k=16)
+    with pytest.raises(TypeError):
+        stochspec.spectrum(good, k=16.0)
+    with pytest.raises(ValueError, match="wrap"):
+        stochspec.spectrum("random", wrap=True)
+
+
+def test_files_raise_os_error(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        stochspec.load(tmp_path / "missing.exr")
+    (tmp_path / "junk.exr").write_bytes(b"not an exr")
+    with pytest.raises(OSError):
+        stochspec.load(tmp_path / "junk.exr")
+    (tmp_path / "junk.state").write_bytes(b"STOCHSPEC-STATE\n" + b"\0" * 8)
+    with pytest.raises(OSError, match="junk.state"):
+        stochspec.load(tmp_path / "junk.state")
+    with pytest.raises(ValueError):
+        stochspec.load(tmp_path / "points.txt")
+
+
+def test_device_errors():
+    with pytest.raises(stochspec.DeviceError):
+        stochspec.points("random", 4, device="no such device")
+    assert issubclass(stochspec.DeviceError, RuntimeError)
+    with pytest.raises(ValueError, match="one device per call"):
+        stochspec.points("random", 4, device="all")
+
+
+def test_ctrl_c_interrupts_between_batches():
+    # A run far too long to finish (M = 10^6, one realization per batch); "Ctrl-C" after 0.5 s.
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        stochspec.spectrum("random", n=16, m=10**6, k=16, batch=1)
+    assert time.monotonic() - start < 10
+    # The device was released: the next call runs.
+    assert stochspec.spectrum("random", n=16, m=2, k=16).check_passed
