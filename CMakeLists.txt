@@ -31,7 +31,8 @@ find_package(ZLIB REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 # The Python module (python/, docs/python.md), linked against the same stochspec_core as the binary, which is then
-# compiled position-independent. ON when Python's headers and pybind11 are found. The main build uses Debian's
+# compiled position-independent. ON when Python's headers and pybind11 are found (not in the sanitizer and fuzz
+# builds). The main build uses Debian's
 # interpreter unless told otherwise (-DPython_EXECUTABLE=…): scripts/install-deps.sh gives it numpy and pytest,
 # which the module's tests (label `python`) need. `pip install ./python` (scikit-build-core) sets SKBUILD and
 # builds only the module.
@@ -43,7 +44,7 @@ if(Python_FOUND)
   find_package(pybind11 CONFIG)
 endif()
 set(python_default OFF)
-if(Python_FOUND AND pybind11_FOUND)
+if(Python_FOUND AND pybind11_FOUND AND NOT STOCHSPEC_SANITIZE AND NOT STOCHSPEC_FUZZ)
   set(python_default ON)
 endif()
 option(STOCHSPEC_PYTHON "Build the Python module (python/) against stochspec_core" ${python_default})

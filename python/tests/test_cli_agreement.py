@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import stochspec
-from conftest import read_utk_bin
+from conftest import read_utk_bin  # noqa: E402
 
 # Strategies of every kind (grid-based, random, Gaussian jitter with theory columns, scrambled sequence, host-side
 # Poisson) across the four precision modes.
