@@ -11,6 +11,7 @@ packages=(
   slurmctld slurmd slurm-client munge  # tests/slurm: the job-array recipe against a real Slurm
   xvfb xauth  # the viewer's tests (tests/test_view.cpp) start their own X server
   python3 python3-matplotlib python3-numpy
+  python3-dev pybind11-dev python3-pytest python3-venv  # the Python module (python/, docs/python.md) and its tests
   clang-format
   clang libclang-rt-14-dev llvm  # scripts/sanitize.sh, scripts/fuzz.sh: sanitizers, libFuzzer, llvm-symbolizer
 )

@@ -92,3 +92,25 @@ def test_ctrl_c_interrupts_between_batches():
     assert time.monotonic() - start < 10
     # The device was released: the next call runs.
     assert stochspec.spectrum("random", n=16, m=2, k=16).check_passed
+
+
+def test_the_gil_is_released_during_device_work():
+    # One batch of 64 realizations at K = 128: a single call into the device, long enough to count during.
+    done = threading.Event()
+    result = {}
+
+    def run():
+        result["s"] = stochspec.spectrum("random", n=64, m=64, k=128, batch=64)
+        done.set()
+
+    thread = threading.Thread(target=run)
+    start = time.monotonic()
+    thread.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.002)
+    thread.join()
+    elapsed = time.monotonic() - start
+    assert result["s"].check_passed
+    assert elapsed > 0.1 and ticks > 0.25 * elapsed / 0.002, (ticks, elapsed)
