@@ -113,6 +113,8 @@ def load(path: str | os.PathLike, *, rings: str = "centred") -> Spectrum:
     ``<stem>.json``, each with whichever of the other two lie beside it, or a shard, checkpoint or run state file
     (``.state``: the fp64 statistics of its realizations, radial rings recomputed)."""
     path = os.fspath(path)
+    if path.endswith((".state", ".exr", ".radial.csv", ".json")) and not os.path.exists(path):
+        raise FileNotFoundError(2, "No such file or directory", path)
     if path.endswith(".state"):
         return _spectrum(_stochspec.load_state(path, rings))
     for suffix in (".radial.csv", ".exr", ".json"):
@@ -121,8 +123,6 @@ def load(path: str | os.PathLike, *, rings: str = "centred") -> Spectrum:
             break
     else:
         raise ValueError(f"{path}: not a stochspec output (expected .exr, .radial.csv, .json or .state)")
-    if not os.path.exists(path):
-        raise FileNotFoundError(2, "no such file", path)
     s = None
     if os.path.exists(stem + ".exr"):
         s = _spectrum(_stochspec.load_exr(stem + ".exr"))
