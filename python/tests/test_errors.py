@@ -1,8 +1,11 @@
 """Bad input is refused before any device work, with the CLI's message and a Python exception of the right kind."""
 
+import _thread
+import signal
+import subprocess
+import sys
 import threading
 import time
-import _thread
 
 import numpy as np
 import pytest
@@ -114,3 +117,17 @@ def test_the_gil_is_released_during_device_work():
     elapsed = time.monotonic() - start
     assert result["s"].check_passed
     assert elapsed > 0.1 and ticks > 0.25 * elapsed / 0.002, (ticks, elapsed)
+
+
+def test_sigint_ends_a_run_with_keyboard_interrupt(tmp_path):
+    # A real SIGINT from outside, as Ctrl-C in a terminal sends it.
+    script = tmp_path / "long.py"
+    script.write_text("import stochspec, sys\n"
+                      "print('go', flush=True)\n"
+                      "stochspec.spectrum('random', n=16, m=10**6, k=16, batch=1)\n")
+    p = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline() == "go\n"
+    time.sleep(0.5)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=30)
+    assert p.returncode != 0 and err.rstrip().endswith("KeyboardInterrupt"), err
