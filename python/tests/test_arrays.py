@@ -29,7 +29,7 @@ def test_result_arrays(pts):
         assert a.dtype == np.float64 and a.shape == (K, K) and a.flags.c_contiguous, name
     # Pixel [K/2, K/2] is DC: S(0) = 1 for every realization.
     assert s.mean[K // 2, K // 2] == 1 and s.periodogram[K // 2, K // 2] == 24
-    np.testing.assert_array_equal(s.amplitude, np.abs(s.mean))
+    np.testing.assert_allclose(s.amplitude, np.abs(s.mean), rtol=1e-15)  # numpy's |z| may round differently
     assert list(s.radial) == ["radius", "count", "periodogram", "amplitude", "variance", "anisotropy_db"]
     assert s.radial["radius"].dtype == np.int64 and s.radial["radius"].tolist() == list(range(K // 2))
     assert s.manifest["device"]["name"] == stochspec.devices()[0]["name"]
