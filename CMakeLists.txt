@@ -32,10 +32,9 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 # The Python module (python/, docs/python.md), linked against the same stochspec_core as the binary, which is then
 # compiled position-independent. ON when Python's headers and pybind11 are found (not in the sanitizer and fuzz
-# builds). The main build uses Debian's
-# interpreter unless told otherwise (-DPython_EXECUTABLE=…): scripts/install-deps.sh gives it numpy and pytest,
-# which the module's tests (label `python`) need. `pip install ./python` (scikit-build-core) sets SKBUILD and
-# builds only the module.
+# builds). The main build uses Debian's interpreter unless told otherwise (-DPython_EXECUTABLE=…):
+# scripts/install-deps.sh gives it numpy and pytest, which the module's tests (label `python`) need.
+# `pip install ./python` (scikit-build-core) sets SKBUILD and builds only the module.
 if(NOT SKBUILD AND NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()

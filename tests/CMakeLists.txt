@@ -82,16 +82,18 @@ target_compile_definitions(stochspec_fuzz_regression_tests PRIVATE STOCHSPEC_SOU
 # The Python module (python/, docs/python.md) under pytest, against the binary of this build: label `python`
 # only (the sanitizer build runs `unit|cli` and builds no module).
 if(STOCHSPEC_PYTHON)
-  add_test(NAME python.pytest COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
-  set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 300
-                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;STOCHSPEC_BINARY=$<TARGET_FILE:stochspec>;STOCHSPEC_VALIDATION=1;STOCHSPEC_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  add_test(NAME python.pytest
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;STOCHSPEC_BINARY=$<TARGET_FILE:stochspec>;STOCHSPEC_VALIDATION=1")
 endif()
 
 # Formatting is part of the build's contract (.clang-format); CI fails on drift.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   file(GLOB_RECURSE formatted CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp ${CMAKE_SOURCE_DIR}/host/*.h
-       ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/python/src/*.cpp ${CMAKE_SOURCE_DIR}/fuzz/*.cpp ${CMAKE_SOURCE_DIR}/fuzz/*.h
+       ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/python/src/*.cpp ${CMAKE_SOURCE_DIR}/fuzz/*.cpp
+       ${CMAKE_SOURCE_DIR}/fuzz/*.h
        ${CMAKE_SOURCE_DIR}/shaders/common/shared.h)
   add_test(NAME clang-format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted})
   set_tests_properties(clang-format PROPERTIES LABELS lint)
