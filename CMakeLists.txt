@@ -54,6 +54,7 @@ stochspec_add_shaders(stochspec_shaders
   "shaders/spectrum/outer_product.comp|outer_product_fp64|SS_TABLE64+SS_SPECTRUM64"
   "shaders/spectrum/accumulate.comp|accumulate_s32"
   "shaders/spectrum/accumulate.comp|accumulate_s64|SS_SPECTRUM64"
+  shaders/measures/pairs.comp
 )
 
 add_library(stochspec_core STATIC
@@ -76,6 +77,9 @@ add_library(stochspec_core STATIC
   host/spectrum/reference.cpp
   host/spectrum/gpu_spectrum.cpp
   host/spectrum/check.cpp
+  host/measures/measures.cpp
+  host/measures/gpu_measures.cpp
+  host/measures/measure_files.cpp
   host/io/atomic_file.cpp
   host/io/spectrum_files.cpp
   host/io/points_file.cpp
@@ -128,6 +132,7 @@ add_library(stochspec_app STATIC
   host/app/cmd_integrate.cpp
   host/app/cmd_render.cpp
   host/app/cmd_merge.cpp
+  host/app/cmd_measure.cpp
   host/app/spectrum_job.cpp
   host/app/cmd_view.cpp
 )

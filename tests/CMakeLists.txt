@@ -75,6 +75,10 @@ stochspec_test(stochspec_hard_tests "hard;gpu" test_hard_cases.cpp)
 stochspec_test(stochspec_render_unit_tests unit test_scene.cpp test_effects.cpp)
 stochspec_test(stochspec_render_gpu_tests gpu test_render_gpu.cpp)
 
+# Spatial measures (host/measures): hand values, definitions and expectations on the CPU twin; the device against it.
+stochspec_test(stochspec_measures_tests unit test_measures.cpp)
+stochspec_test(stochspec_measures_gpu_tests gpu test_measures_gpu.cpp)
+
 # Crashers the fuzz targets found (fuzz/regressions/), each now the documented error.
 stochspec_test(stochspec_fuzz_regression_tests unit test_fuzz_regressions.cpp)
 target_compile_definitions(stochspec_fuzz_regression_tests PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -6,6 +6,7 @@
 #include "io/atomic_file.h"
 #include "io/experiment.h"
 #include "io/points_file.h"
+#include "measures/measure_files.h"
 
 namespace stochspec {
 
@@ -29,6 +30,10 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
   auto rings = std::make_shared<std::string>("centred");
   cmd->add_option("--rings", *rings, "Radial rings: centred [r-1/2, r+1/2) or psa [r, r+1)")->capture_default_str();
   addOutOption(cmd, out, "Output folder")->capture_default_str();
+  auto measures = std::make_shared<std::string>();
+  auto bins = std::make_shared<long long>(100);
+  addMeasureOptions(cmd, measures, bins,
+                    "Also the spatial measures, comma-separated: pcf, discrepancy, mindist (docs/measures.md)");
   cmd->add_option("--stem", *stem, "Output file name without extension (default: the first file's)")
       ->check(nonEmptyPath("the output stem"));
   return [=, &global] {
@@ -46,6 +51,8 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
     std::vector<PointFormat> formats;
     const PointSet points = readPoints(paths, requested, *wrap ? WrapPolicy::wrap : WrapPolicy::reject, &formats);
     validateGrid(*k, points.realizations);
+    const bool measured = !measures->empty();
+    const MeasureOptions measureOpts = measured ? measureOptions(*measures, *bins, points.n) : MeasureOptions{};
     nlohmann::json inputs = nlohmann::json::array();
     std::string names;
     for (std::size_t i = 0; i < paths.size(); ++i) {
@@ -73,6 +80,12 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
       // A fixed seed: every analysis of the same points checks the same frequencies.
       const CheckResult check = checkStatistics(points, 1, options.k, result.stats);
       const nlohmann::json manifest = writeSpectrumOutputs({ctx.info}, ctx.timestamps, outputs, options, result, check);
+      if (measured) {
+        const MeasuresResult r = runMeasures(ctx, points, measureOpts, outputs.stem);
+        writeMeasureOutputs(
+            &ctx.info,
+            {outputs.outDir, outputs.stem, outputs.label, outputs.originKey, outputs.origin, outputs.originComment}, r);
+      }
       return manifest["check"]["passed"].get<bool>() ? 0 : int(Exit::checkFailed);
     });
   };

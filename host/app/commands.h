@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "io/spectrum_files.h"
+#include "measures/measures.h"
 #include "samplers/sampler_key.h"
 #include "shard/shard.h"
 #include "spectrum/check.h"
@@ -35,6 +36,14 @@ Command addTheoryCommand(CLI::App& app, const GlobalOptions& global);
 Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global);
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
 Command addMergeCommand(CLI::App& app, const GlobalOptions& global);
+Command addMeasureCommand(CLI::App& app, const GlobalOptions& global);
+
+// --measures LIST and --bins B (measure, analyze); measureOptions validates them for N points before any device
+// work, runMeasures computes them with a progress bar (host/measures/measures.h).
+void addMeasureOptions(CLI::App* cmd, const std::shared_ptr<std::string>& measures,
+                       const std::shared_ptr<long long>& bins, const std::string& measuresHelp);
+MeasureOptions measureOptions(const std::string& measures, long long bins, int n);
+MeasuresResult runMeasures(vk::Context& ctx, const PointSet& points, MeasureOptions options, const std::string& stem);
 
 // The options every file-driven verb shares. `stochspec run FILE` passes its own to the verb that owns the file's
 // kind (io/file_kind.h), so `run` and the specialised verb do the same thing.

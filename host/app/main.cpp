@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   add(addIntegrateCommand);
   add(addRenderCommand);
   add(addMergeCommand);
+  add(addMeasureCommand);
   app.set_version_flag("--version", "stochspec " STOCHSPEC_VERSION "\ndata: " + suiteDataDir().string());
   // `stochspec help [VERB]`: the same text as --help.
   if (argc >= 2 && std::string(argv[1]) == "help") {

@@ -113,6 +113,29 @@ struct PeakPush {
   uint iterations;
 };
 
+// Spatial measures (shaders/measures/pairs.comp): one pass over the pairs i < j of one realization, in blocks.
+// A dispatch covers the rows i ∈ [i0, i0 + rows) against the columns j ∈ [j0, j0 + cols), j > i only; every row
+// carries its running sums from one dispatch to the next, in column order, so the sums are one left-to-right
+// (compensated) sum per row whatever the blocking.
+SS_CONST uint kMeasureGroup = 64u;     // rows per workgroup
+SS_CONST uint kMeasureTile = 256u;     // columns per shared-memory tile
+SS_CONST uint kMeasureCols = 1024u;    // columns per dispatch (a multiple of kMeasureTile)
+SS_CONST uint kMeasureMaxBins = 512u;  // pcf bins: shared histogram + edge table + tile stay within 16 KiB
+SS_CONST uint kDiscrepancyKinds = 5u;  // l2star, centered, wraparound, symmetric, generalized
+// Bits of the `measures` specialization constant: which parts of the pass are compiled in.
+SS_CONST uint kMeasurePcf = 1u;
+SS_CONST uint kMeasureDiscrepancy = 2u;
+SS_CONST uint kMeasureMinDistance = 4u;
+
+struct MeasurePush {
+  uint n;     // points in the realization
+  uint i0;    // first row of the block (row state index 0)
+  uint rows;  // rows in the block
+  uint j0;    // first column of this dispatch
+  uint cols;  // columns in this dispatch
+  uint bins;  // pair-correlation bins over r ∈ [0, ½)
+};
+
 #ifdef __cplusplus
 }  // namespace stochspec::gpu
 #endif
