@@ -78,6 +78,9 @@ stochspec_test(stochspec_render_gpu_tests gpu test_render_gpu.cpp)
 # Spatial measures (host/measures): hand values, definitions and expectations on the CPU twin; the device against it.
 stochspec_test(stochspec_measures_tests unit test_measures.cpp)
 stochspec_test(stochspec_measures_gpu_tests gpu test_measures_gpu.cpp)
+stochspec_test(stochspec_measures_cli_tests cli test_measures_cli.cpp)
+target_compile_definitions(stochspec_measures_cli_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>")
+add_dependencies(stochspec_measures_cli_tests stochspec)
 
 # Crashers the fuzz targets found (fuzz/regressions/), each now the documented error.
 stochspec_test(stochspec_fuzz_regression_tests unit test_fuzz_regressions.cpp)

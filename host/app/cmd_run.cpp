@@ -9,6 +9,8 @@
 #include "io/file_kind.h"
 #include "io/manifest.h"
 #include "io/toml_fields.h"
+#include "measures/measure_files.h"
+#include "samplers/gpu_samplers.h"
 
 namespace stochspec {
 
@@ -30,12 +32,17 @@ int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options,
     applyShardOptions(shard, global, job);
     jobs.push_back(job);
   }
-  ensureWritableDir(outDir);
   const bool sharded = jobs.front().shard.given;
+  for (const ExperimentRun& r : ex.runs)
+    if (r.measures && sharded)
+      throw Error(Exit::usage,
+                  "--shard: " + options.file + " asks for measures, which are not sharded; run them without --shard");
+  ensureWritableDir(outDir);
   int code = withContexts(global, [&](const std::vector<vk::Context*>& devices) {
     nlohmann::json runs = nlohmann::json::array();
     bool passed = true;
-    for (const SpectrumJob& job : jobs) {
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      const SpectrumJob& job = jobs[i];
       nlohmann::json manifest = runSpectrumJob(devices, job);
       passed = passed && manifest["check"]["passed"].get<bool>();
       if (sharded) continue;  // a shard's state file is its manifest; merge writes the run's
@@ -44,6 +51,20 @@ int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options,
                       {"manifest", job.stem + ".json"},
                       {"spectrum_ms_per_realization", manifest["timings"]["spectrum_ms_per_realization"]},
                       {"check_passed", manifest["check"]["passed"]}});
+      if (const ExperimentRun& r = ex.runs[i]; r.measures) {
+        // The measures of the same points, from the first device (the sampler stage gives every device the same).
+        vk::Context& ctx = *devices.front();
+        MeasureOptions mo;
+        mo.measures = r.measures;
+        mo.bins = r.pcfBins;
+        const PointSet points = samplePoints(ctx, job.run, job.options.realizations);
+        const MeasuresResult res = runMeasures(ctx, points, mo, job.stem);
+        writeMeasureOutputs(&ctx.info,
+                            {outDir, job.stem, job.label, "sampler", samplerJson(job.run),
+                             samplerComment(job.run, job.options.realizations, job.options.k)},
+                            res);
+        runs.back()["measures_manifest"] = job.stem + ".measures.json";
+      }
     }
     if (sharded) return passed ? 0 : int(Exit::checkFailed);
     writeJsonFile(outDir / "experiment.json",

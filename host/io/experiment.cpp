@@ -9,6 +9,7 @@
 #include "common/limits.h"
 #include "io/suite_data.h"
 #include "io/toml_fields.h"
+#include "measures/measures.h"
 
 namespace stochspec {
 
@@ -69,7 +70,8 @@ Experiment loadExperiment(const std::filesystem::path& path) {
   const std::string file = path.string();
   const toml::table root = parseExperimentFile(file);
   const TomlFields f(root, file, "the experiment");
-  f.onlyKeys({"name", "description", "k", "n", "realizations", "seed", "gallery", "spectrum", "plot"});
+  f.onlyKeys(
+      {"name", "description", "k", "n", "realizations", "seed", "gallery", "measures", "pcf_bins", "spectrum", "plot"});
   Experiment ex;
   ex.file = path;
   ex.name = f.fileName("name", path.stem().string());
@@ -81,6 +83,15 @@ Experiment loadExperiment(const std::filesystem::path& path) {
   const long long m = f.integer("realizations", 20, kRealizationsBound);
   const auto seed = std::uint32_t(f.integer("seed", 1, kSeedBound));
   ex.k = int(k);
+  // `measures = [...]`: names as `--measures` takes them; an empty list is none.
+  auto measureList = [](const TomlFields& t, unsigned fallback) -> unsigned {
+    if (!t.has("measures")) return fallback;
+    std::string list;
+    for (const std::string& name : t.array<std::string>("measures")) list += (list.empty() ? "" : ",") + name;
+    return list.empty() ? 0u : t.at("measures", [&] { return parseMeasures(list); });
+  };
+  const unsigned measures = measureList(f, 0);
+  const int pcfBins = int(f.integer("pcf_bins", 100, {"pcf_bins (pair-correlation bins)", 1, gpu::kMeasureMaxBins}));
 
   if (f.has("spectrum") && !root.get("spectrum")->is_array_of_tables())
     f.fail("spectrum", "'spectrum' must be a list of tables: write [[spectrum]]");
@@ -89,7 +100,7 @@ Experiment loadExperiment(const std::filesystem::path& path) {
   std::set<std::string> stems;
   for (const toml::node& node : *runs) {
     const TomlFields ft(*node.as_table(), file, "[[spectrum]]");
-    ft.onlyKeys({"sampler", "label", "n", "realizations"});
+    ft.onlyKeys({"sampler", "label", "n", "realizations", "measures"});
     if (!ft.has("sampler")) throw Error(Exit::usage, file, ft.tableLine(), "[[spectrum]] needs 'sampler'");
     ExperimentRun run;
     const std::string key = ft.text("sampler", "");
@@ -99,6 +110,17 @@ Experiment loadExperiment(const std::filesystem::path& path) {
     run.sampler.n = int(runN);
     run.realizations = int(ft.integer("realizations", m, kRealizationsBound));
     run.sampler.seed = seed;
+    run.measures = measureList(ft, measures);
+    run.pcfBins = pcfBins;
+    if (run.measures) {
+      MeasureOptions options;
+      options.measures = run.measures;
+      options.bins = pcfBins;
+      ft.at(ft.has("measures") ? "measures" : "sampler", [&] {
+        validateMeasureOptions(options, run.sampler.n);
+        checkPointsInMemory("measures", runN, run.realizations);  // the measures hold every realization's points
+      });
+    }
     run.label = ft.text("label", run.sampler.spec.key);
     run.stem = stemForKey(run.sampler.spec.key);
     if (!stems.insert(run.stem).second) ft.fail("sampler", "sampler '" + run.sampler.spec.key + "' appears twice");

@@ -6,9 +6,12 @@
 //   realizations = 20
 //   seed = 1
 //   gallery = false            # true: also <stem>.points.txt and <stem>.spectra.npy (experiments/plot_gallery.py)
+//   measures = ["pcf", "discrepancy", "mindist"]   # spatial measures beside each spectrum (docs/measures.md)
+//   pcf_bins = 100             # pair-correlation bins over r ∈ [0, ½)
 //   [[spectrum]]
 //   sampler = "gjitter:0.1"
 //   label = "Gaussian jitter σ = 0.1"
+//   measures = []              # a run may override the list (empty: none)
 //   [plot]
 //   script = "plot_radial"     # one of the suite's experiments/*.py by name; called as script OUT.png RUN_DIR --title
 //   T title = "…"
@@ -29,6 +32,8 @@ struct ExperimentRun {
   SamplerRun sampler;
   int realizations = 0;
   std::string label, stem;  // stem: output file name without extension
+  unsigned measures = 0;    // MeasureBits (measures/measures.h); 0: none
+  int pcfBins = 100;
 };
 
 struct Experiment {

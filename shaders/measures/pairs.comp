@@ -83,34 +83,36 @@ void main() {
       tileX[t] = dvec2(tileU[t]) * kUnit;
     }
     barrier();
-    if (!live) continue;
+    // No divergent `continue` in these loops: it would make the loop counters divergent to the compiler, and
+    // every shared-memory read a per-invocation gather (lavapipe) instead of one read for all.
     for (uint t = 0u; t < tEnd - t0; ++t) {
-      if (t0 + t <= i) continue;
-      const uvec2 uj = tileU[t];
-      if (kPcf || kMin) {
-        const uint64_t dx = uint64_t(axisDistance(ui.x, uj.x)), dy = uint64_t(axisDistance(ui.y, uj.y));
-        const uint64_t d2 = dx * dx + dy * dy;
-        if (kMin) best = min(best, d2);
-        if (kPcf && d2 < edgeTable[p.bins]) {
-          uint b = min(uint(sqrt(float(d2)) * binScale), p.bins - 1u);  // a guess, corrected exactly
-          while (d2 < edgeTable[b]) --b;
-          while (d2 >= edgeTable[b + 1u]) ++b;
-          atomicAdd(bins[b], 1u);
+      if (live && t0 + t > i) {
+        const uvec2 uj = tileU[t];
+        if (kPcf || kMin) {
+          const uint64_t dx = uint64_t(axisDistance(ui.x, uj.x)), dy = uint64_t(axisDistance(ui.y, uj.y));
+          const uint64_t d2 = dx * dx + dy * dy;
+          if (kMin) best = min(best, d2);
+          if (kPcf && d2 < edgeTable[p.bins]) {
+            uint b = min(uint(sqrt(float(d2)) * binScale), p.bins - 1u);  // a guess, corrected exactly
+            while (d2 < edgeTable[b]) --b;
+            while (d2 >= edgeTable[b + 1u]) ++b;
+            atomicAdd(bins[b], 1u);
+          }
         }
-      }
-      if (kDisc) {
-        const dvec2 xj = tileX[t];
-        precise dvec2 hi = abs(xi - 0.5), hj = abs(xj - 0.5), d = abs(xi - xj), m = max(xi, xj);
-        precise dvec2 star = 1.0 - m;
-        precise dvec2 centered = ((1.0 + 0.5 * hi) + 0.5 * hj) - 0.5 * d;
-        precise dvec2 wrap = 1.5 - d * (1.0 - d);
-        precise dvec2 symmetric = 1.0 - d;
-        precise dvec2 general = 2.0 - m;
-        NEUMAIER(0, star.x * star.y)
-        NEUMAIER(1, centered.x * centered.y)
-        NEUMAIER(2, wrap.x * wrap.y)
-        NEUMAIER(3, symmetric.x * symmetric.y)
-        NEUMAIER(4, general.x * general.y)
+        if (kDisc) {
+          const dvec2 xj = tileX[t];
+          precise dvec2 hi = abs(xi - 0.5), hj = abs(xj - 0.5), d = abs(xi - xj), m = max(xi, xj);
+          precise dvec2 star = 1.0 - m;
+          precise dvec2 centered = ((1.0 + 0.5 * hi) + 0.5 * hj) - 0.5 * d;
+          precise dvec2 wrap = 1.5 - d * (1.0 - d);
+          precise dvec2 symmetric = 1.0 - d;
+          precise dvec2 general = 2.0 - m;
+          NEUMAIER(0, star.x * star.y)
+          NEUMAIER(1, centered.x * centered.y)
+          NEUMAIER(2, wrap.x * wrap.y)
+          NEUMAIER(3, symmetric.x * symmetric.y)
+          NEUMAIER(4, general.x * general.y)
+        }
       }
     }
   }
