@@ -11,6 +11,7 @@ add_library(stochspec_parsers STATIC
   ${src}/samplers/sampler_key.cpp
   ${src}/io/toml_fields.cpp
   ${src}/io/experiment.cpp
+  ${src}/measures/measures.cpp
   ${src}/io/suite_data.cpp
   ${src}/io/atomic_file.cpp
   ${src}/io/points_file.cpp

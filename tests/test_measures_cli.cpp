@@ -89,7 +89,7 @@ TEST_F(CliMeasures, RunWritesTheMeasuresAnExperimentAsksFor) {
   const fs::path file = write("m.toml",
                               "name = \"m\"\nk = 8\nn = 16\nrealizations = 2\nmeasures = [\"mindist\", \"pcf\"]\n"
                               "pcf_bins = 10\n[[spectrum]]\nsampler = \"jitter\"\n[[spectrum]]\nsampler = \"random\"\n"
-                              "measures = []\n");
+                              "measures = []\n[plot]\nscript = \"plot_pcf\"\n");
   const Outcome r = run("run " + quoted(file) + outArg());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(csvRows(readAll(out_ / "jitter.pcf.csv")).size(), 10u);
@@ -99,6 +99,7 @@ TEST_F(CliMeasures, RunWritesTheMeasuresAnExperimentAsksFor) {
   EXPECT_FALSE(fs::exists(out_ / "random.measures.json"));
   const auto manifest = nlohmann::json::parse(readAll(out_ / "experiment.json"));
   EXPECT_EQ(manifest["runs"][0]["measures_manifest"], "jitter.measures.json");
+  EXPECT_GT(fs::file_size(out_ / "m.png"), 1000u);  // experiments/plot_pcf.py
 
   const fs::path bad = write("bad.toml",
                              "name = \"b\"\nk = 8\nn = 16\n[[spectrum]]\nsampler = \"jitter\"\n"

@@ -19,9 +19,11 @@ using vk::Memory;
 
 std::uint64_t ceilDiv(std::uint64_t a, std::uint64_t b) { return (a + b - 1) / b; }
 
-// Pairs per submission: the histogram's uint32 counters cannot overflow within one (it is read and cleared
-// after each), and a submission stays short enough for progress reports and for drivers' time limits.
+// Pairs per submission (whole dispatches, at least one): the histogram's uint32 counters cannot overflow within
+// one (it is read and cleared after each), and a submission stays short for progress reports and time limits.
 constexpr std::uint64_t kPairsPerSubmission = 1ull << 28;
+constexpr std::uint64_t kMaxBlockRows = 1ull << 18;
+static_assert(kMaxBlockRows * gpu::kMeasureCols <= kPairsPerSubmission);
 
 // Pairs i < j of a dispatch: rows [i0, i0 + rows) against columns [j0, jEnd).
 double pairsIn(std::uint64_t i0, std::uint64_t rows, std::uint64_t j0, std::uint64_t jEnd) {
@@ -48,7 +50,9 @@ MeasuresResult computeMeasures(vk::Context& ctx, const PointSet& points, const M
     throw Error(Exit::usage, "N = " + std::to_string(n) + " points need " + std::to_string(std::uint64_t(n) * 8) +
                                  " bytes, more than the device's storage-buffer range (" + std::to_string(limit) +
                                  " bytes) allows the measures");
-  std::uint64_t blockRows = std::min<std::uint64_t>(n, limit / (8 * kinds));
+  // Rows per block: the row state within the range, and at most 2¹⁸ rows so that a dispatch (rows × kMeasureCols)
+  // is at most 2²⁸ pairs: its uint32 histogram cannot overflow and it ends in bounded time on any device.
+  std::uint64_t blockRows = std::min<std::uint64_t>({n, limit / (8 * kinds), kMaxBlockRows});
   if (options.blockRows > 0) blockRows = std::min<std::uint64_t>(blockRows, std::uint64_t(options.blockRows));
   const std::uint32_t cols = options.cols > 0 ? std::uint32_t(options.cols) : gpu::kMeasureCols;
   const std::uint32_t bins = std::uint32_t(options.bins);

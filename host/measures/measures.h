@@ -12,9 +12,12 @@
 
 #include "samplers/point_set.h"
 #include "shared.h"
-#include "vk/context.h"
 
 namespace stochspec {
+
+namespace vk {
+struct Context;
+}  // namespace vk
 
 // Which measures a pass computes (a bit mask, the shader's specialization constant).
 enum MeasureBits : unsigned {
