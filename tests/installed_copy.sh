@@ -20,6 +20,7 @@ step "$s" devices
 step "$s" points -s jitter -n 16 -m 2 -o pts.txt
 step "$s" spectrum -s jitter -n 16 -m 2 -r 16
 step "$s" analyze pts.txt -r 16
+step "$s" measure -s jitter -n 16 -m 2 --measures pcf,mindist
 # A copied spectrum list with its plot: the plot script comes from the installed suite.
 sed -e 's/^k = .*/k = 32/' -e 's/^realizations = .*/realizations = 2/' "$src/experiments/fig2.toml" >fig2-copy.toml
 step "$s" run fig2-copy.toml
@@ -42,7 +43,7 @@ grep -q "does not apply to a render sheet" "$tmp/log" || fail "render SHEET --sp
 step "$s" render "$tmp/prefix/share/stochspec/experiments/scenes/fig8-soft-shadow.toml" --explain
 step "$s" render "$tmp/prefix/share/stochspec/experiments/scenes/fig8-soft-shadow.toml" --spp 1 --reference-spp 2 --out r
 step "$s" help bench
-for f in stochspec-out/spectrum/jitter.exr stochspec-out/analyze/pts.exr stochspec-out/theory/fig11/fig11.png \
+for f in stochspec-out/spectrum/jitter.exr stochspec-out/analyze/pts.exr stochspec-out/measure/jitter.pcf.csv stochspec-out/theory/fig11/fig11.png \
   stochspec-out/integrate/integrate.csv "$tmp/prefix/share/stochspec/bench/plot_pareto.py"; do
   [ -s "$f" ] || fail "missing $f"
 done
