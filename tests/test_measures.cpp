@@ -202,6 +202,17 @@ TEST(Measures, MinimumDistanceOfAGridAndAcrossTheWrap) {
   EXPECT_EQ(w.minDistance[0], 1.0 / 64);
 }
 
+TEST(Measures, PoissonDiskSetsKeepTheirRadius) {
+  // poisson:0.6 throws darts at least 0.6·d_max(N) apart: the relative radius is at least 0.6, and dense packing
+  // keeps it well below 1.
+  const SamplerRun run{parseSamplerKey("poisson:0.6"), 256, 2};
+  const MeasuresResult r = computeMeasuresCpu(generatePoints(run, 0, 3), only(kMinDistanceMeasure));
+  for (double rho : r.relativeRadius) {
+    EXPECT_GE(rho, 0.6 - 1e-9);
+    EXPECT_LT(rho, 0.7);
+  }
+}
+
 TEST(Measures, OptionsAreValidated) {
   EXPECT_EQ(parseMeasures("pcf,mindist"), unsigned(kPcfMeasure | kMinDistanceMeasure));
   EXPECT_EQ(measuresName(kAllMeasures), "pcf,discrepancy,mindist");
