@@ -207,6 +207,7 @@ TEST(Measures, PoissonDiskSetsKeepTheirRadius) {
   // keeps it well below 1.
   const SamplerRun run{parseSamplerKey("poisson:0.6"), 256, 2};
   const MeasuresResult r = computeMeasuresCpu(generatePoints(run, 0, 3), only(kMinDistanceMeasure));
+  ASSERT_EQ(r.relativeRadius.size(), 3u);
   for (double rho : r.relativeRadius) {
     EXPECT_GE(rho, 0.6 - 1e-9);
     EXPECT_LT(rho, 0.7);
