@@ -18,6 +18,7 @@
 #include "io/manifest.h"
 #include "io/points_file.h"
 #include "io/spectrum_files.h"
+#include "measures/measures.h"
 #include "samplers/gpu_samplers.h"
 #include "shard/state_file.h"
 #include "spectrum/check.h"
@@ -315,6 +316,42 @@ py::dict loadState(const std::string& path, const std::string& rings) {
   return d;
 }
 
+py::array_t<double> vector(const std::vector<double>& values) {
+  return py::array_t<double>(py::ssize_t(values.size()), values.data());
+}
+
+// `analyze --measures` on an array: the pair pass on the device, then the measures (host/measures/measures.h).
+py::dict measuresOfPoints(const py::handle& array, const std::string& which, long long bins, bool wrap,
+                          const std::string& device) {
+  const PointSet set = toPointSet(array, wrap);
+  MeasureOptions options;
+  options.measures = parseMeasures(which);
+  options.bins = int(checked({"the bins", 1, int(gpu::kMeasureMaxBins)}, bins, "bins"));
+  validateMeasureOptions(options, set.n);
+  MeasuresResult r;
+  {
+    py::gil_scoped_release release;
+    r = onDevice(device, [&](vk::Context& ctx) { return computeMeasures(ctx, set, options); });
+  }
+  py::dict d;
+  if (options.measures & kPcfMeasure) {
+    std::vector<double> centre(r.pcf.g.size());
+    for (std::size_t b = 0; b < centre.size(); ++b) centre[b] = (r.pcf.rLow[b] + r.pcf.rHigh[b]) / 2;
+    d["r"] = vector(centre);
+    d["r_low"] = vector(r.pcf.rLow);
+    d["r_high"] = vector(r.pcf.rHigh);
+    d["g"] = vector(r.pcf.g);
+    d["g_sd"] = vector(r.pcf.gSd);
+  }
+  if (options.measures & kDiscrepancyMeasure)
+    for (DiscrepancyKind k : kDiscrepancyKinds) d[discrepancyName(k)] = vector(r.discrepancy[std::size_t(k)]);
+  if (options.measures & kMinDistanceMeasure) {
+    d["min_distance"] = vector(r.minDistance);
+    d["relative_radius"] = vector(r.relativeRadius);
+  }
+  return d;
+}
+
 void translate(std::exception_ptr p) {
   try {
     if (p) std::rethrow_exception(p);
@@ -358,6 +395,8 @@ PYBIND11_MODULE(_stochspec, m) {
         py::arg("precision"), py::arg("seed"), py::arg("rings"), py::arg("batch"), py::arg("device"));
   m.def("spectrum_of_points", &spectrumOfPoints, py::arg("points"), py::arg("k"), py::arg("precision"),
         py::arg("rings"), py::arg("batch"), py::arg("wrap"), py::arg("device"));
+  m.def("measures_of_points", &measuresOfPoints, py::arg("points"), py::arg("measures"), py::arg("bins"),
+        py::arg("wrap"), py::arg("device"));
   m.def("load_exr", &loadExr, py::arg("path"));
   m.def("load_state", &loadState, py::arg("path"), py::arg("rings"));
 }

@@ -19,7 +19,8 @@ import numpy as np
 from . import _stochspec
 from ._stochspec import DeviceError
 
-__all__ = ["DeviceError", "Spectrum", "devices", "points", "spectrum", "load", "precisions", "__version__"]
+__all__ = ["DeviceError", "Spectrum", "devices", "points", "spectrum", "load", "pcf", "discrepancy", "min_distance",
+           "discrepancy_kinds", "precisions", "__version__"]
 
 __version__ = _stochspec.version
 precisions = tuple(_stochspec.precisions)
@@ -167,6 +168,31 @@ def _read_radial_csv(path: str) -> tuple[dict, str | None]:
         else:
             out[name] = np.array([float(v) for v in values], dtype=np.float64)
     return out, rings
+
+
+discrepancy_kinds = ("l2star", "centered", "wraparound", "symmetric", "generalized")
+
+
+def pcf(points, *, bins: int = 100, wrap: bool = False, device: str = "") -> tuple[np.ndarray, np.ndarray]:
+    """The pair correlation function g(r) on the unit torus, averaged over realizations: (r, g) with r the centres
+    of ``bins`` bins of width 1/(2 bins) over [0, 1/2); g = 1 for uniform random points (``analyze --measures pcf``,
+    docs/measures.md). ``points`` as ``points()`` returns them, (m, n, 2) or (n, 2), n >= 2."""
+    d = _stochspec.measures_of_points(points, "pcf", _int(bins, "bins"), bool(wrap), device)
+    return d["r"], d["g"]
+
+
+def discrepancy(points, kind: str = "l2star", *, wrap: bool = False, device: str = "") -> np.ndarray:
+    """The L2 discrepancy of each realization, shape (m,): the discrepancy itself, not its square. ``kind`` is one
+    of ``discrepancy_kinds`` (``analyze --measures discrepancy``, docs/measures.md)."""
+    if kind not in discrepancy_kinds:
+        raise ValueError(f"kind: unknown discrepancy '{kind}' (known: {', '.join(discrepancy_kinds)})")
+    return _stochspec.measures_of_points(points, "discrepancy", 1, bool(wrap), device)[kind]
+
+
+def min_distance(points, *, wrap: bool = False, device: str = "") -> np.ndarray:
+    """The minimum toroidal distance between two points of each realization, shape (m,) (``analyze --measures
+    mindist``; the relative radius is this over sqrt(2 / (sqrt(3) n)), docs/measures.md)."""
+    return _stochspec.measures_of_points(points, "mindist", 1, bool(wrap), device)["min_distance"]
 
 
 def _int(value, name: str) -> int:
