@@ -18,6 +18,7 @@ add_compile_options(-ffp-contract=off)
 
 include(cmake/warnings.cmake)
 include(cmake/shaders.cmake)
+include(cmake/vkfft.cmake)
 
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
@@ -54,6 +55,14 @@ stochspec_add_shaders(stochspec_shaders
   "shaders/spectrum/outer_product.comp|outer_product_fp64|SS_TABLE64+SS_SPECTRUM64"
   "shaders/spectrum/accumulate.comp|accumulate_s32"
   "shaders/spectrum/accumulate.comp|accumulate_s64|SS_SPECTRUM64"
+  # The NUFFT path (docs/nufft.md): fp32 or fp64 kernel and fine grid; spectra in the mode's precision.
+  "shaders/spectrum/nufft_spread.comp|nufft_spread_fp32"
+  "shaders/spectrum/nufft_spread.comp|nufft_spread_fp64|SS_NUFFT64"
+  "shaders/spectrum/nufft_convert.comp|nufft_convert_fp32"
+  "shaders/spectrum/nufft_convert.comp|nufft_convert_fp64|SS_NUFFT64"
+  "shaders/spectrum/nufft_deconvolve.comp|nufft_deconvolve_s32"
+  "shaders/spectrum/nufft_deconvolve.comp|nufft_deconvolve_s64|SS_SPECTRUM64"
+  "shaders/spectrum/nufft_deconvolve.comp|nufft_deconvolve_fp64|SS_NUFFT64+SS_SPECTRUM64"
 )
 
 add_library(stochspec_core STATIC
@@ -75,6 +84,9 @@ add_library(stochspec_core STATIC
   host/shard/merge.cpp
   host/spectrum/reference.cpp
   host/spectrum/gpu_spectrum.cpp
+  host/spectrum/nufft.cpp
+  host/spectrum/nufft_gpu.cpp
+  host/spectrum/nufft_fft.cpp
   host/spectrum/check.cpp
   host/io/atomic_file.cpp
   host/io/spectrum_files.cpp
@@ -111,6 +123,7 @@ target_compile_definitions(stochspec_core PUBLIC STOCHSPEC_VERSION="${PROJECT_VE
 target_compile_definitions(stochspec_core PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(stochspec_core PUBLIC stochspec_shaders Vulkan::Vulkan glm::glm OpenEXR::OpenEXR
   CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG ZLIB::ZLIB)
+target_link_libraries(stochspec_core PRIVATE stochspec_vkfft)
 stochspec_warnings(stochspec_core)
 
 # The verbs, shared by the stochspec binary and the viewer (which saves what `spectrum` writes).

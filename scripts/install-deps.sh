@@ -6,6 +6,7 @@ packages=(
   cmake ninja-build g++ pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-tools glslang-dev spirv-tools
+  libvkfft-dev  # the NUFFT path's FFT (cmake/vkfft.cmake fixes its header for glslang 12)
   libglm-dev libglfw3-dev libopenexr-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libgtest-dev
   libpng-dev zlib1g-dev
   slurmctld slurmd slurm-client munge  # tests/slurm: the job-array recipe against a real Slurm

@@ -69,6 +69,10 @@ add_dependencies(stochspec_hypotheses_tests stochspec)
 
 # The numerical hard cases (docs/numerics.md, "Hard cases") for every accurate precision mode.
 stochspec_test(stochspec_hard_tests "hard;gpu" test_hard_cases.cpp)
+# The NUFFT path (docs/nufft.md): host numerics and CPU twin; on the device, every frequency against the direct
+# sum, the hard cases, statistics and bitwise reruns.
+stochspec_test(stochspec_nufft_unit_tests unit test_nufft_unit.cpp)
+stochspec_test(stochspec_nufft_tests "hard;gpu" test_nufft.cpp)
 
 # The renderer: scene files and effects on the CPU; on the device its CPU twin, the effects-drive-sampling
 # contract and closed forms.

@@ -45,6 +45,8 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
   addOutOption(cmd, out, "Output folder")->capture_default_str();
   auto shard = std::make_shared<ShardOptions>();
   addShardOptions(cmd, shard);
+  auto method = std::make_shared<MethodOptions>();
+  addMethodOptions(cmd, method);
   return [=, &global] {
     SpectrumJob job;
     job.rings = parseRingBinning(*rings);
@@ -52,6 +54,7 @@ Command addSpectrumCommand(CLI::App& app, const GlobalOptions& global) {
     validatePointCount(job.run.spec, *n);
     validateGrid(*k, *m);
     job.options.precision = parsePrecision(*precision);
+    applyMethodOptions(*method, job.options);
     if (!dump->empty()) checkPointsInMemory("--dump-points", *n, *m);
     job.run.n = int(*n);
     job.run.seed = *seed;

@@ -53,4 +53,24 @@ CLI::Option* addPlotScriptOption(CLI::App* cmd, const std::shared_ptr<std::strin
       ->check(CLI::ExistingFile);
 }
 
+void addMethodOptions(CLI::App* cmd, const std::shared_ptr<MethodOptions>& options) {
+  cmd->add_option("--method", options->method,
+                  "Spectrum algorithm: direct (exact sum), nufft (type-1 NUFFT within --tolerance), auto (the "
+                  "cheaper on this device's cost model)")
+      ->capture_default_str();
+  cmd->add_option("--tolerance", options->tolerance,
+                  "NUFFT accuracy eps: |S - S_direct| <= 10 eps (fp32 down to 1e-6, fp64 down to 1e-12)")
+      ->capture_default_str();
+}
+
+void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum) {
+  spectrum.method = parseMethod(options.method);
+  spectrum.tolerance = options.tolerance;
+  if (spectrum.method == Method::direct) return;
+  if (spectrum.precision == Precision::naive32)
+    throw Error(Exit::usage,
+                "--method " + options.method + " has no naive32 variant (use exact32, exact32-acc64 or fp64)");
+  makeNufftPlan(options.tolerance, 2, 1, spectrum.precision == Precision::fp64);  // validates ε only
+}
+
 }  // namespace stochspec

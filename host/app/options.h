@@ -9,6 +9,7 @@
 #include <string>
 
 #include "common/limits.h"
+#include "spectrum/gpu_spectrum.h"
 
 namespace stochspec {
 
@@ -32,5 +33,15 @@ CLI::Option* addOutOption(CLI::App* cmd, const std::shared_ptr<std::string>& out
 // --plot-script FILE: the user's own plot script, run only because the command line names it (experiment files
 // choose the suite's scripts by name).
 CLI::Option* addPlotScriptOption(CLI::App* cmd, const std::shared_ptr<std::string>& script);
+
+// --method direct|nufft|auto and --tolerance ε (docs/nufft.md), for every verb that computes spectra.
+struct MethodOptions {
+  std::string method = "direct";
+  double tolerance = 1e-6;
+};
+void addMethodOptions(CLI::App* cmd, const std::shared_ptr<MethodOptions>& options);
+// Copies them into `spectrum`; throws Error(Exit::usage) for an unknown method, or, where the NUFFT may run, a
+// tolerance its precision does not reach or a naive32 mode (set spectrum.precision first).
+void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum);
 
 }  // namespace stochspec

@@ -30,12 +30,35 @@ const char* kNormalization =
 
 // What must agree for shards and checkpoints to belong to one run (the batch does not change results).
 nlohmann::json configJson(const SpectrumJob& job) {
-  return {{"sampler", job.run.spec.key},
-          {"n", job.run.n},
-          {"seed", job.run.seed},
-          {"k", job.options.k},
-          {"realizations", job.options.realizations},
-          {"precision", precisionName(job.options.precision)}};
+  nlohmann::json config = {{"sampler", job.run.spec.key},
+                           {"n", job.run.n},
+                           {"seed", job.run.seed},
+                           {"k", job.options.k},
+                           {"realizations", job.options.realizations},
+                           {"precision", precisionName(job.options.precision)}};
+  // Only where it is not the direct sum, so that earlier state files still match.
+  if (job.options.method != Method::direct)
+    config["method"] = methodName(job.options.method), config["tolerance"] = job.options.tolerance;
+  return config;
+}
+
+// What computed the spectrum: the method asked for, what ran and why, and the NUFFT's kernel and grids.
+nlohmann::json methodJson(const SpectrumOptions& options, const SpectrumResult& result) {
+  nlohmann::json j = {
+      {"asked", methodName(options.method)}, {"used", methodName(result.method)}, {"why", result.methodWhy}};
+  if (result.method == Method::nufft) {
+    const NufftPlan& p = result.nufft;
+    j["tolerance"] = p.tolerance;
+    j["nufft"] = {{"kernel", "exp(beta (sqrt(1 - z^2) - 1)), piecewise polynomial"},
+                  {"width", p.width},
+                  {"beta", p.beta},
+                  {"degree", p.degree},
+                  {"fine_grid", p.fine},
+                  {"upsampling", double(p.fine) / p.k},
+                  {"fixed_point_bits", p.scaleBits},
+                  {"fft", p.fp64 ? "VkFFT fp64" : "VkFFT fp32"}};
+  }
+  return j;
 }
 
 nlohmann::json checkJson(const CheckResult& check) {
@@ -45,8 +68,8 @@ nlohmann::json checkJson(const CheckResult& check) {
           {"mean_max_abs_error", check.meanMaxError},
           {"periodogram_max_rel_error", check.periodogramMaxError},
           {"variance_max_rel_error", check.varianceMaxError},
-          {"mean_tolerance", kMeanTolerance},
-          {"moment_tolerance", kMomentTolerance},
+          {"mean_tolerance", check.meanTolerance},
+          {"moment_tolerance", check.momentTolerance},
           {"worst_frequency", check.worstFrequency},
           {"failures", check.failures},
           {"skipped", check.skipped}};
@@ -154,6 +177,7 @@ nlohmann::json writeSpectrumOutputs(const std::vector<vk::DeviceInfo>& devices, 
                              {"realizations", m},
                              {"batch", result.batch},
                              {"precision", precisionName(options.precision)},
+                             {"method", methodJson(options, result)},
                              {"rings", ringBinningName(out.rings)}}},
                            {"normalization", kNormalization},
                            {"timings",
@@ -253,6 +277,8 @@ nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const Sp
   whole.points = results.front().points;
   whole.pointsFirst = results.front().pointsFirst;
   whole.batch = results.front().batch;
+  whole.method = results.front().method, whole.methodWhy = results.front().methodWhy;
+  whole.nufft = results.front().nufft;
   nlohmann::json partsJson = nlohmann::json::array();
   std::vector<vk::DeviceInfo> infos;
   for (int p = 0; p < parts; ++p) {

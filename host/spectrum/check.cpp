@@ -25,8 +25,16 @@ void checkPoints(const SamplerRun& run, const PointSet& twin, std::size_t twinFi
 
 }  // namespace
 
-CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, const SpectrumStats& stats) {
+void nufftCheckTolerances(double tolerance, int n, double& mean, double& moment) {
+  const double delta = 10 * tolerance;
+  mean = std::max(kMeanTolerance, delta);
+  moment = std::max(kMomentTolerance, 2 * std::sqrt(double(n)) * delta + n * delta * delta);
+}
+
+CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, const SpectrumStats& stats,
+                            double meanTolerance, double momentTolerance) {
   CheckResult c;
+  c.meanTolerance = meanTolerance, c.momentTolerance = momentTolerance;
   const int half = k / 2, m = all.realizations, n = all.n;
   const int side = gridSide(n);
   // DC, the corners, an edge, the first harmonic and a grid's aliases, those of them that the K×K grid holds
@@ -59,12 +67,12 @@ CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, cons
     c.meanMaxError = std::max(c.meanMaxError, meanErr);
     c.periodogramMaxError = std::max(c.periodogramMaxError, perErr);
     c.varianceMaxError = std::max(c.varianceMaxError, varErr);
-    const double score = std::max({meanErr / kMeanTolerance, perErr / kMomentTolerance, varErr / kMomentTolerance});
+    const double score = std::max({meanErr / meanTolerance, perErr / momentTolerance, varErr / momentTolerance});
     if (score > worst) worst = score, c.worstFrequency = "(" + std::to_string(wx) + ", " + std::to_string(wy) + ")";
   }
-  if (c.meanMaxError > kMeanTolerance) c.failures.push_back("mean spectrum differs from the fp64 reference");
-  if (c.periodogramMaxError > kMomentTolerance) c.failures.push_back("periodogram differs from the fp64 reference");
-  if (c.varianceMaxError > kMomentTolerance) c.failures.push_back("variance differs from the fp64 reference");
+  if (c.meanMaxError > meanTolerance) c.failures.push_back("mean spectrum differs from the fp64 reference");
+  if (c.periodogramMaxError > momentTolerance) c.failures.push_back("periodogram differs from the fp64 reference");
+  if (c.varianceMaxError > momentTolerance) c.failures.push_back("variance differs from the fp64 reference");
   c.passed = c.failures.empty();
   return c;
 }
@@ -78,7 +86,9 @@ CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& option
     return c;
   }
   const PointSet twin = generatePoints(run, std::uint32_t(options.first), m);
-  CheckResult c = checkStatistics(twin, run.seed, options.k, result.stats);
+  double meanTolerance = kMeanTolerance, momentTolerance = kMomentTolerance;
+  if (result.method == Method::nufft) nufftCheckTolerances(options.tolerance, run.n, meanTolerance, momentTolerance);
+  CheckResult c = checkStatistics(twin, run.seed, options.k, result.stats, meanTolerance, momentTolerance);
   checkPoints(run, twin, std::size_t(result.pointsFirst), result.points, c);
   return c;
 }

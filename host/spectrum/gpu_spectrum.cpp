@@ -9,6 +9,7 @@
 #include "common/scope_exit.h"
 #include "samplers/gpu_samplers.h"
 #include "shared.h"
+#include "spectrum/nufft_gpu.h"
 #include "vk/buffer.h"
 #include "vk/program.h"
 #include "vk/timer.h"
@@ -71,6 +72,10 @@ struct SpectrumAccumulator::Impl {
   std::uint32_t k, n, half, rows, cols, width, elements, tiles, lanes, chunk, batch;
   Stage st;
   Buffer points, tableX, tableY, spectrum, state, readback;
+  Method method = Method::direct;
+  std::string methodWhy;
+  NufftPlan plan;
+  std::unique_ptr<NufftSpectrum> nufft;
   std::unique_ptr<vk::GpuTimer> timer;
   PointSet kept;
   int done = 0, resumed = 0;  // realizations in the state; how many of them came from a checkpoint
@@ -86,6 +91,14 @@ struct SpectrumAccumulator::Impl {
                                       precisionName(options.precision) + " (exact32 works without it)");
     mode = shadersFor(options.precision);
     k = std::uint32_t(options.k), n = std::uint32_t(pointCount);
+    const MethodChoice choice =
+        chooseMethod(options.method, pointCount, options.k, options.tolerance, options.precision == Precision::fp64);
+    method = choice.method, methodWhy = choice.why;
+    if (method == Method::nufft) {
+      if (options.precision == Precision::naive32)
+        throw Error(Exit::usage, "--method nufft has no naive32 variant (use exact32, exact32-acc64 or fp64)");
+      plan = makeNufftPlan(options.tolerance, options.k, pointCount, options.precision == Precision::fp64);
+    }
     static_assert(gpu::kOpRows % gpu::kOpAlign == 0 && gpu::kOpCols % gpu::kOpAlign == 0);
     // The device computes ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2] (outer_product.comp) from tables of ω ∈ [−K/2, 0],
     // padded to whole packs of the outer product's loads; everything else is the mirror S(−ω) = conj S(ω).
@@ -108,6 +121,13 @@ struct SpectrumAccumulator::Impl {
     std::uint64_t fit = stateBytes > limit ? 0
                                            : std::min(limit / std::max({tableBytes, pointBytes, spectrumBytes}),
                                                       texelLimit / tableBytes);
+    if (method == Method::nufft) {
+      // The fine grids (int64 fixed point, complex) may use the device's whole storage-buffer range.
+      const std::uint64_t range = ctx.properties.limits.maxStorageBufferRange;
+      const std::uint64_t fineBytes = std::max<std::uint64_t>(NufftSpectrum::bytesPerRealization(plan),
+                                                              std::uint64_t(plan.fine) * std::uint64_t(plan.fine) * 8);
+      fit = stateBytes > limit ? 0 : std::min(limit / std::max(pointBytes, spectrumBytes), range / fineBytes);
+    }
     batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
     if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
     if (batch == 0)
@@ -115,6 +135,7 @@ struct SpectrumAccumulator::Impl {
                   "N = " + std::to_string(n) + ", K = " + std::to_string(k) +
                       " needs buffers larger than the device's storage- or texel-buffer limits for one realization");
 
+    const bool direct = method == Method::direct;
     st = {vk::createProgram(ctx, mode.phasors, 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
           vk::createProgram(ctx, mode.outerProduct,
                             {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER,
@@ -122,12 +143,14 @@ struct SpectrumAccumulator::Impl {
                             sizeof(gpu::OuterProductPush), {lanes}),
           vk::createProgram(ctx, mode.accumulate, 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
     points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
-    tableX = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
-    tableY = vk::createBuffer(ctx, batch * tableBytes, Memory::device);
+    // The NUFFT path has no tables (one pack each keeps the warm-up's bindings valid).
+    tableX = vk::createBuffer(ctx, direct ? batch * tableBytes : 16 * gpu::kOpAlign, Memory::device);
+    tableY = vk::createBuffer(ctx, direct ? batch * tableBytes : 16 * gpu::kOpAlign, Memory::device);
     spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * elements * mode.spectrumElement, Memory::device);
     state = vk::createBuffer(ctx, stateBytes, Memory::device);
     readback = vk::createBuffer(ctx, stateBytes, Memory::host);
-    timer = std::make_unique<vk::GpuTimer>(ctx, 4 + 2 * ceilDiv(n, chunk));
+    timer = std::make_unique<vk::GpuTimer>(ctx, direct ? 4 + 2 * ceilDiv(n, chunk) : 8);
+    if (!direct) nufft = std::make_unique<NufftSpectrum>(ctx, plan, pointCount, int(batch), mode.spectrumElement == 16);
     kept.n = pointCount;
     // The outer product reads the tables as texels (see shaders/spectrum/outer_product.comp).
     vk::createTexelView(ctx, tableX), vk::createTexelView(ctx, tableY);
@@ -140,6 +163,7 @@ struct SpectrumAccumulator::Impl {
       vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, 1);
       vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &opPush, 1);
       vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &accPush, 1);
+      if (nufft) nufft->warmUp(cmd, points, spectrum);
       vk::computeBarrier(cmd);
     });
     if (options.resume) restore(*options.resume);
@@ -148,6 +172,7 @@ struct SpectrumAccumulator::Impl {
   ~Impl() { destroy(); }
 
   void destroy() {
+    nufft.reset();
     timer.reset();
     for (Buffer* b : {&spectrum, &state, &points, &tableX, &tableY, &readback})
       if (b->buffer) vk::destroyBuffer(ctx, *b);
@@ -168,7 +193,8 @@ struct SpectrumAccumulator::Impl {
 
       // One pass per sample chunk: phasor tables of the chunk, then its outer product added into S (fp32 or fp64
       // by mode).
-      for (std::uint32_t sample0 = 0; sample0 < n; sample0 += chunk) {
+      if (nufft) nufft->record(cmd, points, count, spectrum, *timer);
+      for (std::uint32_t sample0 = 0; sample0 < n && !nufft; sample0 += chunk) {
         const std::uint32_t chunkPoints = std::min(chunk, n - sample0), samples = wholeBlocks(chunkPoints);
         gpu::PhasorPush phasorPush{n, sample0, samples, chunkPoints, width, -int(k / 2), count};
         const Groups phasorGroups = splitGroups(ceilDiv(count * samples * width / 2, gpu::kPhasorGroup));
@@ -231,6 +257,9 @@ struct SpectrumAccumulator::Impl {
   SpectrumResult result() {
     SpectrumResult result;
     result.batch = int(batch);
+    result.method = method;
+    result.methodWhy = methodWhy;
+    if (method == Method::nufft) result.nufft = plan;
     result.points = kept;
     result.pointsFirst = resumed;
     result.state = readState();

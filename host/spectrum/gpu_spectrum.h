@@ -10,6 +10,7 @@
 #include "samplers/point_set.h"
 #include "samplers/sampler_key.h"
 #include "spectrum/accumulator.h"
+#include "spectrum/nufft.h"
 #include "spectrum/stats.h"
 #include "vk/context.h"
 
@@ -33,6 +34,10 @@ struct SpectrumOptions {
   int first = 0;         // index of the first realization (its random stream): a shard's part of a larger run
   int batch = 0;         // realizations per submission; 0 = as many as the buffer limits allow (≤ 64)
   Precision precision = Precision::exact32acc64;
+  // direct: the exact sum; nufft: a type-1 NUFFT within `tolerance` of it (fp64 kernel, grid and FFT with
+  // precision fp64, else fp32; docs/nufft.md); automatic: the cheaper by chooseMethod.
+  Method method = Method::direct;
+  double tolerance = 1e-6;
   int lanes = 0;               // outer-product workgroup size; 0 = kOpLanes (results do not depend on it)
   bool keepAllPoints = false;  // keep every realization's points (for --dump-points); realization 0 is always kept
   std::function<void(int done, int total)> progress;
@@ -44,7 +49,8 @@ struct SpectrumOptions {
 };
 
 // Stages that make up the spectrum computation proper (the per-realization time reported everywhere).
-inline const char* const kSpectrumStages[] = {"phasors", "outer_product", "accumulate"};
+inline const char* const kSpectrumStages[] = {"phasors", "outer_product", "spread",    "convert",
+                                              "fft",     "deconvolve",    "accumulate"};
 
 struct SpectrumResult {
   Accumulator state;  // what stats is finalized from
@@ -54,6 +60,9 @@ struct SpectrumResult {
   std::map<std::string, double> gpuMs;  // per stage, summed over batches (timestamps)
   int batch = 0;
   double wallMs = 0;
+  Method method = Method::direct;  // what ran (automatic resolved)
+  std::string methodWhy;           // why: asked for, or auto's cost model
+  NufftPlan nufft;                 // its kernel and grids, when method is nufft
   // The spectrum computation proper (kSpectrumStages: not the sampler), over all realizations: the time
   // reported everywhere, per realization.
   double spectrumMs() const;

@@ -66,6 +66,9 @@ DeviceInfo describe(VkPhysicalDevice physical, int index) {
   vkGetPhysicalDeviceProperties2(physical, &props);
   VkPhysicalDeviceFeatures features{};
   vkGetPhysicalDeviceFeatures(physical, &features);
+  VkPhysicalDeviceShaderAtomicInt64Features atomics{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_INT64_FEATURES};
+  VkPhysicalDeviceFeatures2 features2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &atomics};
+  vkGetPhysicalDeviceFeatures2(physical, &features2);
   DeviceInfo info;
   info.index = index;
   info.name = props.properties.deviceName;
@@ -77,6 +80,7 @@ DeviceInfo describe(VkPhysicalDevice physical, int index) {
              std::to_string(VK_API_VERSION_PATCH(api));
   info.float64 = features.shaderFloat64;
   info.int64 = features.shaderInt64;
+  info.int64Atomics = atomics.shaderBufferInt64Atomics;
   info.pushDescriptors = hasExtension(physical, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
   info.computeQueue = computeFamily(physical) >= 0;
   return info;
@@ -224,6 +228,10 @@ void createContext(Context& ctx, const ContextOptions& options) {
   info.enabledExtensionCount = uint32_t(extensions.size());
   info.ppEnabledExtensionNames = extensions.data();
   info.pEnabledFeatures = &features;
+  // The NUFFT's spreading adds int64 fixed point with atomics (host/spectrum/nufft_gpu.cpp), where offered.
+  VkPhysicalDeviceShaderAtomicInt64Features atomics{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_INT64_FEATURES};
+  atomics.shaderBufferInt64Atomics = ctx.info.int64Atomics ? VK_TRUE : VK_FALSE;
+  info.pNext = &atomics;
   check(vkCreateDevice(ctx.physical, &info, nullptr, &ctx.device), "vkCreateDevice");
   vkGetDeviceQueue(ctx.device, ctx.queueFamily, 0, &ctx.queue);
   ctx.cmdPushDescriptorSet =

@@ -15,6 +15,7 @@ struct DeviceInfo {
   int index = 0;
   std::string name, type, driver, driverInfo, api;
   bool float64 = false, int64 = false, pushDescriptors = false, computeQueue = false;
+  bool int64Atomics = false;  // shaderBufferInt64Atomics: the NUFFT path needs it
   bool usable() const { return int64 && pushDescriptors && computeQueue; }
 };
 

@@ -108,6 +108,40 @@ struct AccumulatePush {
   uint realizations;  // spectra in this batch
 };
 
+// NUFFT path (host/spectrum/nufft_gpu.cpp, docs/nufft.md). Spreading: one invocation per point adds its w×w
+// kernel values, as int64 fixed point (value·2^scaleBits), onto the realization's nf×nf fine grid with integer
+// atomics: integer addition is associative, so the grid does not depend on the order the points arrive in.
+SS_CONST uint kNufftGroup = 64u;
+SS_CONST uint kNufftMaxWidth = 16u;   // kernel width w (FINUFFT's cap)
+SS_CONST uint kNufftMaxDegree = 24u;  // degree of the kernel's piecewise polynomial
+
+// Kernel piece j (cell i1 + j, j < width) at offset s ∈ [0, 1) of the point from cell i1 = ceil(t − w/2):
+// Σₘ coef[j·(degree + 1) + m]·(2s − 1)^m, Horner from m = degree.
+struct NufftSpreadPush {
+  uint n;     // points per realization (stride of the points buffer)
+  uint fine;  // nf
+  uint width;
+  uint degree;
+  uint realizations;
+  int scaleBits;
+};
+
+// Fixed-point grid → complex fine grid (the FFT's input); zeroes the fixed-point grid for the next batch.
+struct NufftConvertPush {
+  uint cells;  // realizations · nf²
+  int scaleBits;
+};
+
+// S[r][row][c] = F[r][ωy mod nf][ωx mod nf] · corr[|ωx|] · corr[|ωy|] for ωy = row − K/2 ∈ [−K/2, 0],
+// ωx = c − K/2 ∈ [−K/2, K/2]; corr[0 … K/2] = 1/(N·φ̂(ω)) for x, corr[K/2 + 1 …] = 1/φ̂(ω) for y, from the host
+// (fp64, or rounded to fp32).
+struct NufftDeconvolvePush {
+  uint fine;
+  uint halfK;     // K/2
+  uint elements;  // (K/2 + 1)·(K + 1)
+  uint realizations;
+};
+
 // bench/fma_peak.comp: flops per invocation = 64 · iterations.
 struct PeakPush {
   uint iterations;

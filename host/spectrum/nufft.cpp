@@ -1,0 +1,229 @@
+#include "spectrum/nufft.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "common/error.h"
+
+namespace stochspec {
+namespace {
+
+// Gauss–Legendre nodes and weights on [−1, 1] (Newton on the Legendre recurrence, fp64).
+void gaussLegendre(int n, std::vector<double>& x, std::vector<double>& w) {
+  x.assign(std::size_t(n), 0), w.assign(std::size_t(n), 0);
+  for (int i = 0; i < n; ++i) {
+    double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 0;
+    for (int it = 0; it < 100; ++it) {
+      double p0 = 1, p1 = z;
+      for (int m = 2; m <= n; ++m) {
+        const double p2 = ((2 * m - 1) * z * p1 - (m - 1) * p0) / m;
+        p0 = p1, p1 = p2;
+      }
+      dp = n * (z * p1 - p0) / (z * z - 1);
+      const double dz = p1 / dp;
+      z -= dz;
+      if (std::abs(dz) < 1e-16) break;
+    }
+    x[std::size_t(i)] = z, w[std::size_t(i)] = 2 / ((1 - z * z) * dp * dp);
+  }
+}
+
+// Piece j of the kernel as a function of x = 2s − 1 ∈ [−1, 1): z = (2j + 2s − w)/w.
+double piece(int j, double x, int width, double beta) {
+  const double s = (x + 1) / 2;
+  return esKernel((2 * j + 2 * s - width) / width, beta);
+}
+
+// Monomial coefficients (lowest power first) of the degree-p Chebyshev interpolant of piece j.
+std::vector<double> fitPiece(int j, int p, int width, double beta) {
+  const int m = p + 1;
+  std::vector<double> cheb(std::size_t(m), 0);
+  for (int i = 0; i < m; ++i) {
+    const double theta = std::numbers::pi * (i + 0.5) / m, f = piece(j, std::cos(theta), width, beta);
+    for (int c = 0; c < m; ++c) cheb[std::size_t(c)] += f * std::cos(c * theta) * (c == 0 ? 1.0 : 2.0) / m;
+  }
+  // Σ c_k T_k(x) in monomials: T_{k+1} = 2x T_k − T_{k−1}.
+  std::vector<double> out(std::size_t(m), 0), tPrev(std::size_t(m), 0), t(std::size_t(m), 0);
+  tPrev[0] = 1;
+  if (m > 1) t[1] = 1;
+  for (int k = 0; k < m; ++k) {
+    const std::vector<double>& tk = k == 0 ? tPrev : t;
+    for (int c = 0; c < m; ++c) out[std::size_t(c)] += cheb[std::size_t(k)] * tk[std::size_t(c)];
+    if (k >= 1 && k + 1 < m) {
+      std::vector<double> next(std::size_t(m), 0);
+      for (int c = 0; c + 1 < m; ++c) next[std::size_t(c + 1)] = 2 * t[std::size_t(c)];
+      for (int c = 0; c < m; ++c) next[std::size_t(c)] -= tPrev[std::size_t(c)];
+      tPrev = t, t = next;
+    }
+  }
+  return out;
+}
+
+template <typename Real>
+Real horner(const Real* c, int degree, Real x) {
+  Real v = c[degree];
+  for (int m = degree; m > 0; --m) v = v * x + c[m - 1];
+  return v;
+}
+
+// The device's kernelValues (nufft_spread.comp): first cell and the w values, in Real.
+template <typename Real>
+std::uint32_t kernelValues(const NufftPlan& plan, const std::vector<Real>& coef, std::uint32_t u, Real* values) {
+  const std::uint64_t t = std::uint64_t(u) * std::uint64_t(plan.fine) + (std::uint64_t(plan.fine) << 32) -
+                          (std::uint64_t(plan.width) << 31);
+  const auto i1 = std::uint32_t((t + 0xffffffffull) >> 32);
+  const std::uint32_t sFixed = 0u - std::uint32_t(t & 0xffffffffull);
+  const Real x = Real(sFixed) * Real(0x1p-31) - Real(1);
+  for (int j = 0; j < plan.width; ++j) values[j] = horner(&coef[std::size_t(j) * (plan.degree + 1)], plan.degree, x);
+  return i1;
+}
+
+template <typename Real>
+std::vector<std::int64_t> spread(const NufftPlan& plan, const std::uint32_t* xy, int n) {
+  const std::vector<Real> coef(plan.coef.begin(), plan.coef.end());
+  const std::size_t nf = std::size_t(plan.fine);
+  std::vector<std::int64_t> grid(nf * nf, 0);
+  Real kx[16], ky[16];
+  for (int j = 0; j < n; ++j) {
+    const std::uint32_t x1 = kernelValues(plan, coef, xy[2 * j], kx), y1 = kernelValues(plan, coef, xy[2 * j + 1], ky);
+    for (int jy = 0; jy < plan.width; ++jy)
+      for (int jx = 0; jx < plan.width; ++jx) {
+        const Real v = ky[jy] * kx[jx];
+        const auto q = std::int64_t(std::nearbyint(std::ldexp(v, plan.scaleBits)));
+        grid[((y1 + std::uint32_t(jy)) % nf) * nf + (x1 + std::uint32_t(jx)) % nf] += q;
+      }
+  }
+  return grid;
+}
+
+}  // namespace
+
+const char* methodName(Method m) {
+  switch (m) {
+    case Method::direct:
+      return "direct";
+    case Method::nufft:
+      return "nufft";
+    default:
+      return "auto";
+  }
+}
+
+Method parseMethod(const std::string& name) {
+  for (Method m : {Method::direct, Method::nufft, Method::automatic})
+    if (name == methodName(m)) return m;
+  throw Error(Exit::usage, "unknown method '" + name + "' (known: direct, nufft, auto)");
+}
+
+double esKernel(double z, double beta) {
+  if (std::abs(z) > 1) return 0;
+  return std::exp(beta * (std::sqrt(1 - z * z) - 1));
+}
+
+double esKernelFourier(double omega, int width, double beta, int fine) {
+  static std::vector<double> x, w;
+  if (x.empty()) gaussLegendre(200, x, w);
+  double sum = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    sum += w[i] * esKernel(x[i], beta) * std::cos(std::numbers::pi * omega * width * x[i] / fine);
+  return sum * width / 2;
+}
+
+NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64) {
+  const double lowest = fp64 ? kNufftMinTolerance64 : kNufftMinTolerance32;
+  if (!(tolerance >= lowest && tolerance <= 0.1))
+    throw Error(Exit::usage, "--tolerance " + std::to_string(tolerance) + " is outside [" +
+                                 (fp64 ? std::string("1e-12") : std::string("1e-6")) + ", 0.1] for the " +
+                                 (fp64 ? "fp64" : "fp32 (use --precision fp64 below 1e-6)") + " NUFFT");
+  if (k < 2 || k % 2) throw Error(Exit::usage, "the NUFFT needs an even grid K");
+  NufftPlan plan;
+  plan.tolerance = tolerance, plan.fp64 = fp64, plan.k = k;
+  plan.width = std::min(16, int(std::ceil(std::log10(1 / tolerance))) + 1);
+  plan.beta = 2.30 * plan.width;
+  plan.fine = std::max(2 * k, 2 * plan.width);
+  plan.fine += plan.fine % 2;
+  // Each cell sums at most N kernel products of at most 1 (plus the fit's error): below 2⁶³ with room.
+  plan.scaleBits = 61 - int(std::bit_width(std::uint32_t(std::max(n, 1) - 1)));
+  // The lowest degree whose piecewise fit stays within ε/20 of the kernel (checked on a fine sample).
+  for (plan.degree = plan.width + 1; plan.degree <= 24; ++plan.degree) {
+    plan.coef.clear();
+    double err = 0;
+    for (int j = 0; j < plan.width; ++j) {
+      const std::vector<double> c = fitPiece(j, plan.degree, plan.width, plan.beta);
+      plan.coef.insert(plan.coef.end(), c.begin(), c.end());
+      for (int i = 0; i <= 200; ++i) {
+        const double x = -1 + 2.0 * i / 200;
+        err = std::max(err, std::abs(horner(c.data(), plan.degree, x) - piece(j, x, plan.width, plan.beta)));
+      }
+    }
+    if (err <= tolerance / 20) break;
+  }
+  plan.degree = std::min(plan.degree, 24);
+  const int half = k / 2;
+  plan.correction.resize(2 * std::size_t(half + 1));
+  for (int w = 0; w <= half; ++w) {
+    const double phi = esKernelFourier(w, plan.width, plan.beta, plan.fine);
+    plan.correction[std::size_t(w)] = 1 / (double(std::max(n, 1)) * phi);  // x: with 1/N
+    plan.correction[std::size_t(half + 1 + w)] = 1 / phi;                  // y
+  }
+  return plan;
+}
+
+std::vector<std::int64_t> spreadCpu(const NufftPlan& plan, const std::uint32_t* xy, int n) {
+  return plan.fp64 ? spread<double>(plan, xy, n) : spread<float>(plan, xy, n);
+}
+
+std::vector<double> nufftSpectrumCpu(const NufftPlan& plan, const std::uint32_t* xy, int n) {
+  const std::vector<std::int64_t> grid = spreadCpu(plan, xy, n);
+  const int nf = plan.fine, half = plan.k / 2, cols = 2 * half + 1;
+  std::vector<std::complex<double>> twiddle(static_cast<std::size_t>(nf));
+  for (int i = 0; i < nf; ++i) twiddle[std::size_t(i)] = std::polar(1.0, -2 * std::numbers::pi * i / nf);
+  // Rows first: G[iy][c] = Σ_ix g[iy][ix] e^{−2πi ωx ix/nf}.
+  std::vector<std::complex<double>> g(std::size_t(nf) * cols);
+  for (int iy = 0; iy < nf; ++iy)
+    for (int c = 0; c < cols; ++c) {
+      std::complex<double> sum = 0;
+      const int wx = c - half;
+      for (int ix = 0; ix < nf; ++ix) {
+        const std::int64_t q = grid[std::size_t(iy) * nf + ix];
+        if (q) sum += std::ldexp(double(q), -plan.scaleBits) * twiddle[std::size_t(((wx * ix) % nf + nf) % nf)];
+      }
+      g[std::size_t(iy) * cols + c] = sum;
+    }
+  std::vector<double> out(2 * std::size_t(half + 1) * cols);
+  for (int row = 0; row <= half; ++row)
+    for (int c = 0; c < cols; ++c) {
+      std::complex<double> sum = 0;
+      const int wy = row - half;
+      for (int iy = 0; iy < nf; ++iy)
+        sum += g[std::size_t(iy) * cols + c] * twiddle[std::size_t(((wy * iy) % nf + nf) % nf)];
+      sum *= plan.correction[std::size_t(std::abs(c - half))] * plan.correction[std::size_t(half + 1 - wy)];
+      out[2 * (std::size_t(row) * cols + c)] = sum.real();
+      out[2 * (std::size_t(row) * cols + c) + 1] = sum.imag();
+    }
+  return out;
+}
+
+// Calibrated on lavapipe, 2-core AMD EPYC (docs/nufft.md): per-realization time ≈ direct: kDirect·N·(K/2+1)²;
+// NUFFT: kFft·nf² log2(nf²) + kGrid·nf² + kSpread·N·w², all in ns.
+namespace {
+constexpr double kDirectNs = 0.05, kFftNs = 0.5, kGridNs = 2.0, kSpreadNs = 5.0;
+}
+
+MethodChoice chooseMethod(Method asked, int n, int k, double tolerance, bool fp64) {
+  if (asked != Method::automatic) return {asked, std::string("asked for (--method ") + methodName(asked) + ")"};
+  const double half = k / 2 + 1;
+  const double direct = kDirectNs * n * half * half;
+  const int width = std::min(16, int(std::ceil(std::log10(1 / tolerance))) + 1);
+  const double nf2 = 4.0 * k * k;
+  const double nufft = kFftNs * nf2 * std::log2(nf2) + kGridNs * nf2 + kSpreadNs * n * width * width;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "cost model: direct %.3g ms, nufft (w = %d, %s) %.3g ms per realization",
+                direct * 1e-6, width, fp64 ? "fp64" : "fp32", nufft * 1e-6);
+  return {nufft < direct ? Method::nufft : Method::direct, buf};
+}
+
+}  // namespace stochspec

@@ -1,0 +1,60 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : require
+// NUFFT spreading (docs/nufft.md): each point adds its w×w kernel values onto its realization's nf×nf fine
+// grid, periodically. The coordinates are fixed point, so the first cell i1 = ceil(t − w/2) and the offset
+// s = i1 − (t − w/2) are exact integers, also at the wrap x → 1. The kernel is a piecewise polynomial in s
+// (fitted on the host, fp64) evaluated with precise multiplies and adds only, so its values are the CPU
+// twin's bit for bit (host/spectrum/nufft.cpp); they are added as int64 fixed point with integer atomics,
+// whose sum does not depend on the order: the grid is independent of batching and workgroup size.
+// SS_NUFFT64: kernel in fp64 (else fp32).
+#include "shared.h"
+
+#ifdef SS_NUFFT64
+#extension GL_EXT_shader_explicit_arithmetic_types_float64 : require
+#define real double
+#else
+#define real float
+#endif
+
+layout(local_size_x_id = 0) in;
+layout(constant_id = 0) const uint kGroup = kNufftGroup;
+layout(push_constant) uniform Push { NufftSpreadPush p; };
+layout(std430, binding = 0) readonly buffer Points { uvec2 points[]; };
+layout(std430, binding = 1) readonly buffer Coefficients { real coef[]; };
+layout(std430, binding = 2) buffer Grid { int64_t grid[]; };
+
+// First cell and the kernel's values at the w cells from it, for one coordinate u·2⁻³².
+uint kernelValues(uint u, out real values[kNufftMaxWidth]) {
+  // t − w/2 + nf in 32.32 fixed point (t = u·nf·2⁻³² in cells; + nf keeps it positive).
+  uint64_t t = uint64_t(u) * uint64_t(p.fine) + (uint64_t(p.fine) << 32) - (uint64_t(p.width) << 31);
+  uint i1 = uint((t + 0xffffffffUL) >> 32);
+  uint sFixed = 0u - uint(t & 0xffffffffUL);  // (i1 − t)·2³²
+  precise real x = real(sFixed) * real(4.656612873077392578125e-10) - real(1);  // 2s − 1: exact in fp64
+  for (uint j = 0u; j < p.width; ++j) {
+    uint base = j * (p.degree + 1u);
+    precise real v = coef[base + p.degree];
+    for (uint m = p.degree; m > 0u; --m) v = v * x + coef[base + m - 1u];
+    values[j] = v;
+  }
+  return i1;
+}
+
+void main() {
+  uint e = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * kGroup + gl_LocalInvocationID.x;
+  if (e >= p.realizations * p.n) return;
+  uint r = e / p.n;
+  uvec2 u = points[e];
+  real kx[kNufftMaxWidth], ky[kNufftMaxWidth];
+  uint x1 = kernelValues(u.x, kx), y1 = kernelValues(u.y, ky);
+  uint base = r * p.fine * p.fine;  // the grid buffer stays below 2³² cells (the host checks)
+  for (uint jy = 0u; jy < p.width; ++jy) {
+    uint row = base + ((y1 + jy) % p.fine) * p.fine;
+    for (uint jx = 0u; jx < p.width; ++jx) {
+      precise real v = ky[jy] * kx[jx];
+      int64_t q = int64_t(roundEven(ldexp(v, p.scaleBits)));
+      if (q != 0L) atomicAdd(grid[row + (x1 + jx) % p.fine], q);
+    }
+  }
+}

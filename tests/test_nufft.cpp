@@ -1,0 +1,144 @@
+// The NUFFT path (docs/nufft.md) against the fp64 direct sum over every frequency of the grid: max |S − S_ref|
+// ≤ 10ε for fp32 (ε ≥ 1e-6) and fp64 (ε ≥ 1e-12), on random and jittered points and the hard cases (a point at
+// 1 − 2⁻³², every point on one spot, points on fine-grid nodes, a regular grid's aliases; the outermost
+// frequencies ±K/2 are part of every comparison); its statistics against the direct path's; reruns and
+// batching bit for bit. Labels gpu and hard.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <random>
+
+#include "gpu_fixture.h"
+#include "samplers/cpu_samplers.h"
+#include "spectrum/check.h"
+#include "spectrum/gpu_spectrum.h"
+#include "spectrum/nufft.h"
+#include "spectrum/reference.h"
+
+namespace stochspec {
+namespace {
+
+struct Mode {
+  Precision precision;
+  double tolerance;
+};
+
+std::string modeName(const ::testing::TestParamInfo<Mode>& info) {
+  const int digits = int(std::lround(-std::log10(info.param.tolerance)));
+  return std::string(info.param.precision == Precision::fp64 ? "fp64" : "fp32") + "_eps1e" + std::to_string(digits);
+}
+
+PointSet randomPoints(int n, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  PointSet p;
+  p.n = n, p.realizations = 1;
+  for (int i = 0; i < 2 * n; ++i) p.xy.push_back(std::uint32_t(rng()));
+  return p;
+}
+
+PointSet pointsOf(std::vector<std::uint32_t> xy) {
+  PointSet p;
+  p.n = int(xy.size() / 2), p.realizations = 1, p.xy = std::move(xy);
+  return p;
+}
+
+class Nufft : public GpuTest, public ::testing::WithParamInterface<Mode> {
+ protected:
+  SpectrumOptions options(int k, int m) const {
+    SpectrumOptions o;
+    o.k = k, o.realizations = m, o.precision = GetParam().precision;
+    o.method = Method::nufft, o.tolerance = GetParam().tolerance;
+    return o;
+  }
+  // max |S − S_ref| over the whole K×K grid of realization 0 (M = 1: the mean is S).
+  double maxError(const PointSet& set, int k) const {
+    const SpectrumResult r = computeSpectrumOfPoints(*ctx_, set, options(k, 1));
+    EXPECT_EQ(r.method, Method::nufft);
+    const std::vector<std::complex<double>> ref = referenceSpectrum(set, 0, k);
+    double worst = 0;
+    const int half = k / 2;
+    for (int y = 0; y < k; ++y)
+      for (int x = 0; x < k; ++x) {
+        const std::size_t i = r.stats.index(x - half, y - half);
+        const std::complex<double> s(r.stats.meanRe[i], r.stats.meanIm[i]);
+        worst = std::max(worst, std::abs(s - ref[std::size_t(y) * k + x]));
+      }
+    return worst;
+  }
+  double bound() const { return 10 * GetParam().tolerance; }
+};
+
+TEST_P(Nufft, RandomPointsEveryFrequency) {
+  for (int n : {1, 16, 1000})
+    for (int k : {64, 128}) EXPECT_LE(maxError(randomPoints(n, std::uint32_t(n + k)), k), bound()) << n << " " << k;
+}
+
+TEST_P(Nufft, JitteredPointsEveryFrequency) {
+  const PointSet set = generatePoints(makeRun("jitter", 1024, 3), 0, 1);
+  EXPECT_LE(maxError(set, 128), bound());
+}
+
+TEST_P(Nufft, HardCases) {
+  // The wrap: x = 1 − 2⁻³² (the largest coordinate) and y = 0, next to a point at the origin.
+  EXPECT_LE(maxError(pointsOf({0xffffffffu, 0u, 0u, 0xffffffffu, 0u, 0u}), 64), bound()) << "wrap";
+  // Every point on one spot: |S| = 1 everywhere, the largest grid values.
+  EXPECT_LE(maxError(pointsOf(std::vector<std::uint32_t>(2000, 0x9e3779b9u)), 64), bound()) << "one spot";
+  // Points exactly on fine-grid nodes (nf = 2K = 128: multiples of 2³²/128), s = 0 in the kernel.
+  std::vector<std::uint32_t> nodes;
+  for (std::uint32_t i = 0; i < 40; ++i) nodes.insert(nodes.end(), {i * 3u << 25, (i * 7u + 5u) << 25});
+  EXPECT_LE(maxError(pointsOf(nodes), 64), bound()) << "fine-grid nodes";
+  // A regular 16×16 grid: |S| = 1 at its aliases (±16, ±32 on K = 64), 0 between.
+  EXPECT_LE(maxError(generatePoints(makeRun("grid", 256, 1), 0, 1), 64), bound()) << "grid aliases";
+}
+
+TEST_P(Nufft, StatisticsMatchDirectAndRerunsAreBitwise) {
+  const SamplerRun run = makeRun("jitter", 256, 9);
+  const int k = 64, m = 6;
+  SpectrumOptions direct = options(k, m);
+  direct.method = Method::direct, direct.precision = Precision::fp64;
+  const SpectrumStats ref = computeSpectrum(*ctx_, run, direct).stats;
+  const SpectrumResult a = computeSpectrum(*ctx_, run, options(k, m));
+  SpectrumOptions one = options(k, m);
+  one.batch = 1;
+  const SpectrumResult b = computeSpectrum(*ctx_, run, one);
+  double meanTol = 0, momentTol = 0;
+  nufftCheckTolerances(GetParam().tolerance, run.n, meanTol, momentTol);
+  for (std::size_t i = 0; i < ref.meanRe.size(); ++i) {
+    ASSERT_LE(std::hypot(a.stats.meanRe[i] - ref.meanRe[i], a.stats.meanIm[i] - ref.meanIm[i]), meanTol) << i;
+    ASSERT_LE(std::abs(a.stats.periodogram[i] - ref.periodogram[i]) / std::max(1.0, ref.periodogram[i]), momentTol);
+    ASSERT_LE(std::abs(a.stats.variance[i] - ref.variance[i]) / std::max(1.0, ref.variance[i]), momentTol);
+    ASSERT_GE(a.stats.variance[i], 0.0) << i;
+  }
+  // The in-run check passes with the NUFFT's tolerances.
+  EXPECT_TRUE(checkAgainstCpu(run, options(k, m), a).passed);
+  // Batching (one realization per submission) and a rerun change nothing, bit for bit.
+  EXPECT_EQ(a.state.values, b.state.values);
+  EXPECT_EQ(a.state.values, computeSpectrum(*ctx_, run, options(k, m)).state.values);
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, Nufft,
+                         ::testing::Values(Mode{Precision::exact32acc64, 1e-2}, Mode{Precision::exact32acc64, 1e-4},
+                                           Mode{Precision::exact32acc64, 1e-6}, Mode{Precision::fp64, 1e-9},
+                                           Mode{Precision::fp64, 1e-12}),
+                         modeName);
+
+// fp32 statistics (exact32) through the NUFFT: the same spectra, rounded to fp32 for the Welford state.
+TEST_F(GpuTest, NufftExact32Statistics) {
+  const PointSet set = randomPoints(500, 4);
+  SpectrumOptions o;
+  o.k = 64, o.precision = Precision::exact32, o.method = Method::nufft, o.tolerance = 1e-5;
+  const SpectrumStats s = computeSpectrumOfPoints(*ctx_, set, o).stats;
+  const auto ref = referenceSpectrum(set, 0, 64);
+  double worst = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const std::size_t i = s.index(x - 32, y - 32);
+      worst = std::max(worst, std::abs(std::complex<double>(s.meanRe[i], s.meanIm[i]) - ref[std::size_t(y) * 64 + x]));
+    }
+  EXPECT_LE(worst, 1e-4);
+}
+
+}  // namespace
+}  // namespace stochspec
