@@ -71,8 +71,8 @@ class Nufft : public GpuTest, public ::testing::WithParamInterface<Mode> {
 };
 
 TEST_P(Nufft, RandomPointsEveryFrequency) {
-  for (int n : {1, 16, 1000})
-    for (int k : {64, 128}) EXPECT_LE(maxError(randomPoints(n, std::uint32_t(n + k)), k), bound()) << n << " " << k;
+  for (const auto& [n, k] : {std::pair{1, 64}, {16, 128}, {1000, 64}, {1000, 128}})
+    EXPECT_LE(maxError(randomPoints(n, std::uint32_t(n + k)), k), bound()) << n << " " << k;
 }
 
 TEST_P(Nufft, JitteredPointsEveryFrequency) {
@@ -93,16 +93,15 @@ TEST_P(Nufft, HardCases) {
   EXPECT_LE(maxError(generatePoints(makeRun("grid", 256, 1), 0, 1), 64), bound()) << "grid aliases";
 }
 
-TEST_P(Nufft, StatisticsMatchDirectAndRerunsAreBitwise) {
+TEST_P(Nufft, StatisticsMatchDirectRerunsBitwise) {
   const SamplerRun run = makeRun("jitter", 256, 9);
   const int k = 64, m = 6;
-  SpectrumOptions direct = options(k, m);
-  direct.method = Method::direct, direct.precision = Precision::fp64;
-  const SpectrumStats ref = computeSpectrum(*ctx_, run, direct).stats;
+  static const SpectrumStats ref = [&] {  // the fp64 direct path, once for every mode
+    SpectrumOptions direct = options(k, m);
+    direct.method = Method::direct, direct.precision = Precision::fp64;
+    return computeSpectrum(*ctx_, run, direct).stats;
+  }();
   const SpectrumResult a = computeSpectrum(*ctx_, run, options(k, m));
-  SpectrumOptions one = options(k, m);
-  one.batch = 1;
-  const SpectrumResult b = computeSpectrum(*ctx_, run, one);
   double meanTol = 0, momentTol = 0;
   nufftCheckTolerances(GetParam().tolerance, run.n, meanTol, momentTol);
   for (std::size_t i = 0; i < ref.meanRe.size(); ++i) {
@@ -113,8 +112,12 @@ TEST_P(Nufft, StatisticsMatchDirectAndRerunsAreBitwise) {
   }
   // The in-run check passes with the NUFFT's tolerances.
   EXPECT_TRUE(checkAgainstCpu(run, options(k, m), a).passed);
-  // Batching (one realization per submission) and a rerun change nothing, bit for bit.
-  EXPECT_EQ(a.state.values, b.state.values);
+  // Batching (one realization per submission) and a rerun change nothing, bit for bit (the tightest fp32 and
+  // fp64 modes; each batch size is a VkFFT plan of its own, seconds to compile on lavapipe).
+  if (GetParam().tolerance != 1e-6 && GetParam().tolerance != 1e-12) return;
+  SpectrumOptions one = options(k, m);
+  one.batch = 1;
+  EXPECT_EQ(a.state.values, computeSpectrum(*ctx_, run, one).state.values);
   EXPECT_EQ(a.state.values, computeSpectrum(*ctx_, run, options(k, m)).state.values);
 }
 

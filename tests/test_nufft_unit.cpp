@@ -18,11 +18,11 @@ namespace {
 
 TEST(NufftPlan, WidthShapeAndGridFromTolerance) {
   const NufftPlan p = makeNufftPlan(1e-6, 64, 100, false);
-  EXPECT_EQ(p.width, 7);
-  EXPECT_DOUBLE_EQ(p.beta, 2.30 * 7);
+  EXPECT_EQ(p.width, 8);  // FINUFFT's 7, plus one (nufft.h)
+  EXPECT_DOUBLE_EQ(p.beta, 2.30 * 8);
   EXPECT_EQ(p.fine, 128);
-  EXPECT_EQ(makeNufftPlan(1e-12, 64, 100, true).width, 13);
-  EXPECT_EQ(makeNufftPlan(1e-2, 64, 100, false).width, 3);
+  EXPECT_EQ(makeNufftPlan(1e-12, 64, 100, true).width, 14);
+  EXPECT_EQ(makeNufftPlan(1e-2, 64, 100, false).width, 4);
   EXPECT_EQ(p.scaleBits, 61 - 7);  // N = 100 < 2⁷
   EXPECT_EQ(makeNufftPlan(1e-6, 64, 1, false).scaleBits, 61);
 }

@@ -6,6 +6,7 @@
 #include <complex>
 #include <cstdio>
 #include <ctime>
+#include <map>
 #include <optional>
 
 #include "common/rng.h"
@@ -223,24 +224,64 @@ std::vector<HardCaseResult> benchHardCases(vk::Context& ctx, Precision precision
   return out;
 }
 
+// One bench row's configuration: a direct precision mode, or a NUFFT at a tolerance (fp32 kernel and FFT with
+// exact32-acc64 statistics, or everything fp64).
+namespace {
+struct BenchMode {
+  Precision precision;
+  Method method = Method::direct;
+  double tolerance = 0;
+  std::string name() const {
+    if (method == Method::direct) return precisionName(precision);
+    char t[16];
+    std::snprintf(t, sizeof t, "%.0e", tolerance);
+    return std::string(precision == Precision::fp64 ? "nufft64-" : "nufft32-") + t;
+  }
+};
+
+// The direct modes, then (not with --quick) the NUFFT at ε ∈ {1e-2, 1e-4, 1e-6} in fp32 and {1e-9, 1e-12} in fp64.
+std::vector<BenchMode> benchModes(bool quick) {
+  std::vector<BenchMode> modes;
+  for (Precision p : kPrecisions) modes.push_back({p});
+  if (quick) return modes;
+  for (double eps : {1e-2, 1e-4, 1e-6}) modes.push_back({Precision::exact32acc64, Method::nufft, eps});
+  for (double eps : {1e-9, 1e-12}) modes.push_back({Precision::fp64, Method::nufft, eps});
+  return modes;
+}
+}  // namespace
+
 nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
   const double peak = measurePeakGflops(ctx);
   std::fprintf(stderr, "stochspec: bench: device peak %.1f GFLOP/s (fma_peak)\n", peak);
   nlohmann::json rows = nlohmann::json::array();
-  for (const BenchWorkload& w : benchWorkloads(options.quick)) {
+  std::vector<BenchWorkload> workloads = benchWorkloads(options.quick);
+  // W4 (docs/nufft.md): N = 65 536, where the NUFFT pays; of the direct modes only exact32 runs there (the others
+  // take seconds per realization on lavapipe).
+  if (!options.quick) workloads.push_back({"W4", 65536, 4});
+  for (const BenchWorkload& w : workloads) {
     SamplerRun run{parseSamplerKey("random"), w.n, options.seed};
     std::optional<Reference> ref;
-    for (Precision precision : kPrecisions) {
+    for (const BenchMode& bm : benchModes(options.quick)) {
+      const Precision precision = bm.precision;
+      const std::string modeName = bm.name();
       if (needsFloat64(precision) && !ctx.info.float64) {
-        rows.push_back({{"name", std::string("spectrum/") + precisionName(precision) + "/" + w.name},
+        rows.push_back({{"name", "spectrum/" + modeName + "/" + w.name},
                         {"status", "unsupported"},
                         {"reason", "device lacks shaderFloat64"}});
+        continue;
+      }
+      if (w.name == "W4" && bm.method == Method::direct && precision != Precision::exact32) {
+        rows.push_back({{"name", "spectrum/" + modeName + "/" + w.name},
+                        {"status", "skipped"},
+                        {"reason", "W4 runs only exact32 of the direct modes (seconds per realization)"}});
         continue;
       }
       SpectrumOptions o;
       o.k = options.k;
       o.realizations = w.realizations;
       o.precision = precision;
+      o.method = bm.method;
+      o.tolerance = bm.tolerance;
       o.keepAllPoints = !ref;
       {  // warm-up: pipelines compiled, caches filled
         SpectrumOptions warm = o;
@@ -275,13 +316,19 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
       // product does, which gets each ±ωx pair from one pair of real × complex sums (half the nominal).
       const double gflops = 8.0 * w.n * (k2 / 2) / (ms * 1e6);
       const double executedGflops = outerProductFlops(w.n, options.k) / (ms * 1e6);
-      rows.push_back({{"name", std::string("spectrum/") + precisionName(precision) + "/" + w.name},
+      const bool nufft = bm.method == Method::nufft;
+      rows.push_back({{"name", "spectrum/" + modeName + "/" + w.name},
                       {"status", "ok"},
                       {"run_type", "iteration"},
                       {"iterations", options.repetitions},
                       {"real_time", ms},
                       {"time_unit", "ms"},
-                      {"mode", precisionName(precision)},
+                      {"mode", modeName},
+                      {"method", methodName(bm.method)},
+                      {"tolerance", nufft ? bm.tolerance : 0.0},
+                      {"nufft_width", nufft ? last.nufft.width : 0},
+                      {"nufft_fine_grid", nufft ? last.nufft.fine : 0},
+                      {"stage_ms", last.gpuMs},
                       {"workload", w.name},
                       {"n", w.n},
                       {"realizations", w.realizations},
@@ -289,10 +336,11 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
                       {"time_per_realization_ms", ms},
                       {"time_per_realization_ms_all", times},
                       {"throughput_terms_per_s", w.n * k2 / (ms * 1e-3)},
-                      {"gflops", gflops},
-                      {"peak_fraction", peak > 0 ? gflops / peak : 0.0},
-                      {"executed_gflops", executedGflops},
-                      {"executed_peak_fraction", peak > 0 ? executedGflops / peak : 0.0},
+                      // The NUFFT executes no outer product: its flop columns are 0.
+                      {"gflops", nufft ? 0.0 : gflops},
+                      {"peak_fraction", peak > 0 && !nufft ? gflops / peak : 0.0},
+                      {"executed_gflops", nufft ? 0.0 : executedGflops},
+                      {"executed_peak_fraction", peak > 0 && !nufft ? executedGflops / peak : 0.0},
                       {"max_error", mean.max},
                       {"rms_error", mean.rms()},
                       {"worst_frequency", mean.worst},
@@ -304,8 +352,8 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
                       {"variance_worst_frequency", variance.worst},
                       {"error_frequencies", ref->omegas.size()},
                       {"device", ctx.info.name}});
-      std::fprintf(stderr, "stochspec: bench: %-14s %s  %8.2f ms/realization  max error %.2e\n",
-                   precisionName(precision), w.name.c_str(), ms, mean.max);
+      std::fprintf(stderr, "stochspec: bench: %-20s %s  %8.2f ms/realization  max error %.2e\n", modeName.c_str(),
+                   w.name.c_str(), ms, mean.max);
     }
   }
   const nlohmann::json sharding = benchSharding(ctx, options, benchWorkloads(options.quick).back());
@@ -370,6 +418,26 @@ std::string benchMarkdown(const nlohmann::json& bench) {
                   r["variance_rms_rel_error"].get<double>());
     md += line;
   }
+  // Each NUFFT row against exact32 direct on the same workload, measured in the same run.
+  std::map<std::string, double> exact32;
+  for (const auto& r : bench["benchmarks"])
+    if (r["status"] == "ok" && r["mode"] == "exact32")
+      exact32[r["workload"].get<std::string>()] = r["time_per_realization_ms"].get<double>();
+  std::string nufftRows;
+  for (const auto& r : bench["benchmarks"]) {
+    if (r["status"] != "ok" || r.value("method", "direct") != "nufft") continue;
+    const std::string w = r["workload"].get<std::string>();
+    if (!exact32.count(w)) continue;
+    const double ms = r["time_per_realization_ms"].get<double>();
+    std::snprintf(line, sizeof line, "| %s | %s | %d | %d | %.2f | %.2f | %.2f× |\n", w.c_str(),
+                  r["mode"].get<std::string>().c_str(), r["nufft_width"].get<int>(),
+                  r["nufft_fine_grid"].get<int>(), ms, exact32[w], exact32[w] / ms);
+    nufftRows += line;
+  }
+  if (!nufftRows.empty())
+    md += "\n## NUFFT against exact32 direct (same run; docs/nufft.md)\n\n| workload | mode | kernel width | fine "
+          "grid | ms / realization | exact32 ms | exact32 / NUFFT |\n|---|---|---|---|---|---|---|\n" +
+          nufftRows;
   const auto& sh = bench["sharding"];
   std::snprintf(line, sizeof line,
                 "\n## Sharding overhead\n\n%s (N = %d, M = %d, exact32-acc64) as %d shards one after another on this "

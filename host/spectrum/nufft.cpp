@@ -99,7 +99,25 @@ std::vector<std::int64_t> spread(const NufftPlan& plan, const std::uint32_t* xy,
   return grid;
 }
 
+// The Fourier transform of the kernel the device spreads with (the piecewise polynomial, not the ES kernel it
+// approximates), so that the fit's error does not reach the deconvolution: Σ_j ∫₀¹ p_j(2s − 1) cos(2π ω d / nf)
+// ds with d = j + s − w/2, Gauss–Legendre in fp64 (the polynomial is of degree ≤ 24; the cosine is smooth).
+double polynomialKernelFourier(const NufftPlan& plan, double omega) {
+  static std::vector<double> x, w;
+  if (x.empty()) gaussLegendre(48, x, w);
+  double sum = 0;
+  for (int j = 0; j < plan.width; ++j)
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double s = (x[i] + 1) / 2, d = j + s - plan.width / 2.0;
+      sum += w[i] / 2 * horner(&plan.coef[std::size_t(j) * (plan.degree + 1)], plan.degree, x[i]) *
+             std::cos(2 * std::numbers::pi * omega * d / plan.fine);
+    }
+  return sum;
+}
+
 }  // namespace
+
+int nufftWidth(double tolerance) { return std::min(16, int(std::ceil(std::log10(1 / tolerance))) + 2); }
 
 const char* methodName(Method m) {
   switch (m) {
@@ -141,7 +159,7 @@ NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64) {
   if (k < 2 || k % 2) throw Error(Exit::usage, "the NUFFT needs an even grid K");
   NufftPlan plan;
   plan.tolerance = tolerance, plan.fp64 = fp64, plan.k = k;
-  plan.width = std::min(16, int(std::ceil(std::log10(1 / tolerance))) + 1);
+  plan.width = nufftWidth(tolerance);
   plan.beta = 2.30 * plan.width;
   plan.fine = std::max(2 * k, 2 * plan.width);
   plan.fine += plan.fine % 2;
@@ -165,7 +183,7 @@ NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64) {
   const int half = k / 2;
   plan.correction.resize(2 * std::size_t(half + 1));
   for (int w = 0; w <= half; ++w) {
-    const double phi = esKernelFourier(w, plan.width, plan.beta, plan.fine);
+    const double phi = polynomialKernelFourier(plan, w);
     plan.correction[std::size_t(w)] = 1 / (double(std::max(n, 1)) * phi);  // x: with 1/N
     plan.correction[std::size_t(half + 1 + w)] = 1 / phi;                  // y
   }
@@ -217,7 +235,7 @@ MethodChoice chooseMethod(Method asked, int n, int k, double tolerance, bool fp6
   if (asked != Method::automatic) return {asked, std::string("asked for (--method ") + methodName(asked) + ")"};
   const double half = k / 2 + 1;
   const double direct = kDirectNs * n * half * half;
-  const int width = std::min(16, int(std::ceil(std::log10(1 / tolerance))) + 1);
+  const int width = nufftWidth(tolerance);
   const double nf2 = 4.0 * k * k;
   const double nufft = kFftNs * nf2 * std::log2(nf2) + kGridNs * nf2 + kSpreadNs * n * width * width;
   char buf[200];

@@ -15,8 +15,12 @@ enum class Method { direct, nufft, automatic };
 const char* methodName(Method m);
 Method parseMethod(const std::string& name);  // throws Error(Exit::usage)
 
-// The kernel and grids for one tolerance ε and grid K, as FINUFFT chooses them for upsampling σ = 2:
-// w = ⌈log10(1/ε)⌉ + 1 (at most 16), β = 2.30·w, fine grid nf = 2K (at least 2w).
+// The kernel and grids for one tolerance ε and grid K, as FINUFFT chooses them for upsampling σ = 2 but one
+// cell wider: FINUFFT's w = ⌈log10(1/ε)⌉ + 1 is accurate to about ε in the relative ℓ2 norm, and on sets with
+// |S| = 1 everywhere (one spot, a grid's aliases) its largest error over the grid reached 15ε (fp64, ε = 1e-9,
+// tests/test_nufft.cpp), over the 10ε this path promises. So w = ⌈log10(1/ε)⌉ + 2 (at most 16), β = 2.30·w,
+// fine grid nf = 2K (at least 2w).
+int nufftWidth(double tolerance);
 struct NufftPlan {
   double tolerance = 1e-6;
   bool fp64 = false;  // kernel, fine grid and FFT in fp64 (else fp32)

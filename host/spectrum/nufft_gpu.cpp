@@ -119,6 +119,10 @@ void NufftSpectrum::warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const 
   vk::dispatch(impl_->ctx, cmd, impl_->spread, {&points, &impl_->coef, &impl_->grid}, &sp, 1);
   gpu::NufftConvertPush cp{};
   vk::dispatch(impl_->ctx, cmd, impl_->convert, {&impl_->grid, &impl_->fine}, &cp, 1);
+  // llvmpipe compiles a pipeline at its first dispatch: VkFFT's take seconds, which are not the spectrum's time.
+  vk::computeBarrier(cmd);
+  impl_->fft->record(cmd);
+  vk::computeBarrier(cmd);
   gpu::NufftDeconvolvePush dp{};
   vk::dispatch(impl_->ctx, cmd, impl_->deconvolve, {&impl_->fine, &impl_->correction, &spectrum}, &dp, 1);
   vk::computeBarrier(cmd);
