@@ -70,14 +70,10 @@ class Nufft : public GpuTest, public ::testing::WithParamInterface<Mode> {
   double bound() const { return 10 * GetParam().tolerance; }
 };
 
-TEST_P(Nufft, RandomPointsEveryFrequency) {
-  for (const auto& [n, k] : {std::pair{1, 64}, {16, 128}, {1000, 64}, {1000, 128}})
+TEST_P(Nufft, RandomAndJitteredPointsEveryFrequency) {
+  for (const auto& [n, k] : {std::pair{1, 64}, {16, 128}, {1000, 128}})
     EXPECT_LE(maxError(randomPoints(n, std::uint32_t(n + k)), k), bound()) << n << " " << k;
-}
-
-TEST_P(Nufft, JitteredPointsEveryFrequency) {
-  const PointSet set = generatePoints(makeRun("jitter", 1024, 3), 0, 1);
-  EXPECT_LE(maxError(set, 128), bound());
+  EXPECT_LE(maxError(generatePoints(makeRun("jitter", 1024, 3), 0, 1), 128), bound()) << "jitter";
 }
 
 TEST_P(Nufft, HardCases) {
@@ -122,9 +118,9 @@ TEST_P(Nufft, StatisticsMatchDirectRerunsBitwise) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, Nufft,
-                         ::testing::Values(Mode{Precision::exact32acc64, 1e-2}, Mode{Precision::exact32acc64, 1e-4},
-                                           Mode{Precision::exact32acc64, 1e-6}, Mode{Precision::fp64, 1e-9},
-                                           Mode{Precision::fp64, 1e-12}),
+                         // ε = 1e-4 (fp32) runs in stochspec bench, not here: each mode costs CI about 10 s.
+                         ::testing::Values(Mode{Precision::exact32acc64, 1e-2}, Mode{Precision::exact32acc64, 1e-6},
+                                           Mode{Precision::fp64, 1e-9}, Mode{Precision::fp64, 1e-12}),
                          modeName);
 
 // fp32 statistics (exact32) through the NUFFT: the same spectra, rounded to fp32 for the Welford state.

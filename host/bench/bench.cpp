@@ -430,14 +430,15 @@ std::string benchMarkdown(const nlohmann::json& bench) {
     if (!exact32.count(w)) continue;
     const double ms = r["time_per_realization_ms"].get<double>();
     std::snprintf(line, sizeof line, "| %s | %s | %d | %d | %.2f | %.2f | %.2f× |\n", w.c_str(),
-                  r["mode"].get<std::string>().c_str(), r["nufft_width"].get<int>(),
-                  r["nufft_fine_grid"].get<int>(), ms, exact32[w], exact32[w] / ms);
+                  r["mode"].get<std::string>().c_str(), r["nufft_width"].get<int>(), r["nufft_fine_grid"].get<int>(),
+                  ms, exact32[w], exact32[w] / ms);
     nufftRows += line;
   }
   if (!nufftRows.empty())
-    md += "\n## NUFFT against exact32 direct (same run; docs/nufft.md)\n\n| workload | mode | kernel width | fine "
-          "grid | ms / realization | exact32 ms | exact32 / NUFFT |\n|---|---|---|---|---|---|---|\n" +
-          nufftRows;
+    md +=
+        "\n## NUFFT against exact32 direct (same run; docs/nufft.md)\n\n| workload | mode | kernel width | fine "
+        "grid | ms / realization | exact32 ms | exact32 / NUFFT |\n|---|---|---|---|---|---|---|\n" +
+        nufftRows;
   const auto& sh = bench["sharding"];
   std::snprintf(line, sizeof line,
                 "\n## Sharding overhead\n\n%s (N = %d, M = %d, exact32-acc64) as %d shards one after another on this "

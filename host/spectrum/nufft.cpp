@@ -225,10 +225,12 @@ std::vector<double> nufftSpectrumCpu(const NufftPlan& plan, const std::uint32_t*
   return out;
 }
 
-// Calibrated on lavapipe, 2-core AMD EPYC (docs/nufft.md): per-realization time ≈ direct: kDirect·N·(K/2+1)²;
-// NUFFT: kFft·nf² log2(nf²) + kGrid·nf² + kSpread·N·w², all in ns.
+// Calibrated on lavapipe (llvmpipe, Mesa 22.3.6) on the 2-core AMD EPYC, from one run of W3 and W4 at K = 512
+// per stage (docs/nufft.md): exact32 direct 2.8 ns per term N·(K/2 + 1)²; VkFFT fp32 21 ns per nf²·log2(nf²);
+// convert, deconvolve and accumulate 70 ns per fine cell; spreading 120 ns per kernel cell N·w² (int64 atomics).
+// The same constants serve fp64, whose direct and NUFFT paths are both slower.
 namespace {
-constexpr double kDirectNs = 0.05, kFftNs = 0.5, kGridNs = 2.0, kSpreadNs = 5.0;
+constexpr double kDirectNs = 2.8, kFftNs = 21, kGridNs = 70, kSpreadNs = 120;
 }
 
 MethodChoice chooseMethod(Method asked, int n, int k, double tolerance, bool fp64) {

@@ -51,9 +51,8 @@ std::vector<std::int64_t> spreadCpu(const NufftPlan& plan, const std::uint32_t* 
 // For tests at small K.
 std::vector<double> nufftSpectrumCpu(const NufftPlan& plan, const std::uint32_t* xy, int n);
 
-// auto: the cheaper of the two by a cost model in units of the direct path's multiply–adds, calibrated on
-// lavapipe (docs/nufft.md): direct N·(K/2 + 1)², NUFFT kFftCost·nf² log2 nf + kSpreadCost·N·w². `why` says
-// which and why.
+// auto: the cheaper of the two by a cost model calibrated on lavapipe (docs/nufft.md): direct a·N·(K/2 + 1)²,
+// NUFFT b·nf² log2(nf²) + c·nf² + d·N·w². `why` states both estimates.
 struct MethodChoice {
   Method method = Method::direct;
   std::string why;
