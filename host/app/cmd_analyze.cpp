@@ -31,8 +31,12 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
   addOutOption(cmd, out, "Output folder")->capture_default_str();
   cmd->add_option("--stem", *stem, "Output file name without extension (default: the first file's)")
       ->check(nonEmptyPath("the output stem"));
+  auto method = std::make_shared<MethodOptions>();
+  addMethodOptions(cmd, method);
   return [=, &global] {
     validateGrid(*k, 1);
+    SpectrumOptions methodOnly;
+    applyMethodOptions(*method, methodOnly);
     const PointFormat requested = parsePointFormat(*format);
     const std::vector<std::filesystem::path> paths(files->begin(), files->end());
     SpectrumOutputs outputs;
@@ -67,11 +71,15 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
       SpectrumOptions options;
       options.k = int(*k);
       options.realizations = points.realizations;
+      options.method = methodOnly.method, options.tolerance = methodOnly.tolerance;
       Progress progress(outputs.stem);
       options.progress = [&progress](int done, int total) { progress.update(done, total); };
       const SpectrumResult result = computeSpectrumOfPoints(ctx, points, options);
       // A fixed seed: every analysis of the same points checks the same frequencies.
-      const CheckResult check = checkStatistics(points, 1, options.k, result.stats);
+      double meanTolerance = kMeanTolerance, momentTolerance = kMomentTolerance;
+      if (result.method == Method::nufft)
+        nufftCheckTolerances(options.tolerance, points.n, meanTolerance, momentTolerance);
+      const CheckResult check = checkStatistics(points, 1, options.k, result.stats, meanTolerance, momentTolerance);
       const nlohmann::json manifest = writeSpectrumOutputs({ctx.info}, ctx.timestamps, outputs, options, result, check);
       return manifest["check"]["passed"].get<bool>() ? 0 : int(Exit::checkFailed);
     });

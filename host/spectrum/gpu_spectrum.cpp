@@ -122,11 +122,12 @@ struct SpectrumAccumulator::Impl {
                                            : std::min(limit / std::max({tableBytes, pointBytes, spectrumBytes}),
                                                       texelLimit / tableBytes);
     if (method == Method::nufft) {
-      // The fine grids (int64 fixed point, complex) may use the device's whole storage-buffer range.
+      // The fine grids (int64 fixed point, complex) and the state may use the device's whole storage-buffer range
+      // (K = 2048 needs 67 MB of fp64 state).
       const std::uint64_t range = ctx.properties.limits.maxStorageBufferRange;
       const std::uint64_t fineBytes = std::max<std::uint64_t>(NufftSpectrum::bytesPerRealization(plan),
                                                               std::uint64_t(plan.fine) * std::uint64_t(plan.fine) * 8);
-      fit = stateBytes > limit ? 0 : std::min(limit / std::max(pointBytes, spectrumBytes), range / fineBytes);
+      fit = stateBytes > range ? 0 : std::min(range / std::max(pointBytes, spectrumBytes), range / fineBytes);
     }
     batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
     if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
