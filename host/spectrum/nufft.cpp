@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <numbers>
 
 #include "common/error.h"
@@ -115,6 +116,12 @@ double polynomialKernelFourier(const NufftPlan& plan, double omega) {
   return sum;
 }
 
+std::string shortNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 }  // namespace
 
 int nufftWidth(double tolerance) { return std::min(16, int(std::ceil(std::log10(1 / tolerance))) + 2); }
@@ -153,7 +160,7 @@ double esKernelFourier(double omega, int width, double beta, int fine) {
 NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64) {
   const double lowest = fp64 ? kNufftMinTolerance64 : kNufftMinTolerance32;
   if (!(tolerance >= lowest && tolerance <= 0.1))
-    throw Error(Exit::usage, "--tolerance " + std::to_string(tolerance) + " is outside [" +
+    throw Error(Exit::usage, "--tolerance " + shortNumber(tolerance) + " is outside [" +
                                  (fp64 ? std::string("1e-12") : std::string("1e-6")) + ", 0.1] for the " +
                                  (fp64 ? "fp64" : "fp32 (use --precision fp64 below 1e-6)") + " NUFFT");
   if (k < 2 || k % 2) throw Error(Exit::usage, "the NUFFT needs an even grid K");
