@@ -97,6 +97,17 @@ TEST_F(CrossPath, SpectraAreTheSameInEveryAccurateMode) {
   }
 }
 
+// The NUFFT path too: its spreading is int64 fixed point, and VkFFT's butterflies and the deconvolution come out
+// the same under every code path (measured, not assumed: docs/determinism.md).
+TEST_F(CrossPath, NufftSpectraAreTheSame) {
+  for (const char* mode : {"exact32-acc64 --tolerance 1e-6", "fp64 --tolerance 1e-12"}) {
+    SCOPED_TRACE(mode);
+    expectSameBytesOnEveryPath(std::string("spectrum -s random -n 1000 -m 3 -r 64 --method nufft --keep-state "
+                                           "--checkpoint-seconds 0 --precision ") +
+                               mode + " --out {out}");
+  }
+}
+
 TEST_F(CrossPath, IntegrationEstimatesAreTheSame) {
   for (const char* integrand : {"gauss", "zoneplate", "I"}) {
     SCOPED_TRACE(integrand);
