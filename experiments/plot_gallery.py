@@ -111,7 +111,7 @@ def main():
         bar.ax.tick_params(labelsize=7)
         bar.set_label("log10 " + title.split("  ")[-1].split(",")[0], fontsize=7)
 
-    plot_radial.save_figure(fig, args.out, 100, fail)
+    plot_radial.save_figure(fig, args.out, 80, fail)
 
 
 if __name__ == "__main__":

@@ -7,11 +7,13 @@ Writes beside SUMMARY_JSON:
   sheet.png       the renders (renders/*.npy, linear RGB float32 H×W×3) in a grid, rows = spp, columns =
                   strategies, each clamped to [0, 1], sRGB-encoded and labelled with strategy, spp and MSE.
   error.png       the same grid of per-pixel errors |render - reference| (mean over R, G, B, linear) on one log
-                  colour scale with its colour bar, where the summary names the reference's image.
+                  colour scale (three decades below the sheet's largest errors) with its colour bar, where the
+                  summary names the reference's image.
   error_time.png  MSE against render time (log-log), one line per strategy, one marker per spp.
 """
 
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -58,11 +60,20 @@ def load_image(path):
     return img.astype(np.float64)
 
 
-# The error maps' log10 range: a tenth of a percent of full scale to full scale.
-ERROR_LO, ERROR_HI = -3.0, 0.0
+# The error maps span three decades below the sheet's largest errors (its 99.5th percentile, rounded up to a
+# decade): scenes with bright lights have errors far above 1 in linear radiance.
+ERROR_DECADES = 3
+
+
+def error_range(rows, base, reference):
+    top = max(np.percentile(np.abs(load_image(base / r["image"]) - reference).mean(axis=2), 99.5) for r in rows)
+    hi = math.ceil(math.log10(max(top, 1e-12)))
+    return hi - ERROR_DECADES, hi
 
 
 def sheet(summary, rows, base, out, reference=None):
+    if reference is not None:
+        error_lo, error_hi = error_range(rows, base, reference)
     strategies = list(dict.fromkeys(r["strategy"] for r in rows))
     spps = sorted({int(r["spp"]) for r in rows})
     cell = {(r["strategy"], int(r["spp"])): r for r in rows}
@@ -84,8 +95,8 @@ def sheet(summary, rows, base, out, reference=None):
                 if img.shape != reference.shape:
                     fail(f"{base / r['image']}: {img.shape} differs from the reference's {reference.shape}")
                 error = np.abs(img - reference).mean(axis=2)
-                mesh = ax.imshow(np.log10(np.maximum(error, 10.0**ERROR_LO)), cmap="magma", vmin=ERROR_LO,
-                                 vmax=ERROR_HI, interpolation="nearest")
+                mesh = ax.imshow(np.log10(np.maximum(error, 10.0**error_lo)), cmap="magma", vmin=error_lo,
+                                 vmax=error_hi, interpolation="nearest")
             mse = r.get("mse")
             mse_text = f"MSE {mse:.2e}" if mse is not None and mse >= 0 else "MSE -"
             ax.set_title(f"{key}, {spp} spp\n{mse_text}", fontsize=7)
@@ -95,7 +106,7 @@ def sheet(summary, rows, base, out, reference=None):
     fig.tight_layout(rect=(0, 0.035, 0.93 if reference is not None else 1, 0.985))
     if reference is not None:
         bar = fig.colorbar(mesh, cax=fig.add_axes((0.945, 0.1, 0.012, 0.8)), extend="both",
-                           ticks=np.arange(ERROR_LO, ERROR_HI + 0.5))
+                           ticks=np.arange(error_lo, error_hi + 0.5))
         bar.set_label("log10 |render − reference| (linear RGB, mean of channels)", fontsize=7)
         bar.ax.tick_params(labelsize=7)
     save(fig, out, 110)

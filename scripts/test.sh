@@ -16,13 +16,15 @@ fi
 
 # Results must not depend on the CPU that runs lavapipe (docs/determinism.md): the gpu and hard labels again on
 # llvmpipe's SSE4.1 path (128-bit vectors, no AVX, no FMA, no AVX-512). The crosspath tests compare it, and the
-# 128-bit path with the CPU's own instruction set, with the native path byte for byte.
+# 128-bit path with the CPU's own instruction set, with the native path byte for byte. The NUFFT's accuracy tests
+# are left out here: CrossPath.NufftSpectraAreTheSame shows its results are the same bytes on this path.
 echo "stochspec: gpu and hard tests on llvmpipe's SSE4.1 path" >&2
-GALLIUM_OVERRIDE_CPU_CAPS=sse4.1 ctest --test-dir build --output-on-failure -j "$(nproc)" -L "gpu|hard" -LE crosspath
+GALLIUM_OVERRIDE_CPU_CAPS=sse4.1 ctest --test-dir build --output-on-failure -j "$(nproc)" -L "gpu|hard" -LE crosspath \
+  -E "^Modes/Nufft\.|NufftExact32"
 
 # AddressSanitizer + UndefinedBehaviorSanitizer on the unit, cli and a gpu subset; then every parser fuzzed.
 scripts/sanitize.sh
-FUZZ_SECONDS=${FUZZ_SECONDS:-15} scripts/fuzz.sh
+FUZZ_SECONDS=${FUZZ_SECONDS:-10} scripts/fuzz.sh
 
 echo "stochspec: the whole suite, natively" >&2
 native

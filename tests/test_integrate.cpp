@@ -6,12 +6,12 @@
 #include <numbers>
 #include <numeric>
 
+#include "common/quadrature.h"
 #include "common/rng.h"
 #include "integrate/convergence.h"
 #include "integrate/gpu_integrate.h"
 #include "integrate/integrands.h"
 #include "integrate/predict.h"
-#include "integrate/quadrature.h"
 #include "samplers/cpu_samplers.h"
 
 namespace stochspec {

@@ -61,20 +61,6 @@ nlohmann::json methodJson(const SpectrumOptions& options, const SpectrumResult& 
   return j;
 }
 
-nlohmann::json checkJson(const CheckResult& check) {
-  return {{"passed", check.passed},
-          {"points_max_diff", check.pointsMaxDiff},
-          {"frequencies", check.frequencies},
-          {"mean_max_abs_error", check.meanMaxError},
-          {"periodogram_max_rel_error", check.periodogramMaxError},
-          {"variance_max_rel_error", check.varianceMaxError},
-          {"mean_tolerance", check.meanTolerance},
-          {"moment_tolerance", check.momentTolerance},
-          {"worst_frequency", check.worstFrequency},
-          {"failures", check.failures},
-          {"skipped", check.skipped}};
-}
-
 std::string checkpointPath(const SpectrumJob& job) {
   const std::string stem = job.shard.given ? shardStem(job.stem, job.shard) : job.stem;
   return (job.outDir / (stem + ".checkpoint.state")).string();
@@ -186,7 +172,7 @@ nlohmann::json writeSpectrumOutputs(const std::vector<vk::DeviceInfo>& devices, 
                              {"spectrum_ms_per_realization", spectrumMs / m},
                              {"wall_ms", result.wallMs},
                              {"source", timestamps ? "timestamps" : "unavailable"}}},
-                           {"check", checkJson(check)},
+                           {"check", checkResultJson(check)},
                            {"outputs", {{"exr", out.stem + ".exr"}, {"radial_csv", out.stem + ".radial.csv"}}}};
   fields.update(out.extra);
   nlohmann::json manifest = provenanceJson(devices.size() == 1 ? &devices[0] : nullptr, fields);
@@ -311,7 +297,7 @@ nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const Sp
     manifest["devices"] = partsJson;
     manifest["batch"] = whole.batch;
     manifest["timings"] = {{"gpu_ms", whole.gpuMs}, {"spectrum_ms", whole.spectrumMs()}, {"wall_ms", whole.wallMs}};
-    manifest["check"] = checkJson(check);
+    manifest["check"] = checkResultJson(check);
     const std::string path = (job.outDir / (shardStem(job.stem, job.shard) + ".state")).string();
     writeStateFile(path, {manifest, whole.state});
     std::fprintf(stderr, "stochspec: %s: realizations [%d, %d) of %d; check %s\n", path.c_str(), range.first,

@@ -8,8 +8,8 @@
 #include <numbers>
 
 #include "common/error.h"
+#include "common/quadrature.h"
 #include "common/rng.h"
-#include "integrate/quadrature.h"
 
 namespace stochspec {
 namespace {

@@ -15,6 +15,7 @@
 
 #include "common/error.h"
 #include "io/atomic_file.h"
+#include "io/manifest.h"
 
 namespace fs = std::filesystem;
 
@@ -119,12 +120,7 @@ void writeRadialCsv(const fs::path& path, const std::vector<RadialRow>& rows, co
     if (c.values.size() != rows.size())
       throw Error(Exit::internal, "writeRadialCsv: column " + c.name + " has " + std::to_string(c.values.size()) +
                                       " values for " + std::to_string(rows.size()) + " rows");
-  std::string text;
-  for (std::string line : comments) {
-    for (char& ch : line)
-      if (ch == '\n' || ch == '\r') ch = ' ';  // one comment stays one '#' line
-    text += "# " + line + "\n";
-  }
+  std::string text = csvComments(comments);
   text += "radius,count,periodogram,amplitude,variance,anisotropy_db";
   for (const CsvColumn& c : extra) text += "," + c.name;
   text += "\n";

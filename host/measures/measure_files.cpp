@@ -9,16 +9,6 @@
 namespace stochspec {
 namespace {
 
-std::string csvComments(const std::vector<std::string>& lines) {
-  std::string text;
-  for (std::string line : lines) {
-    for (char& ch : line)
-      if (ch == '\n' || ch == '\r') ch = ' ';
-    text += "# " + line + "\n";
-  }
-  return text;
-}
-
 std::string g17(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);

@@ -93,4 +93,18 @@ CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& option
   return c;
 }
 
+nlohmann::json checkResultJson(const CheckResult& check) {
+  return {{"passed", check.passed},
+          {"points_max_diff", check.pointsMaxDiff},
+          {"frequencies", check.frequencies},
+          {"mean_max_abs_error", check.meanMaxError},
+          {"periodogram_max_rel_error", check.periodogramMaxError},
+          {"variance_max_rel_error", check.varianceMaxError},
+          {"mean_tolerance", check.meanTolerance},
+          {"moment_tolerance", check.momentTolerance},
+          {"worst_frequency", check.worstFrequency},
+          {"failures", check.failures},
+          {"skipped", check.skipped}};
+}
+
 }  // namespace stochspec

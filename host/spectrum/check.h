@@ -2,6 +2,7 @@
 // set of frequencies (DC, the grid's corners and aliases, seeded random ω) over all realizations.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,8 @@ CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, cons
 
 // Both checks for a sampler run: the twin's points, then its statistics.
 CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& options, const SpectrumResult& result);
+
+// The check as every manifest records it ("check": passed, the errors, the tolerances, what failed or was skipped).
+nlohmann::json checkResultJson(const CheckResult& check);
 
 }  // namespace stochspec

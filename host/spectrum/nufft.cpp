@@ -8,29 +8,10 @@
 #include <numbers>
 
 #include "common/error.h"
+#include "common/quadrature.h"
 
 namespace stochspec {
 namespace {
-
-// Gauss–Legendre nodes and weights on [−1, 1] (Newton on the Legendre recurrence, fp64).
-void gaussLegendre(int n, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(std::size_t(n), 0), w.assign(std::size_t(n), 0);
-  for (int i = 0; i < n; ++i) {
-    double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1, p1 = z;
-      for (int m = 2; m <= n; ++m) {
-        const double p2 = ((2 * m - 1) * z * p1 - (m - 1) * p0) / m;
-        p0 = p1, p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1);
-      const double dz = p1 / dp;
-      z -= dz;
-      if (std::abs(dz) < 1e-16) break;
-    }
-    x[std::size_t(i)] = z, w[std::size_t(i)] = 2 / ((1 - z * z) * dp * dp);
-  }
-}
 
 // Piece j of the kernel as a function of x = 2s − 1 ∈ [−1, 1): z = (2j + 2s − w)/w.
 double piece(int j, double x, int width, double beta) {
@@ -105,7 +86,7 @@ std::vector<std::int64_t> spread(const NufftPlan& plan, const std::uint32_t* xy,
 // ds with d = j + s − w/2, Gauss–Legendre in fp64 (the polynomial is of degree ≤ 24; the cosine is smooth).
 double polynomialKernelFourier(const NufftPlan& plan, double omega) {
   static std::vector<double> x, w;
-  if (x.empty()) gaussLegendre(48, x, w);
+  if (x.empty()) gaussLegendreRule(48, x, w);
   double sum = 0;
   for (int j = 0; j < plan.width; ++j)
     for (std::size_t i = 0; i < x.size(); ++i) {
@@ -150,7 +131,7 @@ double esKernel(double z, double beta) {
 
 double esKernelFourier(double omega, int width, double beta, int fine) {
   static std::vector<double> x, w;
-  if (x.empty()) gaussLegendre(200, x, w);
+  if (x.empty()) gaussLegendreRule(200, x, w);
   double sum = 0;
   for (std::size_t i = 0; i < x.size(); ++i)
     sum += w[i] * esKernel(x[i], beta) * std::cos(std::numbers::pi * omega * width * x[i] / fine);

@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "common/error.h"
-#include "integrate/quadrature.h"
+#include "common/quadrature.h"
 
 namespace stochspec {
 namespace {

@@ -15,6 +15,7 @@
 #include "common/error.h"
 #include "common/limits.h"
 #include "io/experiment.h"
+#include "io/manifest.h"
 #include "io/toml_fields.h"
 #include "samplers/sampler_key.h"
 
@@ -32,16 +33,6 @@ std::string format(const char* pattern, double value) {
   char buf[64];
   std::snprintf(buf, sizeof buf, pattern, value);
   return buf;
-}
-
-std::string commentLines(const std::vector<std::string>& comments) {
-  std::string text;
-  for (std::string line : comments) {
-    for (char& ch : line)
-      if (ch == '\n' || ch == '\r') ch = ' ';
-    text += "# " + line + "\n";
-  }
-  return text;
 }
 
 // Appends ",v" for each value (%.9g; nan and inf spelled as C prints them, which numpy reads).
@@ -204,7 +195,7 @@ std::vector<Fig11Point> fig11Points(const TheoryExperiment& ex) {
 }
 
 std::string fig4Csv(const std::vector<Fig4Ring>& rings, const std::vector<std::string>& comments) {
-  std::string text = commentLines(comments);
+  std::string text = csvComments(comments);
   text +=
       "sigma,radius,count,aliases,ratio_exact,ratio_paper,ratio_measured,ratio_exact_aliases,ratio_stderr,"
       "variance_exact,variance_paper,variance_measured,variance_stderr\n";
@@ -216,7 +207,7 @@ std::string fig4Csv(const std::vector<Fig4Ring>& rings, const std::vector<std::s
 }
 
 std::string fig11Csv(const std::vector<Fig11Point>& points, const std::vector<std::string>& comments) {
-  std::string text = commentLines(comments);
+  std::string text = csvComments(comments);
   text +=
       "sigma,omega,x,gaussian_amplitude,box_amplitude,eq8,eq10,amplitude_ratio_exact,amplitude_ratio_paper,"
       "gaussian_variance,box_variance,eq9,eq11,variance_ratio_exact,variance_ratio_paper\n";
@@ -228,7 +219,7 @@ std::string fig11Csv(const std::vector<Fig11Point>& points, const std::vector<st
 }
 
 std::string departuresCsv(const std::vector<Departure>& rows, const std::vector<std::string>& comments) {
-  std::string text = commentLines(comments);
+  std::string text = csvComments(comments);
   text += "equation,offset,quantity,direction_deg,threshold,x,sigma_omega\n";
   for (const Departure& d : rows) {
     text += std::to_string(d.equation) + "," + offsetName(d.offset) + "," + quantityName(d.quantity) + ",";

@@ -140,20 +140,6 @@ py::dict statsDict(const SpectrumStats& s, RingBinning rings, const std::vector<
   return d;
 }
 
-nlohmann::json checkJson(const CheckResult& check) {
-  return {{"passed", check.passed},
-          {"points_max_diff", check.pointsMaxDiff},
-          {"frequencies", check.frequencies},
-          {"mean_max_abs_error", check.meanMaxError},
-          {"periodogram_max_rel_error", check.periodogramMaxError},
-          {"variance_max_rel_error", check.varianceMaxError},
-          {"mean_tolerance", kMeanTolerance},
-          {"moment_tolerance", kMomentTolerance},
-          {"worst_frequency", check.worstFrequency},
-          {"failures", check.failures},
-          {"skipped", check.skipped}};
-}
-
 // What computed the result, as the CLI's manifest records it (the fields a Python call has).
 nlohmann::json manifestJson(const vk::Context& ctx, const char* originKey, nlohmann::json origin,
                             const SpectrumOptions& options, RingBinning rings, const SpectrumResult& r,
@@ -172,7 +158,7 @@ nlohmann::json manifestJson(const vk::Context& ctx, const char* originKey, nlohm
                              {"spectrum_ms_per_realization", ms / options.realizations},
                              {"wall_ms", r.wallMs},
                              {"source", ctx.timestamps ? "timestamps" : "unavailable"}}},
-                           {"check", checkJson(check)}};
+                           {"check", checkResultJson(check)}};
   nlohmann::json manifest = provenanceJson(&ctx.info, fields);
   manifest["command"] = "python: stochspec.spectrum";
   return manifest;
