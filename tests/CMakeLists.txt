@@ -99,6 +99,11 @@ if(STOCHSPEC_PYTHON)
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;STOCHSPEC_BINARY=$<TARGET_FILE:stochspec>;STOCHSPEC_VALIDATION=1")
 endif()
 
+# The numbers the docs quote from results/ are those of the committed files (tests/docs/check_numbers.py).
+add_test(NAME docs.quoted_numbers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_numbers.py
+                                          ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs.quoted_numbers PROPERTIES LABELS lint)
+
 # Formatting is part of the build's contract (.clang-format); CI fails on drift.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)

@@ -1,0 +1,101 @@
+#!/usr/bin/python3
+"""The numbers the docs quote from committed results are the numbers in those results.
+
+Usage: check_numbers.py REPO
+
+Each claim below names a doc, the paragraph it is in (the text from a marker to the next blank line) and how the
+number is computed from a file under results/; the check fails if the number, formatted as the doc writes it, is
+not in that paragraph. When a results file is regenerated and a doc is not, this test says which number is stale.
+"""
+
+import json
+import re
+import sys
+from pathlib import Path
+
+REPO = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parents[2]
+RENDER = "results/render/llvmpipe-llvm-15.0.6-256-bits"
+
+
+def load(path):
+    return json.loads((REPO / path).read_text(encoding="utf-8"))
+
+
+def paragraph(doc, marker):
+    text = (REPO / doc).read_text(encoding="utf-8")
+    at = text.find(marker)
+    if at < 0:
+        return None
+    end = text.find("\n\n", at)
+    return text[at : end if end >= 0 else len(text)]
+
+
+def short(v):
+    """2 significant digits as the docs write them: 3.2e-6, 1.4e-2."""
+    return re.sub(r"e([-+])0*(\d)", r"e\1\2", f"{v:.1e}").replace("e+", "e")
+
+
+def mse(sheet, strategy, spp):
+    rows = load(f"{RENDER}/{sheet}/summary.json")["renders"]
+    return next(r["mse"] for r in rows if r["strategy"] == strategy and r["spp"] == spp)
+
+
+def effect(sheet, name):
+    e = next(e for e in load(f"{RENDER}/{sheet}/summary.json")["effect_costs"]["effects"] if e["effect"] == name)
+    return f"{round(e['cost_ms'])} ms of {round(e['ms_with'])}"
+
+
+def fig2_row(stem, label):
+    j = load(f"results/fig2/{stem}.json")
+    t, m = j["timings"], j["config"]["realizations"]
+    g = t["gpu_ms"]
+    return (f"| {label} | {t['spectrum_ms_per_realization']:.2f} | {g['outer_product'] / m:.2f} | "
+            f"{g['phasors'] / m:.2f} | {g['accumulate'] / m:.2f} | {j['check']['mean_max_abs_error']:.1e} |")
+
+
+def seconds(path):
+    return f"{round(load(path)['timings']['wall_ms'] / 1000)} s"
+
+
+FIG2 = (("random", "random"), ("jitter", "jittered"), ("poisson", "Poisson disk (dart throwing, 0.75 r_max)"),
+        ("gjitter_0.1", "Gaussian jitter, σ = 0.1"), ("ujitter", "uniform jitter"), ("grid", "regular grid"))
+
+CLAIMS = [
+    *[("docs/performance.md", "| strategy | ms per realization", lambda s=s, l=l: fig2_row(s, l)) for s, l in FIG2],
+    *[("docs/render.md", "- **Soft shadows (Fig 8", lambda k=k, n=n: short(mse("fig8", k, n)))
+      for k, n in (("sobol.owen", 16), ("jitter", 16), ("gjitter:0.25", 16), ("gjitter:0.5", 16), ("ujitter", 16),
+                   ("random", 16), ("grid", 16), ("grid", 4))],
+    ("docs/render.md", "- **Soft shadows (Fig 8", lambda: effect("fig8", "soft-shadows")),
+    *[("docs/render.md", "- **Defocus (Fig 7)", lambda k=k: short(mse("fig7", k, 64)))
+      for k in ("grid", "ujitter", "sobol.owen", "gjitter:0.25", "jitter", "gjitter:0.5", "random")],
+    ("docs/render.md", "- **Defocus (Fig 7)", lambda: effect("fig7", "defocus")),
+    *[("docs/render.md", "- **Motion blur (Fig 9)", lambda k=k: short(mse("fig9", k, 64)))
+      for k in ("ujitter", "gjitter:0.5", "random")],
+    ("docs/render.md", "- **Motion blur (Fig 9)", lambda: short(mse("fig9", "grid", 4))),
+    ("docs/render.md", "- **Motion blur (Fig 9)", lambda: effect("fig9", "motion-blur")),
+    ("docs/integration.md", "The plots (`experiments/plot_integrate.py`)",
+     lambda: seconds("results/integration/fig6.json")),
+    ("docs/integration.md", "The plots (`experiments/plot_integrate.py`)",
+     lambda: seconds("results/integration/fig5.json")),
+    ("docs/hypotheses.md", "Both write into", lambda: seconds("results/integration/fig6-hypotheses.json")),
+]
+
+
+def main():
+    failures = []
+    for doc, marker, number in CLAIMS:
+        text = paragraph(doc, marker)
+        if text is None:
+            failures.append(f"{doc}: no paragraph starting with '{marker}'")
+            continue
+        want = number()
+        if want not in text:
+            failures.append(f"{doc}: the paragraph '{marker}…' does not say {want!r} (the committed results do)")
+    for f in failures:
+        print(f"check_numbers.py: {f}", file=sys.stderr)
+    print(f"check_numbers.py: {len(CLAIMS) - len(failures)} of {len(CLAIMS)} quoted numbers match the results")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
