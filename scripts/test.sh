@@ -16,11 +16,13 @@ fi
 
 # Results must not depend on the CPU that runs lavapipe (docs/determinism.md): the gpu and hard labels again on
 # llvmpipe's SSE4.1 path (128-bit vectors, no AVX, no FMA, no AVX-512). The crosspath tests compare it, and the
-# 128-bit path with the CPU's own instruction set, with the native path byte for byte. The NUFFT's accuracy tests
-# are left out here: CrossPath.NufftSpectraAreTheSame shows its results are the same bytes on this path.
+# 128-bit path with the CPU's own instruction set, with the native path byte for byte. Left out here, because the
+# crosspath tests show their results are the same bytes on this path: the NUFFT's accuracy tests
+# (CrossPath.NufftSpectraAreTheSame) and the renderer's (CrossPath.RendersAreTheSame); and the shard tests, whose
+# merges are exact whatever the CPU.
 echo "stochspec: gpu and hard tests on llvmpipe's SSE4.1 path" >&2
 GALLIUM_OVERRIDE_CPU_CAPS=sse4.1 ctest --test-dir build --output-on-failure -j "$(nproc)" -L "gpu|hard" -LE crosspath \
-  -E "^Modes/Nufft\.|NufftExact32"
+  -E "^Modes/Nufft\.|NufftExact32|^RenderGpu\.|^ShardTest\."
 
 # AddressSanitizer + UndefinedBehaviorSanitizer on the unit, cli and a gpu subset; then every parser fuzzed.
 scripts/sanitize.sh

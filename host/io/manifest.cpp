@@ -64,14 +64,4 @@ std::string deviceSlug(const std::string& name) {
   return slug;
 }
 
-std::string csvComments(const std::vector<std::string>& lines) {
-  std::string text;
-  for (std::string line : lines) {
-    for (char& ch : line)
-      if (ch == '\n' || ch == '\r') ch = ' ';
-    text += "# " + line + "\n";
-  }
-  return text;
-}
-
 }  // namespace stochspec

@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <vector>
 
 #include "vk/context.h"
 
@@ -24,10 +23,6 @@ nlohmann::json hostJson();
 nlohmann::json provenanceJson(const vk::DeviceInfo* device, nlohmann::json fields);
 // "llvmpipe (LLVM 15.0.6, 256 bits)" → "llvmpipe-llvm-15.0.6-256-bits": a folder name per device.
 std::string deviceSlug(const std::string& name);
-
-// The '# line' comment block that opens every CSV the suite writes; newlines inside a line become spaces, so one
-// comment stays one '#' line.
-std::string csvComments(const std::vector<std::string>& lines);
 // Pretty-printed, written atomically.
 void writeJsonFile(const std::filesystem::path& path, const nlohmann::json& json);
 

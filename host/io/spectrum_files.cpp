@@ -15,7 +15,7 @@
 
 #include "common/error.h"
 #include "io/atomic_file.h"
-#include "io/manifest.h"
+#include "io/csv_comments.h"
 
 namespace fs = std::filesystem;
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "io/atomic_file.h"
+#include "io/csv_comments.h"
 #include "io/manifest.h"
 
 namespace stochspec {

@@ -14,8 +14,8 @@
 
 #include "common/error.h"
 #include "common/limits.h"
+#include "io/csv_comments.h"
 #include "io/experiment.h"
-#include "io/manifest.h"
 #include "io/toml_fields.h"
 #include "samplers/sampler_key.h"
 
