@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstring>
 #include <random>
 
 #include "gpu_fixture.h"
@@ -15,7 +16,9 @@
 #include "spectrum/check.h"
 #include "spectrum/gpu_spectrum.h"
 #include "spectrum/nufft.h"
+#include "spectrum/nufft_gpu.h"
 #include "spectrum/reference.h"
+#include "vk/buffer.h"
 
 namespace stochspec {
 namespace {
@@ -122,6 +125,32 @@ INSTANTIATE_TEST_SUITE_P(Modes, Nufft,
                          ::testing::Values(Mode{Precision::exact32acc64, 1e-2}, Mode{Precision::exact32acc64, 1e-6},
                                            Mode{Precision::fp64, 1e-9}, Mode{Precision::fp64, 1e-12}),
                          modeName);
+
+// The device's fixed-point fine grids are the CPU twin's bit for bit (nufft_spread.comp, spreadCpu), fp32 and
+// fp64 kernels, on every llvmpipe code path (the SSE4.1 rerun runs this test too): random points, the wrap at
+// 1 − 2⁻³², fine-grid nodes and 100 copies of one point, three realizations in one batch.
+TEST_F(GpuTest, NufftSpreadingIsTheCpuTwinsBitForBit) {
+  std::vector<std::uint32_t> xy = randomPoints(300, 11).xy;
+  xy.insert(xy.end(), {0xffffffffu, 0u, 0u, 0xffffffffu, 1u << 25, 3u << 25});
+  for (int i = 0; i < 100; ++i) xy.insert(xy.end(), {0x9e3779b9u, 0x7f4a7c15u});
+  const int n = int(xy.size() / 2), realizations = 3;
+  for (std::size_t r = 1; r < realizations; ++r)  // the others: the first's points moved by a fraction of a cell
+    for (int i = 0; i < 2 * n; ++i) xy.push_back(xy[std::size_t(i)] + std::uint32_t(r) * 0x01234567u);
+  vk::Buffer points = vk::createBuffer(*ctx_, xy.size() * sizeof(std::uint32_t), vk::Memory::host);
+  std::memcpy(points.mapped, xy.data(), xy.size() * sizeof(std::uint32_t));
+  for (const bool fp64 : {false, true}) {
+    const NufftPlan plan = makeNufftPlan(fp64 ? 1e-12 : 1e-6, 64, n, fp64);
+    NufftSpectrum nufft(*ctx_, plan, n, realizations, fp64);
+    const std::vector<std::int64_t> device = nufft.spreadGrids(points, realizations);
+    const std::size_t cells = std::size_t(plan.fine) * plan.fine;
+    for (std::size_t r = 0; r < realizations; ++r) {
+      const std::vector<std::int64_t> twin = spreadCpu(plan, xy.data() + r * 2 * std::size_t(n), n);
+      EXPECT_TRUE(std::equal(twin.begin(), twin.end(), device.begin() + std::ptrdiff_t(r * cells)))
+          << (fp64 ? "fp64" : "fp32") << " kernel, realization " << r;
+    }
+  }
+  vk::destroyBuffer(*ctx_, points);
+}
 
 // fp32 statistics (exact32) through the NUFFT: the same spectra, rounded to fp32 for the Welford state.
 TEST_F(GpuTest, NufftExact32Statistics) {

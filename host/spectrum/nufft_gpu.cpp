@@ -128,4 +128,24 @@ void NufftSpectrum::warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const 
   vk::computeBarrier(cmd);
 }
 
+std::vector<std::int64_t> NufftSpectrum::spreadGrids(const vk::Buffer& points, std::uint32_t count) {
+  Impl& s = *impl_;
+  const VkDeviceSize bytes = count * s.cells * sizeof(std::int64_t);
+  vk::Buffer host = vk::createBuffer(s.ctx, bytes, vk::Memory::host);
+  ScopeExit release([&] { vk::destroyBuffer(s.ctx, host); });
+  gpu::NufftSpreadPush sp{
+      s.n, s.nf, std::uint32_t(s.plan.width), std::uint32_t(s.plan.degree), count, s.plan.scaleBits};
+  vk::submitAndWait(s.ctx, [&](VkCommandBuffer cmd) {
+    dispatchLinear(s.ctx, cmd, s.spread, {&points, &s.coef, &s.grid}, &sp, std::uint64_t(count) * s.n);
+    vk::computeBarrier(cmd);
+    const VkBufferCopy region{0, 0, bytes};
+    vkCmdCopyBuffer(cmd, s.grid.buffer, host.buffer, 1, &region);
+    vk::computeBarrier(cmd);
+    vkCmdFillBuffer(cmd, s.grid.buffer, 0, VK_WHOLE_SIZE, 0);  // as the convert stage leaves it
+    vk::computeBarrier(cmd);
+  });
+  const auto* cells = static_cast<const std::int64_t*>(host.mapped);
+  return {cells, cells + count * s.cells};
+}
+
 }  // namespace stochspec

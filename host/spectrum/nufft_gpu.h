@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "spectrum/nufft.h"
 #include "vk/buffer.h"
@@ -30,6 +31,9 @@ class NufftSpectrum {
               vk::GpuTimer& timer);
   // One dispatch of each of our programs (JIT before the timed batches).
   void warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const vk::Buffer& spectrum);
+  // Only the spreading of `count` ≤ batch realizations: their fixed-point fine grids, count·nf² cells, read back
+  // (for the tests against the CPU twin, spreadCpu).
+  std::vector<std::int64_t> spreadGrids(const vk::Buffer& points, std::uint32_t count);
 
  private:
   struct Impl;

@@ -13,9 +13,14 @@
 
 #ifdef SS_NUFFT64
 #extension GL_EXT_shader_explicit_arithmetic_types_float64 : require
+#include "exact_math.glsl"
 #define real double
+// Not the driver's roundEven: llvmpipe's returns an fp64 x above 2²⁴ unrounded unless the CPU has AVX-512, and
+// these values reach 2⁶¹ (exact_math.glsl).
+#define roundToFixed(x) roundHalfEven(x)
 #else
 #define real float
+#define roundToFixed(x) int64_t(roundEven(x))  // exact on every path: a float above 2²⁴ is an integer
 #endif
 
 layout(local_size_x_id = 0) in;
@@ -53,7 +58,7 @@ void main() {
     uint row = base + ((y1 + jy) % p.fine) * p.fine;
     for (uint jx = 0u; jx < p.width; ++jx) {
       precise real v = ky[jy] * kx[jx];
-      int64_t q = int64_t(roundEven(ldexp(v, p.scaleBits)));
+      int64_t q = roundToFixed(ldexp(v, p.scaleBits));
       if (q != 0L) atomicAdd(grid[row + (x1 + jx) % p.fine], q);
     }
   }
