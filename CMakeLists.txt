@@ -188,7 +188,8 @@ stochspec_warnings(stochspec)
 # `stochspec view` execs it from beside itself (host/app/cmd_view.cpp).
 if(NOT SKBUILD)
   find_package(glfw3 REQUIRED)
-  add_executable(stochspec-view host/view/main.cpp host/view/viewer.cpp host/view/present.cpp)
+  add_executable(stochspec-view host/view/main.cpp host/view/viewer.cpp host/view/present.cpp
+                 host/view/upload.cpp)
   target_link_libraries(stochspec-view PRIVATE stochspec_app glfw)
   stochspec_warnings(stochspec-view)
   add_dependencies(stochspec stochspec-view)

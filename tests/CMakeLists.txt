@@ -56,7 +56,13 @@ set_tests_properties(slurm.job_array PROPERTIES LABELS slurm TIMEOUT 300)
 # The viewer under an Xvfb server each test starts (docs/view.md); its own label, in the final ctest stage.
 stochspec_test(stochspec_view_tests view test_view.cpp)
 target_compile_definitions(stochspec_view_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>")
-add_dependencies(stochspec_view_tests stochspec stochspec-view)
+add_dependencies(stochspec_view_tests stochspec stochspec-view stochspec_view_wm)
+# The minimise test's window manager (Xvfb has none; libX11 comes with GLFW's development package).
+find_package(X11 REQUIRED)
+add_executable(stochspec_view_wm test_view_wm.cpp)
+target_link_libraries(stochspec_view_wm PRIVATE X11::X11)
+stochspec_warnings(stochspec_view_wm)
+target_compile_definitions(stochspec_view_tests PRIVATE STOCHSPEC_VIEW_WM="$<TARGET_FILE:stochspec_view_wm>")
 
 # Integration experiments (host/integrate): CPU twins and statistics, then the device stage.
 stochspec_test(stochspec_integrate_tests unit test_integrate.cpp)

@@ -1,7 +1,8 @@
 // `stochspec view` end to end: under an Xvfb server the test starts itself (xvfb-run -a), on lavapipe with the
 // validation layer on. A scripted session saves, switches statistic and strategy and resizes; its EXRs must equal
 // the headless `spectrum` output byte for byte and its screenshots must show those EXRs through the colormap.
-// Also: the headless verbs load no X library, and `view` without a display exits with the documented code.
+// Minimising and restoring run under a small window manager (tests/test_view_wm.cpp). Also: the headless verbs
+// load no X library, and `view` without a display exits with the documented code.
 #include <png.h>
 
 #include <cstring>
@@ -52,15 +53,40 @@ class ViewTest : public CliTest {
  protected:
   ViewTest() : CliTest("stochspec-view-test-") {}
 
-  // `stochspec ARGS` under a fresh Xvfb; a server that does not start fails the test with its log.
-  Outcome underXvfb(const std::string& args) const {
+  // `stochspec ARGS` under a fresh Xvfb (and `wrapper`, e.g. the window manager); a server that does not start
+  // fails the test with its log.
+  Outcome underXvfb(const std::string& args, const std::string& wrapper = "") const {
     const fs::path xlog = dir_ / "logs" / "xvfb";
-    Outcome o =
-        run(args, "xvfb-run -a -e " + quoted(xlog) + " -s '-screen 0 1280x1024x24' env STOCHSPEC_VALIDATION=1 ");
+    Outcome o = run(args, "xvfb-run -a -e " + quoted(xlog) + " -s '-screen 0 1280x1024x24' " + wrapper +
+                              " env STOCHSPEC_VALIDATION=1 ");
     if (o.code != 0) ADD_FAILURE() << "Xvfb log:\n" << readAll(xlog);
     return o;
   }
 };
+
+// A screenshot of statistic `show` shows `stats` through the colormap: image pixels above the radial overlay, the
+// DC block, the legend's ends.
+void expectShows(const Png& png, const SpectrumStats& stats, std::uint32_t show, const char* name) {
+  const std::vector<double>* channels[] = {&stats.periodogram, &stats.amplitude, &stats.variance};
+  const int side = gpu::imageSide(png.width, png.height), x0 = gpu::imageX0(), y0 = gpu::imageY0();
+  const float lo = gpu::kShowLo[show], hi = gpu::kShowHi[show];
+  int checked = 0;
+  for (int y = y0 + 3; y < y0 + side * 3 / 4 - 3; y += 37)
+    for (int x = x0 + 3; x < x0 + side - 3; x += 41) {
+      const int ix = gpu::imageIndex(x, x0, side, stats.k), iy = gpu::imageIndex(y, y0, side, stats.k);
+      const float v = float((*channels[show])[std::size_t(iy) * std::size_t(stats.k) + std::size_t(ix)]);
+      EXPECT_TRUE(colourIs(png, x, y, gpu::logPosition(v, lo, hi))) << name;
+      ++checked;
+    }
+  EXPECT_GT(checked, 30);
+  int dc = x0;
+  while (gpu::imageIndex(dc, x0, side, stats.k) < stats.k / 2) ++dc;
+  // S(0) = 1 in every realization: the top of the map, except N·V(S), which is 0 there.
+  EXPECT_TRUE(colourIs(png, dc + 1, y0 + (dc - x0) + 1, show == 2 ? 0.0f : 1.0f)) << name << ": DC";
+  const int legend = gpu::legendX0(side) + gpu::kLegendBar / 2;
+  EXPECT_TRUE(colourIs(png, legend, y0, 1.0f)) << name << ": legend top";
+  EXPECT_TRUE(colourIs(png, legend, y0 + side - 1, 0.0f)) << name << ": legend bottom";
+}
 
 TEST_F(ViewTest, HeadlessVerbsLoadNoXLibrary) {
   const Outcome o = run("spectrum -s jitter -n 64 -m 2 -r 16 --out " + quoted(out_), "env LD_DEBUG=libs ");
@@ -103,33 +129,14 @@ TEST_F(ViewTest, ScriptedSessionMatchesHeadlessRuns) {
         << stem << ".exr differs from the headless run's";
   }
 
-  // The screenshots show the EXR through the colormap: image pixels above the radial overlay, the DC block, the
-  // legend's ends.
+  // The screenshots show the EXR through the colormap.
   const SpectrumStats stats = readSpectrumExr(live / "jitter.exr");
   const char* names[] = {"periodogram", "amplitude", "variance"};
-  const std::vector<double>* channels[] = {&stats.periodogram, &stats.amplitude, &stats.variance};
   for (std::uint32_t show = 0; show < 3; ++show) {
     const Png png = readPng(live / ("jitter." + std::string(names[show]) + ".png"));
     ASSERT_EQ(png.width, 640) << names[show];
     ASSERT_EQ(png.height, 480);
-    const int side = gpu::imageSide(png.width, png.height), x0 = gpu::imageX0(), y0 = gpu::imageY0();
-    const float lo = gpu::kShowLo[show], hi = gpu::kShowHi[show];
-    int checked = 0;
-    for (int y = y0 + 3; y < y0 + side * 3 / 4 - 3; y += 37)
-      for (int x = x0 + 3; x < x0 + side - 3; x += 41) {
-        const int ix = gpu::imageIndex(x, x0, side, stats.k), iy = gpu::imageIndex(y, y0, side, stats.k);
-        const float v = float((*channels[show])[std::size_t(iy) * std::size_t(stats.k) + std::size_t(ix)]);
-        EXPECT_TRUE(colourIs(png, x, y, gpu::logPosition(v, lo, hi))) << names[show];
-        ++checked;
-      }
-    EXPECT_GT(checked, 30);
-    int dc = x0;
-    while (gpu::imageIndex(dc, x0, side, stats.k) < stats.k / 2) ++dc;
-    // S(0) = 1 in every realization: the top of the map, except N·V(S), which is 0 there.
-    EXPECT_TRUE(colourIs(png, dc + 1, y0 + (dc - x0) + 1, show == 2 ? 0.0f : 1.0f)) << names[show] << ": DC";
-    const int legend = gpu::legendX0(side) + gpu::kLegendBar / 2;
-    EXPECT_TRUE(colourIs(png, legend, y0, 1.0f)) << names[show] << ": legend top";
-    EXPECT_TRUE(colourIs(png, legend, y0 + side - 1, 0.0f)) << names[show] << ": legend bottom";
+    expectShows(png, stats, show, names[show]);
   }
   EXPECT_TRUE(fs::exists(live / "jitter.points.png"));
 
@@ -149,6 +156,31 @@ TEST_F(ViewTest, ScriptedSessionMatchesHeadlessRuns) {
   const Png resized = readPng(live / "gjitter_0.25.periodogram.png");
   EXPECT_EQ(resized.width, 500);
   EXPECT_EQ(resized.height, 420);
+}
+
+TEST_F(ViewTest, MinimisedWindowKeepsAccumulatingAndRestores) {
+  // Paused at M = 0, minimised, resumed: all M realizations accumulate while minimised, where `s` saves the files
+  // but no PNG. Restored, the window is drawn again on a new swapchain and `s` captures it.
+  const fs::path script = dir_ / "minimise.script";
+  std::ofstream(script) << "key space\niconify\nkey space\ndone\nkey s\nrestore\nkey s\nkey q\n";
+  const std::string settings = " -s jitter -n 256 -m 40 -r 64 --seed 3";
+  const fs::path live = out_ / "view", headless = out_ / "headless";
+  const Outcome o =
+      underXvfb("view" + settings + " --size 640x480 --script " + quoted(script) + " --out " + quoted(live),
+                quoted(STOCHSPEC_VIEW_WM));
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.err.find("validation"), std::string::npos) << o.err;
+  const std::size_t minimised = o.err.find("saved " + (live / "jitter").string() + " (no PNG while minimised)"),
+                    restored = o.err.find("saved " + (live / "jitter.periodogram.png").string());
+  ASSERT_NE(minimised, std::string::npos) << "the window was not minimised when `s` saved:\n" << o.err;
+  ASSERT_NE(restored, std::string::npos) << o.err;
+  EXPECT_LT(minimised, restored);
+  const Outcome h = run("spectrum" + settings + " --out " + quoted(headless));
+  ASSERT_EQ(h.code, 0) << h.err;
+  EXPECT_EQ(readAll(live / "jitter.exr"), readAll(headless / "jitter.exr"));
+  const Png png = readPng(live / "jitter.periodogram.png");
+  ASSERT_EQ(png.width, 640);
+  expectShows(png, readSpectrumExr(live / "jitter.exr"), gpu::kShowPeriodogram, "after restore");
 }
 
 }  // namespace

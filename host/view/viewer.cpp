@@ -8,6 +8,8 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "app/commands.h"
@@ -17,7 +19,9 @@
 #include "io/experiment.h"
 #include "io/png_file.h"
 #include "io/spectrum_files.h"
+#include "samplers/gpu_samplers.h"
 #include "view/present.h"
+#include "view/upload.h"
 #include "view_shared.h"
 #include "vk/program.h"
 
@@ -68,7 +72,8 @@ std::string keyFor(const std::string& family, const SamplerSpec& current, double
   return family;
 }
 
-// A timed key event of --script: "wait SECONDS", "done" (until M realizations), "key NAME", "resize W H".
+// A timed event of --script: "wait SECONDS", "done" (until M realizations), "key NAME", "resize W H", "iconify",
+// "restore".
 struct ScriptLine {
   std::string verb, arg;
   int w = 0, h = 0;
@@ -121,11 +126,12 @@ std::vector<ScriptLine> readScript(const std::filesystem::path& path) {
     else if (l.verb == "resize")
       ok = bool(words >> l.w >> l.h) && l.w > 0 && l.h > 0;
     else
-      ok = l.verb == "done";
+      ok = l.verb == "done" || l.verb == "iconify" || l.verb == "restore";
     std::string rest;
     if (!ok || words >> rest)
-      throw Error(Exit::input, path.string(), number,
-                  "expected `wait SECONDS`, `done`, `key NAME` or `resize W H`, got '" + text + "'");
+      throw Error(
+          Exit::input, path.string(), number,
+          "expected `wait SECONDS`, `done`, `key NAME`, `resize W H`, `iconify` or `restore`, got '" + text + "'");
     lines.push_back(l);
   }
   return lines;
@@ -154,17 +160,26 @@ struct Viewer {
   vk::Buffer image, rings, text, pixels, screenshot, tables;
   TextGrid hud;
   std::unique_ptr<SpectrumAccumulator> acc;
-  SpectrumStats shown;  // what the image holds now
-  std::vector<float> ringValues;
+  SpectrumStats shown;             // the saved spectrum shown (files)
+  std::optional<PointSet> points;  // realization 0's, for the points image (live)
+  ImageWorker worker;              // makes the image buffer's contents
+  std::uint64_t generation = 0;    // of the run or file: images of earlier ones are dropped
+  int imageK = 0, ringCount = 0;   // what the image and rings buffers hold
   bool paused = false, help = false, radial = true, dirty = true, wantSave = false, saved = false;
   bool redraw = true;                         // the whole window is out of date, not just the HUD band
+  bool iconified = false;                     // minimised: nothing is drawn, accumulation goes on
+  bool heavy = false;                         // this frame read the state back or redraws the whole window
   std::uint32_t textCells = 0, hudCells = 0;  // cells that hold a character: all of them, those in the HUD band
-  int slice = 1, file = 0;
+  int file = 0;
+  double perRealization = 0;  // seconds, smoothed over the slices
   double rate = 0, sigma = 0.25, frameMs = 0;
-  double drawSeconds = 0;  // what a frame costs besides accumulation (upload, draw, present), smoothed
+  // What a frame costs besides accumulation (readback, draw, present), smoothed: frames that only redraw the
+  // HUD, and those that read the state back or redraw the whole window.
+  double drawSeconds = 0, heavySeconds = 0;
   std::string status;
   std::vector<ScriptLine> script;
   std::size_t scriptAt = 0;
+  std::optional<bool> awaitIconified;  // the state the script's last iconify or restore waits for
   Clock::time_point scriptWait = Clock::now(), uploaded;
 
   Viewer(vk::Context& c, const ViewOptions& options) : ctx(c), o(options) {
@@ -189,12 +204,13 @@ struct Viewer {
     // The batch cap a headless `spectrum -m M` uses, so that a save writes its manifest's batch too.
     options.realizations = o.target > 0 ? o.target : 64;
     acc = std::make_unique<SpectrumAccumulator>(ctx, o.run, options);
-    slice = 1, rate = 0, dirty = true;
+    points.reset();
+    perRealization = 0, rate = 0, dirty = true, ++generation;
   }
 
   void loadFile() {
     shown = readSpectrumExr(o.files[std::size_t(file)]);
-    dirty = true;
+    dirty = true, ++generation;
   }
 
   void changeStrategy(const std::string& key) {
@@ -258,9 +274,15 @@ struct Viewer {
     }
   }
 
-  // Plays the script's lines that are due. A save waits for the next frame's pixels, so the script waits for it.
+  // Plays the script's lines that are due. A save waits for the next frame's pixels, so the script waits for it;
+  // a resize waits a frame for the window's answer, iconify and restore until the window manager has answered
+  // (at most 5 s: without a window manager, as under a bare Xvfb, nothing happens).
   void playScript() {
     while (scriptAt < script.size() && !wantSave) {
+      if (awaitIconified) {
+        if (*awaitIconified != iconified && Clock::now() < scriptWait) return;
+        awaitIconified.reset(), scriptWait = Clock::now();
+      }
       const ScriptLine& l = script[scriptAt];
       if (Clock::now() < scriptWait) return;
       if (l.verb == "done" && (acc && acc->done() < o.target)) return;
@@ -270,62 +292,77 @@ struct Viewer {
             Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(l.seconds));
       if (l.verb == "key") onKey(keyCode(l.arg));
       if (l.verb == "resize") glfwSetWindowSize(window.glfw, l.w, l.h);
-      if (l.verb == "resize") return;
+      if (l.verb == "iconify") glfwIconifyWindow(window.glfw);
+      if (l.verb == "restore") glfwRestoreWindow(window.glfw);
+      if (l.verb == "iconify" || l.verb == "restore")
+        awaitIconified = l.verb == "iconify", scriptWait = Clock::now() + std::chrono::seconds(5);
+      if (l.verb == "resize" || l.verb == "iconify" || l.verb == "restore") return;
     }
   }
 
-  // Adds the next slice of realizations, sized so that a frame, with its upload and drawing, stays near 40 ms.
+  bool accumulating() const { return live() && !paused && (o.target == 0 || acc->done() < o.target); }
+
+  // Whether a readback is due: at most four a second while accumulating, and the final state always.
+  bool readbackDue() {
+    return dirty && !worker.busy() && (!accumulating() || Clock::now() - uploaded > std::chrono::milliseconds(250));
+  }
+
+  // Adds the next slice of realizations, sized so that the frame, with its readback or drawing, stays near 40 ms.
+  // A frame that only redraws the HUD adds at least one; one that reads back or redraws everything adds none when
+  // one does not fit.
   void accumulate() {
-    if (!live() || paused || (o.target > 0 && acc->done() >= o.target)) return;
-    int want = slice;
+    if (!accumulating()) return;
+    const double budget = 0.04 - (heavy ? heavySeconds : drawSeconds);
+    int want = perRealization > 0 ? std::min(int(budget / perRealization), acc->batch()) : 1;
+    if (!heavy) want = std::max(want, 1);
     if (o.target > 0) want = std::min(want, o.target - acc->done());
+    if (want <= 0) return;
     const auto start = Clock::now();
     const int added = acc->add(want);
-    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    const double perRealization = seconds / added;
-    rate = rate == 0 ? 1 / perRealization : 0.8 * rate + 0.2 / perRealization;
-    const double budget = std::max(0.005, 0.04 - drawSeconds);
-    slice = std::clamp(int(budget / perRealization), 1, acc->batch());
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count() / added;
+    rate = rate == 0 ? 1 / seconds : 0.8 * rate + 0.2 / seconds;
+    // Up at once, down slowly: on a shared machine one fast slice does not make the next one too long.
+    perRealization = std::max(seconds, 0.7 * perRealization + 0.3 * seconds);
     dirty = true;
   }
 
-  const std::vector<double>& channel(const SpectrumStats& s) const {
-    return o.show == gpu::kShowAmplitude ? s.amplitude : o.show == gpu::kShowVariance ? s.variance : s.periodogram;
+  // Hands what the image shows to the worker: the state read back (the device's part), or the file's statistics,
+  // or realization 0's points (sampled once per run).
+  void startImage() {
+    ImageJob job;
+    job.show = o.show, job.generation = generation, job.k = o.spectrum.k;
+    if (!live())
+      job.stats = shown;
+    else if (o.show == gpu::kShowPoints)
+      job.points = points ? *points : *(points = samplePoints(ctx, o.run, 1));
+    else
+      job.state = acc->state(), job.n = o.run.n;
+    worker.start(std::move(job));
+    dirty = false;
+    uploaded = Clock::now();
   }
 
-  // The statistic on the device's image buffer, and its radial average.
-  void upload() {
-    SpectrumResult result;
-    if (live()) result = acc->result(), shown = result.stats;
-    const std::size_t k = std::size_t(shown.k);
+  // Copies a finished image into the buffers the display passes read (no frame is in flight between frames).
+  void showImage(const Image& made) {
+    if (made.generation != generation) return;  // of a run or file since replaced, which set `dirty`
+    const std::size_t k = std::size_t(made.k);
     if (image.size != k * k * sizeof(std::uint32_t)) {
       if (image.buffer) vk::destroyBuffer(ctx, image), vk::destroyBuffer(ctx, rings);
       image = vk::createBuffer(ctx, k * k * sizeof(std::uint32_t), vk::Memory::host);
       rings = vk::createBuffer(ctx, k * sizeof(float), vk::Memory::host);
     }
-    // The image through the log scale and colormap, here once per upload rather than per window pixel per frame:
-    // on lavapipe the colormap cost more than the rest of the frame.
-    auto* colours = static_cast<std::uint32_t*>(image.mapped);
-    const float lo = gpu::kShowLo[o.show], hi = gpu::kShowHi[o.show];
-    ringValues.clear();
-    if (o.show == gpu::kShowPoints) {
-      std::fill(colours, colours + k * k, gpu::colormapRgba(gpu::logPosition(0.0f, lo, hi)));
-      const PointSet& p = result.points;
-      for (int j = 0; p.realizations > 0 && j < p.n; ++j)
-        colours[std::size_t(toUnit(p.y(0, j)) * double(k)) * k + std::size_t(toUnit(p.x(0, j)) * double(k))] =
-            gpu::colormapRgba(gpu::logPosition(1.0f, lo, hi));
-    } else {
-      const std::vector<double>& c = channel(shown);
-      for (std::size_t i = 0; i < k * k; ++i) colours[i] = gpu::colormapRgba(gpu::logPosition(float(c[i]), lo, hi));
-      for (const RadialRow& row : radialAverage(shown))
-        ringValues.push_back(float(o.show == gpu::kShowAmplitude  ? row.amplitude
-                                   : o.show == gpu::kShowVariance ? row.variance
-                                                                  : row.periodogram));
-      std::copy(ringValues.begin(), ringValues.end(), static_cast<float*>(rings.mapped));
-    }
-    dirty = false;
+    std::copy(made.colours.begin(), made.colours.end(), static_cast<std::uint32_t*>(image.mapped));
+    std::copy(made.rings.begin(), made.rings.end(), static_cast<float*>(rings.mapped));
+    imageK = made.k, ringCount = int(made.rings.size());
     redraw = true;
-    uploaded = Clock::now();
+  }
+
+  // Waits until the image shows the current state (the first frame, and a save's screenshot).
+  void finishImage() {
+    while (dirty || worker.busy()) {
+      if (!worker.busy()) startImage();
+      showImage(worker.wait());
+    }
   }
 
   void resizeTargets() {
@@ -388,8 +425,8 @@ struct Viewer {
   void save() {
     wantSave = false;
     saved = true;
-    if (live() && acc->done() == 0) {
-      status = "NOTHING TO SAVE: M = 0";
+    if ((live() && acc->done() == 0) || (!live() && iconified)) {
+      status = live() ? "NOTHING TO SAVE: M = 0" : "NOTHING TO SAVE: THE WINDOW IS MINIMISED";
       return;
     }
     try {
@@ -400,7 +437,7 @@ struct Viewer {
     }
   }
 
-  // What `spectrum` writes for the same settings and M (live), and the window as a PNG.
+  // What `spectrum` writes for the same settings and M (live), and the window as a PNG (unless minimised).
   void saveFiles() {
     const std::string stem = live() ? stemForKey(o.run.spec.key) : o.files[std::size_t(file)].stem().string();
     OutputSet outputs;
@@ -416,6 +453,12 @@ struct Viewer {
       SpectrumResult result = acc->result();
       CheckResult check = checkAgainstCpu(job.run, job.options, result);
       writeSpectrumOutputs({ctx.info}, ctx.timestamps, samplerOutputs(job, job.options), job.options, result, check);
+    }
+    if (iconified) {  // no window to capture
+      commitOutputs();
+      status = "SAVED " + (o.outDir / stem).string() + ", NO PNG WHILE MINIMISED";
+      std::fprintf(stderr, "stochspec: saved %s (no PNG while minimised)\n", (o.outDir / stem).c_str());
+      return;
     }
     const auto* px = static_cast<const std::uint8_t*>(screenshot.mapped);
     const int w = int(window.extent.width), h = int(window.extent.height);
@@ -451,20 +494,35 @@ struct Viewer {
       vk::dispatch(ctx, cmd, textPass, buffers, &push, cells);
   }
 
-  void frame() {
+  // The frame's work besides accumulation, decided first so that the slice leaves room for it: a finished image to
+  // show (the whole window is redrawn), or else a readback to hand to the worker.
+  void prepare() {
+    heavy = false;
+    if (iconified) return;
+    const bool readback = readbackDue();  // only while the worker has no image waiting
+    if (readback)
+      startImage();
+    else if (std::optional<Image> made = worker.take())
+      showImage(*made);
+    heavy = readback || redraw;
+  }
+
+  // Draws and presents a frame; false when nothing was shown (minimised).
+  bool frame() {
+    if (iconified) {
+      if (wantSave) save();  // the files; there is no window to capture
+      return false;
+    }
     if (!window.swapchain || window.resized) {
-      if (!recreateSwapchain(ctx, window)) return;  // minimised
+      if (!recreateSwapchain(ctx, window)) return false;  // framebuffer size 0: how some systems minimise
     }
     resizeTargets();
-    // A readback and finalize of K×K states costs as much as a realization at small N: at most four a second while
-    // accumulating, and the final state always.
-    const bool idle = !live() || paused || (o.target > 0 && acc->done() >= o.target);
-    if (dirty && (idle || Clock::now() - uploaded > std::chrono::milliseconds(250))) upload();
+    if (!image.buffer || wantSave) finishImage();  // the first frame; a save's screenshot shows what it saves
     writeHud();
     gpu::ViewPush push{window.extent.width,
                        window.extent.height,
-                       std::uint32_t(shown.k),
-                       std::uint32_t(ringValues.size()),
+                       std::uint32_t(imageK),
+                       std::uint32_t(ringCount),
                        gpu::kShowLo[o.show],
                        gpu::kShowHi[o.show],
                        (window.bgra ? gpu::kViewBgra : 0u) | (radial ? gpu::kViewRadial : 0u),
@@ -475,6 +533,7 @@ struct Viewer {
         present(ctx, window, pixels, saving ? &screenshot : nullptr, [&](VkCommandBuffer cmd) { draw(cmd, push); });
     if (shownFrame) redraw = false;
     if (saving && shownFrame) save();
+    return shownFrame;
   }
 
   void run() {
@@ -482,29 +541,45 @@ struct Viewer {
       restart();
     else
       loadFile();
-    int frames = 0;
-    double sumMs = 0, worstMs = 0;
+    std::vector<double> times;  // ms, of the frames that count for the budget
+    bool first = true, counted = false;
     for (auto last = Clock::now(); !glfwWindowShouldClose(window.glfw);) {
       const auto now = Clock::now();
       const double ms = std::chrono::duration<double, std::milli>(now - last).count();
-      // A save's frame (the CPU check, the files) is not what the window costs per frame.
-      if (!saved) frameMs = frameMs == 0 ? ms : 0.9 * frameMs + 0.1 * ms;
-      if (!saved && frames++ > 0) sumMs += ms, worstMs = std::max(worstMs, ms);
-      saved = false;
+      if (counted) frameMs = frameMs == 0 ? ms : 0.9 * frameMs + 0.1 * ms, times.push_back(ms);
       last = now;
       glfwPollEvents();
       playScript();
+      const bool running = accumulating();
+      prepare();
+      const auto prepared = Clock::now();
       accumulate();
       const auto drawn = Clock::now();
-      frame();
-      const double seconds = std::chrono::duration<double>(Clock::now() - drawn).count();
-      if (!saved) drawSeconds = drawSeconds == 0 ? seconds : 0.8 * drawSeconds + 0.2 * seconds;
-      if (!window.swapchain) glfwWaitEventsTimeout(0.05);
+      saved = false;
+      const bool presented = frame();
+      const double seconds = std::chrono::duration<double>(Clock::now() - drawn + (prepared - now)).count();
+      // A save's frame (the CPU check, the files) is not what the window costs per frame.
+      if (!saved) {
+        double& cost = heavy ? heavySeconds : drawSeconds;
+        cost = cost == 0 ? seconds : 0.8 * cost + 0.2 * seconds;
+      }
+      // The budget is for the frames that accumulate: not the first, a save's, or one while minimised.
+      counted = presented && running && !saved && !first;
+      first = first && !presented;
+      // Idle (paused, done, or showing files): draw again on input, or at 20 Hz for the script's clock.
+      if (!accumulating() && !worker.busy()) glfwWaitEventsTimeout(0.05);
     }
-    // What the window cost, for the record (docs/view.md): frames other than the first and the saves'.
-    if (frames > 1)
-      std::fprintf(stderr, "stochspec: view: %d frames, %.1f ms per frame on average, %.1f ms at most, on %s\n",
-                   frames - 1, sumMs / (frames - 1), worstMs, ctx.info.name.c_str());
+    // What the window cost, for the record (docs/view.md).
+    if (!times.empty()) {
+      const double mean = std::accumulate(times.begin(), times.end(), 0.0) / double(times.size());
+      const double worst = *std::max_element(times.begin(), times.end());
+      auto p95 = times.begin() + std::ptrdiff_t(times.size() * 95 / 100);
+      std::nth_element(times.begin(), p95, times.end());
+      std::fprintf(stderr,
+                   "stochspec: view: %zu frames accumulating, %.1f ms per frame on average, 95%% under %.1f ms, %.1f "
+                   "ms at most, on %s\n",
+                   times.size(), mean, *p95, worst, ctx.info.name.c_str());
+    }
   }
 
   ~Viewer() {
@@ -545,6 +620,12 @@ int runViewer(const vk::ContextOptions& contextOptions, const ViewOptions& optio
     });
     glfwSetFramebufferSizeCallback(viewer.window.glfw, [](GLFWwindow* g, int, int) {
       static_cast<Viewer*>(glfwGetWindowUserPointer(g))->window.resized = true;
+    });
+    // Minimised: no frames until restored, then a new swapchain (the old one's window was unmapped).
+    glfwSetWindowIconifyCallback(viewer.window.glfw, [](GLFWwindow* g, int iconified) {
+      Viewer& v = *static_cast<Viewer*>(glfwGetWindowUserPointer(g));
+      v.iconified = iconified == GLFW_TRUE;
+      if (!v.iconified) v.window.resized = v.redraw = true;
     });
     viewer.imagePass = vk::createProgram(ctx, "display_image", 5, sizeof(gpu::ViewPush), {});
     viewer.ringsPass = vk::createProgram(ctx, "display_rings", 5, sizeof(gpu::ViewPush), {});
