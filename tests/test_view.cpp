@@ -109,9 +109,10 @@ TEST_F(ViewTest, WithoutDisplayExitsNoDevice) {
 
 TEST_F(ViewTest, ScriptedSessionMatchesHeadlessRuns) {
   const fs::path script = dir_ / "session.script";
-  // jitter: save with each statistic shown; then the next strategy (gjitter at σ = 0.25), save; resize, save.
+  // jitter: save with each statistic shown; then the next strategy (gjitter at σ = 0.25), save; resize, save;
+  // σ + 0.05 and N ÷ 4, save.
   std::ofstream(script) << "done\nkey s\nkey 2\nkey s\nkey 3\nkey s\nkey 4\nkey s\nkey 1\n"
-                           "key ]\ndone\nkey s\nresize 500 420\nwait 0.5\nkey s\nkey q\n";
+                           "key ]\ndone\nkey s\nresize 500 420\nwait 0.5\nkey s\nkey .\nkey -\ndone\nkey s\nkey q\n";
   const std::string settings = " -n 256 -m 6 -r 64 --seed 7";
   const fs::path live = out_ / "view", headless = out_ / "headless";
   const Outcome o =
@@ -122,7 +123,9 @@ TEST_F(ViewTest, ScriptedSessionMatchesHeadlessRuns) {
     const Outcome h = run("spectrum -s " + std::string(key) + settings + " --out " + quoted(headless));
     ASSERT_EQ(h.code, 0) << h.err;
   }
-  for (const char* stem : {"jitter", "gjitter_0.25"}) {
+  const Outcome h = run("spectrum -s gjitter:0.3 -n 64 -m 6 -r 64 --seed 7 --out " + quoted(headless));
+  ASSERT_EQ(h.code, 0) << h.err;
+  for (const char* stem : {"jitter", "gjitter_0.25", "gjitter_0.3"}) {
     for (const char* ext : {".exr", ".radial.csv", ".json"}) EXPECT_TRUE(fs::exists(live / (stem + std::string(ext))));
     ASSERT_TRUE(fs::exists(headless / (stem + std::string(".exr"))));
     EXPECT_EQ(readAll(live / (stem + std::string(".exr"))), readAll(headless / (stem + std::string(".exr"))))

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
       ->default_val(1u);
   app.add_option("--precision", precision, "Precision mode: naive32, exact32, exact32-acc64, fp64")
       ->capture_default_str();
+  auto method = std::make_shared<MethodOptions>();
+  addMethodOptions(&app, method);
   app.add_option("--show", show, "Statistic shown first: 1 periodogram, 2 |<S>|, 3 N V(S), 4 points")
       ->check(CLI::IsMember({"1", "2", "3", "4"}))
       ->capture_default_str();
@@ -53,6 +55,7 @@ int main(int argc, char** argv) {
     o.run.n = int(n);
     o.spectrum.k = int(k);
     o.spectrum.precision = parsePrecision(precision);
+    applyMethodOptions(*method, o.spectrum);
     o.target = int(m);
     o.show = std::uint32_t(show[0] - '1');
     o.outDir = *out;

@@ -377,6 +377,14 @@ struct Viewer {
     text = vk::createBuffer(ctx, 2 * hud.cells.size() * 4, vk::Memory::host);  // the cells, then the list
   }
 
+  // The spectrum method that runs: --method, or what auto chose for this N and K (the accumulator's choice).
+  std::string methodShown() const {
+    const Method used = chooseMethod(o.spectrum.method, o.run.n, o.spectrum.k, o.spectrum.tolerance,
+                                     o.spectrum.precision == Precision::fp64)
+                            .method;
+    return std::string(methodName(used)) + (o.spectrum.method == Method::automatic ? " (AUTO)" : "");
+  }
+
   void writeHud() {
     hud.resize(hud.cols, hud.rows);
     const Statistic& st = kStatistics[o.show];
@@ -388,7 +396,8 @@ struct Viewer {
       hud.put(0, 1,
               "M " + std::to_string(acc->done()) + (o.target > 0 ? " OF " + std::to_string(o.target) : "") + "   " +
                   number(rate) + " REALIZATIONS/S   " + number(frameMs) + " MS/FRAME   " +
-                  precisionName(o.spectrum.precision) + "   " + ctx.info.name + (paused ? "   PAUSED" : ""));
+                  precisionName(o.spectrum.precision) + "   " + methodShown() + "   " + ctx.info.name +
+                  (paused ? "   PAUSED" : ""));
     } else {
       hud.put(0, 0, std::string(st.label) + "   " + o.files[std::size_t(file)].filename().string());
       hud.put(0, 1,
