@@ -11,7 +11,7 @@ namespace {
 Image makeImage(ImageJob job) {
   if (!job.stats && !job.points) job.stats = finalizeAccumulator(job.state, job.n);
   Image image;
-  image.generation = job.generation;
+  image.show = job.show, image.generation = job.generation;
   image.k = job.stats ? job.stats->k : job.k;
   const std::size_t k = std::size_t(image.k);
   image.colours.resize(k * k);

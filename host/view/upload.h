@@ -33,7 +33,8 @@ struct Image {
   int k = 0;
   std::vector<std::uint32_t> colours;  // colormapRgba per K×K pixel
   std::vector<float> rings;            // the radial average of the statistic shown; none for points
-  std::uint64_t generation = 0;        // the job's
+  std::uint32_t show = 0;              // the job's
+  std::uint64_t generation = 0;
 };
 
 // One worker, one job at a time.

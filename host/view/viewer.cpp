@@ -163,8 +163,9 @@ struct Viewer {
   SpectrumStats shown;             // the saved spectrum shown (files)
   std::optional<PointSet> points;  // realization 0's, for the points image (live)
   ImageWorker worker;              // makes the image buffer's contents
-  std::uint64_t generation = 0;    // of the run or file: images of earlier ones are dropped
+  std::uint64_t generation = 0;    // of the run, file or statistic: images of earlier ones are dropped
   int imageK = 0, ringCount = 0;   // what the image and rings buffers hold
+  std::uint32_t imageShow = 0;     // and which statistic (o.show, once the worker has caught up)
   bool paused = false, help = false, radial = true, dirty = true, wantSave = false, saved = false;
   bool redraw = true;                         // the whole window is out of date, not just the HUD band
   bool iconified = false;                     // minimised: nothing is drawn, accumulation goes on
@@ -230,8 +231,8 @@ struct Viewer {
     redraw = true;
     const bool isLive = live();
     if (key >= GLFW_KEY_1 && key <= GLFW_KEY_4 && (isLive || key != GLFW_KEY_4))
-      o.show = std::uint32_t(key - GLFW_KEY_1), dirty = true;
-    if (key == GLFW_KEY_TAB) o.show = (o.show + 1) % (isLive ? 4u : 3u), dirty = true;
+      o.show = std::uint32_t(key - GLFW_KEY_1), dirty = true, ++generation;
+    if (key == GLFW_KEY_TAB) o.show = (o.show + 1) % (isLive ? 4u : 3u), dirty = true, ++generation;
     if (key == GLFW_KEY_O) radial = !radial;
     if (key == GLFW_KEY_H) help = !help;
     if (key == GLFW_KEY_S) wantSave = true;
@@ -353,7 +354,7 @@ struct Viewer {
     }
     std::copy(made.colours.begin(), made.colours.end(), static_cast<std::uint32_t*>(image.mapped));
     std::copy(made.rings.begin(), made.rings.end(), static_cast<float*>(rings.mapped));
-    imageK = made.k, ringCount = int(made.rings.size());
+    imageK = made.k, ringCount = int(made.rings.size()), imageShow = made.show;
     redraw = true;
   }
 
@@ -532,8 +533,8 @@ struct Viewer {
                        window.extent.height,
                        std::uint32_t(imageK),
                        std::uint32_t(ringCount),
-                       gpu::kShowLo[o.show],
-                       gpu::kShowHi[o.show],
+                       gpu::kShowLo[imageShow],
+                       gpu::kShowHi[imageShow],
                        (window.bgra ? gpu::kViewBgra : 0u) | (radial ? gpu::kViewRadial : 0u),
                        std::uint32_t(hud.cols),
                        std::uint32_t(hud.rows)};
