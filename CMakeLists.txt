@@ -189,7 +189,7 @@ stochspec_warnings(stochspec)
 if(NOT SKBUILD)
   find_package(glfw3 REQUIRED)
   add_executable(stochspec-view host/view/main.cpp host/view/viewer.cpp host/view/present.cpp
-                 host/view/upload.cpp)
+                 host/view/image_worker.cpp)
   target_link_libraries(stochspec-view PRIVATE stochspec_app glfw)
   stochspec_warnings(stochspec-view)
   add_dependencies(stochspec stochspec-view)

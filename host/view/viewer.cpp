@@ -20,8 +20,8 @@
 #include "io/png_file.h"
 #include "io/spectrum_files.h"
 #include "samplers/gpu_samplers.h"
+#include "view/image_worker.h"
 #include "view/present.h"
-#include "view/upload.h"
 #include "view_shared.h"
 #include "vk/program.h"
 

@@ -1,4 +1,4 @@
-#include "view/upload.h"
+#include "view/image_worker.h"
 
 #include <algorithm>
 #include <utility>

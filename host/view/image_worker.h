@@ -1,6 +1,7 @@
 // The window's image of a statistic, made on a worker thread: the readback of the device's state is quick, but
-// finalizing K×K elements and mapping them through the colormap cost more than a frame on lavapipe (35 ms at
-// K 512). The render thread reads the state back, hands it over, and later copies a finished image.
+// finalizing K×K elements and mapping them through the colormap cost as much as a frame on lavapipe (with the
+// readback, about 35 ms of CPU at K 512). The render thread reads the state back, hands it over, and later copies
+// a finished image.
 #pragma once
 
 #include <condition_variable>
