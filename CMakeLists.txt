@@ -17,6 +17,7 @@ option(STOCHSPEC_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 add_compile_options(-ffp-contract=off)
 
 include(cmake/warnings.cmake)
+include(cmake/precompiled_headers.cmake)
 include(cmake/shaders.cmake)
 include(cmake/vkfft.cmake)
 
@@ -179,6 +180,7 @@ add_library(stochspec_app STATIC
 )
 target_link_libraries(stochspec_app PUBLIC stochspec_core)
 stochspec_warnings(stochspec_app)
+stochspec_pch(stochspec_app <CLI/CLI.hpp> <nlohmann/json.hpp> <toml++/toml.h>)
 
 add_executable(stochspec host/app/main.cpp)
 target_link_libraries(stochspec PRIVATE stochspec_app)

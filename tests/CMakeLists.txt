@@ -20,7 +20,7 @@ function(stochspec_test name labels)
   endif()
 endfunction()
 
-stochspec_test(stochspec_unit_tests unit test_stats.cpp test_io.cpp test_samplers.cpp test_reference.cpp
+stochspec_test(stochspec_unit_tests unit test_stats.cpp test_io.cpp test_samplers.cpp test_reference.cpp test_check.cpp
                test_experiment.cpp test_sampler_properties.cpp test_points_file.cpp test_theory.cpp
                test_exact_math.cpp)
 stochspec_test(stochspec_gpu_tests gpu test_gpu_spectrum.cpp test_theory_gpu.cpp)

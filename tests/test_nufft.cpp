@@ -101,8 +101,9 @@ TEST_P(Nufft, StatisticsMatchDirectRerunsBitwise) {
     return computeSpectrum(*ctx_, run, direct).stats;
   }();
   const SpectrumResult a = computeSpectrum(*ctx_, run, options(k, m));
-  double meanTol = 0, momentTol = 0;
-  nufftCheckTolerances(GetParam().tolerance, run.n, meanTol, momentTol);
+  const CheckTolerances tolerances =
+      checkTolerances(GetParam().precision, Method::nufft, GetParam().tolerance, run.n, k);
+  const double meanTol = tolerances.mean, momentTol = tolerances.moment;
   for (std::size_t i = 0; i < ref.meanRe.size(); ++i) {
     ASSERT_LE(std::hypot(a.stats.meanRe[i] - ref.meanRe[i], a.stats.meanIm[i] - ref.meanIm[i]), meanTol) << i;
     ASSERT_LE(std::abs(a.stats.periodogram[i] - ref.periodogram[i]) / std::max(1.0, ref.periodogram[i]), momentTol);

@@ -83,10 +83,9 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
       options.progress = [&progress](int done, int total) { progress.update(done, total); };
       const SpectrumResult result = computeSpectrumOfPoints(ctx, points, options);
       // A fixed seed: every analysis of the same points checks the same frequencies.
-      double meanTolerance = kMeanTolerance, momentTolerance = kMomentTolerance;
-      if (result.method == Method::nufft)
-        nufftCheckTolerances(options.tolerance, points.n, meanTolerance, momentTolerance);
-      const CheckResult check = checkStatistics(points, 1, options.k, result.stats, meanTolerance, momentTolerance);
+      const CheckResult check =
+          checkStatistics(points, 1, options.k, result.stats,
+                          checkTolerances(options.precision, result.method, options.tolerance, points.n, options.k));
       const nlohmann::json manifest = writeSpectrumOutputs({ctx.info}, ctx.timestamps, outputs, options, result, check);
       if (measured) {
         const MeasuresResult r = runMeasures(ctx, points, measureOpts, outputs.stem);

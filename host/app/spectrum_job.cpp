@@ -205,7 +205,7 @@ nlohmann::json writeSpectrumOutputs(const std::vector<vk::DeviceInfo>& devices, 
   }
   writeJsonFile(out.outDir / (out.stem + ".json"), manifest);
   std::fprintf(stderr, "stochspec: %s: %.2f ms per realization on %s; check %s\n", out.stem.c_str(), spectrumMs / m,
-               devices.empty() ? "the shards' devices" : deviceNames.c_str(), check.passed ? "passed" : "FAILED");
+               devices.empty() ? "the shards' devices" : deviceNames.c_str(), check.passed ? check.status() : "FAILED");
   return manifest;
 }
 
@@ -301,7 +301,7 @@ nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const Sp
     const std::string path = (job.outDir / (shardStem(job.stem, job.shard) + ".state")).string();
     writeStateFile(path, {manifest, whole.state});
     std::fprintf(stderr, "stochspec: %s: realizations [%d, %d) of %d; check %s\n", path.c_str(), range.first,
-                 range.first + range.count, m, check.passed ? "passed" : "FAILED");
+                 range.first + range.count, m, check.passed ? check.status() : "FAILED");
   } else {
     SpectrumOutputs out = samplerOutputs(job, job.options);
     out.extra = {{"devices", partsJson}, {"layout", {{"parts", parts}}}};

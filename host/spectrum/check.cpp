@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "common/rng.h"
 #include "samplers/cpu_samplers.h"
+#include "samplers/poisson.h"
 #include "spectrum/reference.h"
 
 namespace stochspec {
@@ -12,10 +14,47 @@ namespace {
 
 double toroidalDistance(std::uint32_t a, std::uint32_t b) { return std::abs(double(std::int32_t(a - b))) * 0x1p-32; }
 
+// A host sampler's points are the twin's by construction (the device only receives them): checked instead for
+// what defines them. Poisson disk: no two of realization 0's points closer than the radius on the torus, in O(N)
+// with a grid of cells at least r wide (so a pair closer than r is in neighbouring cells).
+void checkHostPoints(const SamplerRun& run, const PointSet& device, CheckResult& c) {
+  if (run.spec.family != Family::poisson) {
+    c.points = "host sampler: not compared (the device receives the host's points)";
+    return;
+  }
+  const double r = poissonMinDistance(run.n, run.spec.poissonRadius);
+  const int cells = std::max(1, int(1 / r));
+  std::vector<std::vector<int>> grid(std::size_t(cells) * cells);
+  const auto coordinate = [&](int i, int axis) { return device.xy[2 * std::size_t(i) + axis] * 0x1p-32; };
+  const auto cellOf = [&](double x) { return std::min(cells - 1, int(x * cells)); };
+  for (int i = 0; i < run.n; ++i)
+    grid[std::size_t(cellOf(coordinate(i, 1))) * cells + cellOf(coordinate(i, 0))].push_back(i);
+  double closest = 1;
+  for (int i = 0; i < run.n; ++i) {
+    const int cx = cellOf(coordinate(i, 0)), cy = cellOf(coordinate(i, 1));
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int j : grid[std::size_t((cy + dy + cells) % cells) * cells + (cx + dx + cells) % cells]) {
+          if (j <= i) continue;
+          const double ex = toroidalDistance(device.xy[2 * std::size_t(i)], device.xy[2 * std::size_t(j)]);
+          const double ey = toroidalDistance(device.xy[2 * std::size_t(i) + 1], device.xy[2 * std::size_t(j) + 1]);
+          closest = std::min(closest, std::hypot(ex, ey));
+        }
+  }
+  c.points = "poisson: minimum toroidal distance " + std::to_string(closest) + " >= radius " + std::to_string(r);
+  if (closest < r) c.failures.push_back("Poisson disk points closer than the radius");
+  c.passed = c.failures.empty();
+}
+
 // Realization 0 of the device's points against the twin's: they agree bit for bit, every family on every device
 // (the device's fp64 offsets use only exactly rounded operations, shaders/common/exact_math.glsl).
 void checkPoints(const SamplerRun& run, const PointSet& twin, std::size_t twinFirst, const PointSet& device,
                  CheckResult& c) {
+  if (!run.spec.onGpu()) {
+    checkHostPoints(run, device, c);
+    return;
+  }
+  c.points = "twin";
   const std::size_t words = 2 * std::size_t(run.n);
   for (std::size_t i = 0; i < words; ++i)
     c.pointsMaxDiff = std::max(c.pointsMaxDiff, toroidalDistance(twin.xy[twinFirst * words + i], device.xy[i]));
@@ -25,15 +64,32 @@ void checkPoints(const SamplerRun& run, const PointSet& twin, std::size_t twinFi
 
 }  // namespace
 
-void nufftCheckTolerances(double tolerance, int n, double& mean, double& moment) {
-  const double delta = 10 * tolerance;
-  mean = std::max(kMeanTolerance, delta);
-  moment = std::max(kMomentTolerance, 2 * std::sqrt(double(n)) * delta + n * delta * delta);
+const char* CheckResult::status() const {
+  if (!failures.empty()) return "failed";
+  return skipped.empty() ? "passed" : "skipped";
+}
+
+CheckTolerances checkTolerances(Precision precision, Method method, double nufftTolerance, int n, int k) {
+  double delta = kMeanTolerance, floor = kMomentTolerance;
+  switch (precision) {
+    case Precision::naive32:
+      delta = 2 * std::numbers::pi * k * 0x1p-22;
+      break;
+    case Precision::exact32:
+    case Precision::exact32acc64:
+      break;
+    case Precision::fp64:
+      delta = 1e-12, floor = 1e-10;
+      break;
+  }
+  if (method == Method::nufft) delta = std::max(delta, 10 * nufftTolerance);
+  return {delta, std::max(floor, 2 * std::sqrt(double(n)) * delta + n * delta * delta)};
 }
 
 CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, const SpectrumStats& stats,
-                            double meanTolerance, double momentTolerance) {
+                            CheckTolerances tolerances) {
   CheckResult c;
+  const double meanTolerance = tolerances.mean, momentTolerance = tolerances.moment;
   c.meanTolerance = meanTolerance, c.momentTolerance = momentTolerance;
   const int half = k / 2, m = all.realizations, n = all.n;
   const int side = gridSide(n);
@@ -86,15 +142,17 @@ CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& option
     return c;
   }
   const PointSet twin = generatePoints(run, std::uint32_t(options.first), m);
-  double meanTolerance = kMeanTolerance, momentTolerance = kMomentTolerance;
-  if (result.method == Method::nufft) nufftCheckTolerances(options.tolerance, run.n, meanTolerance, momentTolerance);
-  CheckResult c = checkStatistics(twin, run.seed, options.k, result.stats, meanTolerance, momentTolerance);
+  CheckResult c =
+      checkStatistics(twin, run.seed, options.k, result.stats,
+                      checkTolerances(options.precision, result.method, options.tolerance, run.n, options.k));
   checkPoints(run, twin, std::size_t(result.pointsFirst), result.points, c);
   return c;
 }
 
 nlohmann::json checkResultJson(const CheckResult& check) {
-  return {{"passed", check.passed},
+  return {{"status", check.status()},
+          {"passed", check.passed},
+          {"points", check.points},
           {"points_max_diff", check.pointsMaxDiff},
           {"frequencies", check.frequencies},
           {"mean_max_abs_error", check.meanMaxError},
