@@ -3,6 +3,7 @@
 // determinism (seeds, batching). The validation layer is on; any message it emits fails the test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <complex>
@@ -16,6 +17,7 @@
 #include "common/error.h"
 #include "gpu_fixture.h"
 #include "samplers/cpu_samplers.h"
+#include "samplers/gpu_samplers.h"
 #include "spectrum/check.h"
 #include "spectrum/gpu_spectrum.h"
 #include "spectrum/reference.h"
@@ -150,8 +152,44 @@ INSTANTIATE_TEST_SUITE_P(Samplers, GpuVsReference,
                          ::testing::Values("random", "grid", "ujitter", "jitter", "gjitter:0.1", "poisson",
                                            "bjitter:0.3", "ugjitter:1,0.25", "ugjitter:0.5,0", "rotgrid", "sobol.owen",
                                            "halton", "hammersley", "lhs", "sobol", "sobol.skip", "sobol.shift",
-                                           "sobol.lms", "gjitter.unit.clamp:0.2", "bjitter.clamp:1"),
+                                           "sobol.lms", "gjitter.unit.clamp:0.2", "bjitter.clamp:1",
+                                           "bjitter.radial:0.7", "bjitter.n.radial:6", "poisson.maximal"),
                          testNameOf);
+
+// The clamped border on the device: the points are the CPU twin's bit for bit, every coordinate is the wrapped
+// key's or on the border (0 or 1 − 2⁻³²), and the border holds the offset's mass beyond it: per axis and side,
+// M·Σ_cells P(c + ψ < 0) coordinates (c the cell centre; the far side is the mirror image), within 5 binomial SDs.
+TEST_F(Gpu, ClampedJitterPilesTheOffsetsBeyondTheSquareOnItsBorder) {
+  const int n = 64, k = 8, m = 256;
+  for (const char* key : {"gjitter.clamp:2", "bjitter.clamp:1.5", "gjitter.unit.radial.clamp:0.2"}) {
+    SCOPED_TRACE(key);
+    const SamplerRun run = makeRun(key, n, 77);
+    SamplerRun wrappedRun = run;
+    wrappedRun.spec.clamp = false;
+    const PointSet points = samplePoints(*ctx_, run, m), wrapped = samplePoints(*ctx_, wrappedRun, m);
+    ASSERT_TRUE(points.xy == generatePoints(run, 0, m).xy) << "device points differ from the CPU twin";
+    const double s = samplerJitterScale(run);  // per axis, in units of the square
+    double mean = 0, variance = 0;
+    for (int i = 0; i < k; ++i) {
+      const double c = (i + 0.5) / k;
+      const double p = run.spec.family == Family::gjitter ? 0.5 * std::erfc(c / (s * std::numbers::sqrt2))
+                                                          : std::clamp((s - c) / (2 * s), 0.0, 1.0);
+      mean += p * k * m, variance += p * (1 - p) * k * m;  // k samples of each column per realization
+    }
+    ASSERT_GT(mean, 50.0);  // a test of the pile-up, not of its absence
+    long low[2] = {0, 0}, high[2] = {0, 0}, other = 0;
+    for (std::size_t i = 0; i < points.xy.size(); ++i) {
+      const std::uint32_t u = points.xy[i];
+      low[i % 2] += u == 0, high[i % 2] += u == 0xffffffffu;
+      other += u != 0 && u != 0xffffffffu && u != wrapped.xy[i];
+    }
+    EXPECT_EQ(other, 0);
+    for (int axis = 0; axis < 2; ++axis) {
+      EXPECT_NEAR(double(low[axis]), mean, 5 * std::sqrt(variance)) << "axis " << axis << " at 0";
+      EXPECT_NEAR(double(high[axis]), mean, 5 * std::sqrt(variance)) << "axis " << axis << " at 1 − 2⁻³²";
+    }
+  }
+}
 
 // Grid sizes around the tiling (tiles of 4 × 8 over K/2 + 1 rows and columns) and the mirrors (±ωx from one
 // sum, then S(−ω) = conj S(ω)), with N = 100: not a whole number of 16-sample blocks (the tables are padded with

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <set>
 
 #include "common/error.h"
@@ -92,14 +93,50 @@ TEST(SamplerProperties, JitterReadingsScaleSigmaAndClampKeepsPointsInTheSquare) 
   EXPECT_GT(border, 0);
 }
 
+TEST(SamplerProperties, BoxJitterRadialIsUniformInTheDiscOfRadiusSigma) {
+  // bjitter.radial:σ moves each cell centre by an offset uniform in the open disc of radius σ/k: inside it, filling
+  // it (points beyond the inscribed square of half-width σ/(k√2) on every side), and with the uniform disc's
+  // moments E|ψ|² = s²/2 and P(|ψ| < s/2) = ¼ (within 5 SE of 4096 offsets).
+  const int n = 64, k = 8, m = 64;
+  const double s = 0.9 / k;
+  EXPECT_DOUBLE_EQ(samplerJitterScale(makeRun("bjitter.radial:0.9", n)), s);
+  const PointSet set = generatePoints(makeRun("bjitter.radial:0.9", n), 0, m);
+  const PointSet grid = generatePoints(makeRun("grid", n), 0, 1);
+  double sumSquares = 0, beyond[4] = {0, 0, 0, 0};
+  int inner = 0;
+  for (int r = 0; r < m; ++r)
+    for (int j = 0; j < n; ++j) {
+      const double dx = signedOffset(set.x(r, j), grid.x(0, j)), dy = signedOffset(set.y(r, j), grid.y(0, j));
+      const double l2 = dx * dx + dy * dy;
+      EXPECT_LT(l2, (s + 0x1p-31) * (s + 0x1p-31)) << r << " " << j;  // the fixed point rounds by 2⁻³²
+      sumSquares += l2;
+      inner += l2 < s * s / 4;
+      const double half = s / std::sqrt(2.0);
+      beyond[0] += dx > half, beyond[1] += dx<-half, beyond[2] += dy> half, beyond[3] += dy < -half;
+    }
+  const double count = n * m;
+  EXPECT_NEAR(sumSquares / count, s * s / 2, 5 * s * s * std::sqrt(1.0 / 12 / count));  // |ψ|²/s² has sd 1/√12
+  EXPECT_NEAR(inner / count, 0.25, 5 * std::sqrt(0.25 * 0.75 / count));
+  for (double b : beyond) EXPECT_GT(b, 0);
+  // Its first candidate is the box offset: where that lies in the disc, the two keys give the same point.
+  const PointSet box = generatePoints(makeRun("bjitter:0.9", n), 0, m);
+  int same = 0;
+  for (std::size_t i = 0; i < box.xy.size(); i += 2) same += box.xy[i] == set.xy[i] && box.xy[i + 1] == set.xy[i + 1];
+  EXPECT_NEAR(same / count, std::numbers::pi / 4, 5 * std::sqrt(0.17 / count));
+}
+
 TEST(SamplerProperties, JitterModifiersParseToOneCanonicalKey) {
   EXPECT_EQ(parseSamplerKey("gjitter.clamp.unit:0.10").key, "gjitter.unit.clamp:0.1");
   EXPECT_EQ(parseSamplerKey("gjitter.radial.n:1").key, "gjitter.n.radial:1");
   EXPECT_EQ(parseSamplerKey("bjitter.clamp:0.1").key, "bjitter.clamp:0.1");
   const SamplerSpec s = parseSamplerKey("gjitter.unit.radial.clamp:0.2");
   EXPECT_TRUE(s.radial && s.clamp && s.sigmaUnit == SigmaUnit::unit && s.sigma == 0.2);
-  for (const char* bad : {"bjitter.radial:0.1", "gjitter.n.unit:0.1", "gjitter.clamp.clamp:1", "gjitter.x:1",
-                          "gjitter.:1", "jitter.clamp", "sobol.foo"})
+  EXPECT_EQ(parseSamplerKey("bjitter.radial.unit:0.5").key, "bjitter.unit.radial:0.5");
+  EXPECT_EQ(parseSamplerKey("poisson.maximal").family, Family::poissonMaximal);
+  EXPECT_FALSE(parseSamplerKey("poisson.maximal").onGpu());
+  for (const char* bad :
+       {"bjitter.radial.clamp:0.1", "bjitter.clamp.radial:0.1", "poisson.maximal:0.5", "poisson.max",
+        "gjitter.n.unit:0.1", "gjitter.clamp.clamp:1", "gjitter.x:1", "gjitter.:1", "jitter.clamp", "sobol.foo"})
     EXPECT_THROW(parseSamplerKey(bad), Error) << bad;
 }
 

@@ -391,6 +391,63 @@ TEST(Points, PoissonWithTheDefaultRadiusFillsEveryRealization) {
   }
 }
 
+// The smallest toroidal distance between two points of realization r, and the largest distance from a location of
+// a check grid of side g (cell centres) to its nearest point: the radius of the largest empty disc, up to the
+// check grid's half-diagonal.
+double closestPair(const PointSet& p, int r) {
+  double closest = 2;
+  for (int a = 0; a < p.n; ++a)
+    for (int b = a + 1; b < p.n; ++b) {
+      double dx = std::abs(toUnit(p.x(r, a)) - toUnit(p.x(r, b))), dy = std::abs(toUnit(p.y(r, a)) - toUnit(p.y(r, b)));
+      closest = std::min(closest, std::hypot(std::min(dx, 1 - dx), std::min(dy, 1 - dy)));
+    }
+  return closest;
+}
+double largestGap(const PointSet& p, int r, int g) {
+  double gap = 0;
+  for (int iy = 0; iy < g; ++iy)
+    for (int ix = 0; ix < g; ++ix) {
+      double nearest = 2;
+      for (int j = 0; j < p.n; ++j) {
+        double dx = std::abs((ix + 0.5) / g - toUnit(p.x(r, j))), dy = std::abs((iy + 0.5) / g - toUnit(p.y(r, j)));
+        nearest = std::min(nearest, std::hypot(std::min(dx, 1 - dx), std::min(dy, 1 - dy)));
+      }
+      gap = std::max(gap, nearest);
+    }
+  return gap;
+}
+
+TEST(Points, MaximalPoissonDiskHasNPointsAtItsRadiusAndNoRoomForAnother) {
+  // Every realization: exactly n points, none closer than the returned radius r, and no location of a 256×256
+  // check grid r or more from all of them (maximality). The radius is near the saturation density's for n.
+  for (int n : {1, 2, 5, 64, 200}) {
+    SCOPED_TRACE("n " + std::to_string(n));
+    const SamplerRun run = makeRun("poisson.maximal", n, 21);
+    const PointSet set = generatePoints(run, 0, 3);
+    ASSERT_EQ(set.xy.size(), std::size_t(2 * 3 * n));
+    for (int r = 0; r < 3; ++r) {
+      std::vector<std::uint32_t> points(2 * std::size_t(n));
+      const double radius = maximalPoissonDisk(run, std::uint32_t(r), points.data());
+      EXPECT_TRUE(std::equal(points.begin(), points.end(), set.xy.begin() + 2 * std::ptrdiff_t(r) * n));
+      EXPECT_GE(closestPair(set, r), radius * (1 - 1e-12)) << "realization " << r;  // 2 for one point
+      EXPECT_LT(largestGap(set, r, 256), radius) << "realization " << r;
+      EXPECT_NEAR(radius / poissonMinDistance(n, kMaximalRelativeRadius), 1, n < 64 ? 0.3 : 0.1);
+    }
+  }
+  // Dart throwing at ρ = 0.75 stops at n points with room left: the same check finds the gap.
+  const PointSet darts = generatePoints(makeRun("poisson", 200, 21), 0, 1);
+  EXPECT_GT(largestGap(darts, 0, 256), poissonMinDistance(200, 0.75));
+}
+
+TEST(Points, MaximalPoissonDiskIsAFunctionOfSeedAndRealization) {
+  const SamplerRun run = makeRun("poisson.maximal", 100, 22);
+  const PointSet all = generatePoints(run, 0, 3), again = generatePoints(run, 2, 1);
+  EXPECT_EQ(generatePoints(run, 0, 3).xy, all.xy);
+  EXPECT_TRUE(std::equal(again.xy.begin(), again.xy.end(), all.xy.begin() + 400));
+  EXPECT_FALSE(std::equal(all.xy.begin(), all.xy.begin() + 200, all.xy.begin() + 200));
+  EXPECT_NE(generatePoints(makeRun("poisson.maximal", 100, 23), 0, 3).xy, all.xy);
+}
+
 TEST(Points, SameSeedIsBitwiseEqualAndRealizationsDiffer) {
   for (const char* key : {"random", "ujitter", "jitter", "gjitter:0.1", "poisson"}) {
     SCOPED_TRACE(key);

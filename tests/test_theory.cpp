@@ -212,6 +212,28 @@ TEST(JitterTheory, KeysMapToTheirModels) {
   EXPECT_FALSE(jitterModel(parseSamplerKey("gjitter.clamp:0.1"), 64).has_value());
 }
 
+TEST(JitterTheory, DiscOffsetIsTheAiryPatternWithoutCancellation) {
+  // bjitter.radial: φ(ω) = 2J₁(a)/a, a = 2π·s·|ω| — isotropic, 1 − a²/8 + a⁴/192 − … at small a (the series the
+  // form uses below a = 1, continuous with the Bessel function above it), first zero at a = 3.8317.
+  const double s = 0.01;
+  const auto a = [s](double w) { return 2 * kPi * s * w; };
+  EXPECT_NEAR(offsetCharacteristic(Offset::disc, s, 3, 4), 2 * std::cyl_bessel_j(1.0, a(5)) / a(5), 1e-15);
+  EXPECT_EQ(offsetCharacteristic(Offset::disc, s, 3, 4), offsetCharacteristic(Offset::disc, s, 5, 0));
+  const double w1 = 1 / (2 * kPi * s);                   // a = 1
+  for (double w : {w1 * (1 - 1e-12), w1 * (1 + 1e-12)})  // both sides of the switch
+    EXPECT_NEAR(offsetCharacteristic(Offset::disc, s, w, 0), 2 * std::cyl_bessel_j(1.0, a(w)) / a(w), 1e-15);
+  EXPECT_NEAR(offsetCharacteristic(Offset::disc, s, 3.8317059702 * w1, 0), 0, 1e-10);
+  for (double x : {1e-3, 1e-6, 1e-9}) {  // 1 − φ² = a²/4 − … to full relative precision
+    const double w = x * w1;
+    EXPECT_NEAR(offsetOneMinusSquare(Offset::disc, s, w, 0) / (x * x / 4), 1 - x * x * 5 / 48, 1e-14) << x;
+  }
+  const auto model = jitterModel(parseSamplerKey("bjitter.unit.radial:0.05"), 64);
+  ASSERT_TRUE(model.has_value());
+  EXPECT_EQ(model->offset, Offset::disc);
+  EXPECT_DOUBLE_EQ(model->sigma, 0.4);  // the disc's radius in spacings (k = 8), not divided by √2
+  EXPECT_THROW(paperForm(Offset::disc, Quantity::amplitude, 0.1), Error);
+}
+
 TEST(JitterTheory, ClampedBorderMeasuresItsMomentsAndNotTheTorus) {
   // ⟨S⟩ and N·V of the CPU twin's points (identical to the device's) against clampedMoments: ⟨S⟩ within 5 SE,
   // N·V within 15% (its relative sd is √(2/M) ≈ 2%); and the torus forms are off by more than 10 SE somewhere.

@@ -112,9 +112,10 @@ INSTANTIATE_TEST_SUITE_P(Samplers, JitterAgainstTheory,
                                            "bjitter:0.05", "bjitter:0.1", "bjitter:0.25", "bjitter:0.5", "bjitter:1",
                                            "jitter", "ugjitter:0.5,0.25", "ugjitter:1,0.1",
                                            // the other readings of σ (docs/hypotheses.md): 1/N, the unit
-                                           // square, a 2D radius
+                                           // square, a 2D radius (RMS length; a disc for the box)
                                            "gjitter.n:8", "gjitter.unit:0.01", "gjitter.radial:0.5", "bjitter.n:4",
-                                           "bjitter.unit:0.02"),
+                                           "bjitter.unit:0.02", "bjitter.radial:0.5", "bjitter.radial:1",
+                                           "bjitter.unit.radial:0.05"),
                          testNameOf);
 
 TEST_F(TheoryGpu, TinyGaussianJitterMeasuresTheExpm1Variance) {

@@ -31,6 +31,30 @@ std::uint32_t offsetAdd(std::uint32_t u, double d, bool clamp) {
   return clamp ? std::uint32_t(std::clamp<std::int64_t>(v, 0, 0xffffffff)) : std::uint32_t(v);
 }
 
+// Twice a word centred on 0: 2w − 2³², in [−2³², 2³²).
+std::int64_t centredTwice(std::uint32_t w) { return 2 * std::int64_t(w) - (std::int64_t(1) << 32); }
+
+// The box offset (2t − 1)·s per axis, t = w·2⁻³²: exact in fp64 up to the one rounding of the product.
+std::array<double, 2> boxOffset(std::uint32_t wx, std::uint32_t wy, double s) {
+  return {double(centredTwice(wx)) * (s * 0x1p-32), double(centredTwice(wy)) * (s * 0x1p-32)};
+}
+
+// Uniform in the open disc of radius s: the first pair of words (x, y) of randomWords(seed, realization, j, b),
+// b = 0, 1, …, two pairs per block, whose box offset lies inside it (an exact integer test, accepted with
+// probability π/4). After kDiscBlocks blocks (a chance of 0.215^(2·kDiscBlocks) < 1e-42) the offset is 0.
+std::array<double, 2> discOffset(std::uint32_t seed, std::uint32_t realization, std::uint32_t j, double s) {
+  for (std::uint32_t b = 0; b < gpu::kDiscBlocks; ++b) {
+    const auto w = randomWords(seed, realization, j, b);
+    for (int pair = 0; pair < 2; ++pair) {
+      const std::int64_t x = std::int64_t(w[2 * pair]) - (std::int64_t(1) << 31);
+      const std::int64_t y = std::int64_t(w[2 * pair + 1]) - (std::int64_t(1) << 31);
+      if (std::uint64_t(x * x) + std::uint64_t(y * y) < (std::uint64_t(1) << 62))
+        return boxOffset(w[2 * pair], w[2 * pair + 1], s);
+    }
+  }
+  return {0, 0};
+}
+
 // Base-2 nested uniform (Owen) scramble by hashing (Burley 2020): on the bit-reversed value every step changes
 // a bit only as a function of less significant bits there, i.e. of the more significant digits of the value.
 std::uint32_t owenBase2(std::uint32_t x, std::uint32_t seed) {
@@ -153,10 +177,9 @@ std::array<std::uint32_t, 2> stratifiedPoint(const SamplerSpec& spec, std::uint3
       const auto [gx, gy] = gaussianPair64(w[0], w[1]);
       return {offsetAdd(centre(cx, k), gx * g.jitter, spec.clamp), offsetAdd(centre(cy, k), gy * g.jitter, spec.clamp)};
     }
-    case Family::bjitter: {  // uniform offset (2t − 1)·σ/k per axis, t = w·2⁻³²
-      const double scale = g.jitter * 0x1p-32;
-      return {offsetAdd(centre(cx, k), double(2 * std::int64_t(w[0]) - (std::int64_t(1) << 32)) * scale, spec.clamp),
-              offsetAdd(centre(cy, k), double(2 * std::int64_t(w[1]) - (std::int64_t(1) << 32)) * scale, spec.clamp)};
+    case Family::bjitter: {
+      const auto [dx, dy] = spec.radial ? discOffset(seed, realization, j, g.jitter) : boxOffset(w[0], w[1], g.jitter);
+      return {offsetAdd(centre(cx, k), dx, spec.clamp), offsetAdd(centre(cy, k), dy, spec.clamp)};
     }
     case Family::ugjitter: {  // β × one shift in [0, 1/k)² per realization, then Gaussian σ per sample
       const auto [gx, gy] = gaussianPair64(w[0], w[1]);
@@ -220,8 +243,8 @@ double samplerJitterScale(const SamplerRun& run) {
   const double unit = s.sigmaUnit == SigmaUnit::unit   ? 1.0
                       : s.sigmaUnit == SigmaUnit::perN ? double(std::max(1, run.n))
                                                        : double(std::max(1, gridSide(run.n)));
-  // A 2D RMS length σ is σ/√2 per axis: E|ψ|² = 2·(σ/√2)².
-  return (s.radial ? s.sigma * std::numbers::sqrt2 / 2 : s.sigma) / unit;
+  // A 2D RMS length σ is σ/√2 per axis: E|ψ|² = 2·(σ/√2)². The disc of bjitter.radial has radius σ.
+  return (s.radial && s.family == Family::gjitter ? s.sigma * std::numbers::sqrt2 / 2 : s.sigma) / unit;
 }
 double samplerShiftScale(const SamplerRun& run) { return run.spec.beta / std::max(1, gridSide(run.n)); }
 
@@ -240,6 +263,8 @@ PointSet generatePoints(const SamplerRun& run, std::uint32_t first, int count) {
       }
     } else if (run.spec.family == Family::poisson) {
       poissonDisk(run, realization, out);
+    } else if (run.spec.family == Family::poissonMaximal) {
+      maximalPoissonDisk(run, realization, out);
     } else if (run.spec.sequence()) {
       for (std::uint32_t j = 0; j < std::uint32_t(run.n); ++j)
         for (std::uint32_t d = 0; d < 2; ++d)

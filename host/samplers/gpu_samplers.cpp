@@ -36,7 +36,7 @@ gpu::SamplerPush samplerPush(const SamplerRun& run, std::uint32_t first) {
       push.family = gpu::kStratGJitter;
       break;
     case Family::bjitter:
-      push.family = gpu::kStratBJitter;
+      push.family = run.spec.radial ? gpu::kStratBDisc : gpu::kStratBJitter;
       break;
     case Family::ugjitter:
       push.family = gpu::kStratUGJitter;

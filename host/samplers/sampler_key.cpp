@@ -43,7 +43,7 @@ constexpr FamilyName kFamilies[] = {
     {"ujitter", Family::ujitter, 0, "ujitter"},
     {"jitter", Family::jitter, 0, "jitter"},
     {"gjitter", Family::gjitter, 1, "gjitter[.n|.unit][.radial][.clamp]:σ"},
-    {"bjitter", Family::bjitter, 1, "bjitter[.n|.unit][.clamp]:σ"},
+    {"bjitter", Family::bjitter, 1, "bjitter[.n|.unit][.radial|.clamp]:σ"},
     {"ugjitter", Family::ugjitter, 2, "ugjitter:β,σ"},
     {"rotgrid", Family::rotgrid, 0, "rotgrid"},
     {"sobol", Family::sobol, 0, "sobol"},
@@ -55,6 +55,7 @@ constexpr FamilyName kFamilies[] = {
     {"hammersley", Family::hammersley, 0, "hammersley"},
     {"lhs", Family::lhs, 0, "lhs"},
     {"poisson", Family::poisson, 1, "poisson[:ρ]"},
+    {"poisson.maximal", Family::poissonMaximal, 0, "poisson.maximal"},
 };
 
 // Spellings that name the same sampler (the randomization is always Owen scrambling).
@@ -78,6 +79,9 @@ std::string takeJitterModifiers(const std::string& key, const std::string& name,
   const size_t dot = name.find('.');
   const std::string family = name.substr(0, dot);
   if (dot == std::string::npos || (family != "gjitter" && family != "bjitter")) return name;
+  std::string usage;
+  for (const FamilyName& f : kFamilies)
+    if (family == f.name) usage = f.usage;
   for (size_t start = dot + 1; start <= name.size();) {
     const size_t next = std::min(name.find('.', start), name.size());
     const std::string m = name.substr(start, next - start);
@@ -86,17 +90,19 @@ std::string takeJitterModifiers(const std::string& key, const std::string& name,
       spec.sigmaUnit = SigmaUnit::perN;
     else if (m == "unit" && !unitSet)
       spec.sigmaUnit = SigmaUnit::unit;
-    else if (m == "radial" && family == "gjitter" && !spec.radial)
+    else if (m == "radial" && !spec.radial)
       spec.radial = true;
     else if (m == "clamp" && !spec.clamp)
       spec.clamp = true;
     else
       throw Error(Exit::usage,
-                  "sampler '" + key + "': unknown or repeated modifier '." + m + "' (expected " +
-                      (family == "gjitter" ? "gjitter[.n|.unit][.radial][.clamp]:σ" : "bjitter[.n|.unit][.clamp]:σ") +
-                      ")");
+                  "sampler '" + key + "': unknown or repeated modifier '." + m + "' (expected " + usage + ")");
     start = next + 1;
   }
+  // The disc of bjitter.radial does not split into axes, which the clamped border's theory needs.
+  if (family == "bjitter" && spec.radial && spec.clamp)
+    throw Error(Exit::usage,
+                "sampler '" + key + "': bjitter takes .radial or .clamp, not both (expected " + usage + ")");
   return family;
 }
 

@@ -1,6 +1,6 @@
 // Sampler keys: family[.modifiers][:params], e.g. `random`, `jitter`, `gjitter:0.1`, `gjitter.unit.clamp:0.01`,
-// `ugjitter:1,0.25`, `sobol.owen`, `sobol.lms`, `poisson:0.7`. Numbers are written back in their shortest
-// round-trip form (canonicalKey). docs/hypotheses.md lists the variants that test readings of the paper.
+// `ugjitter:1,0.25`, `sobol.owen`, `sobol.lms`, `poisson:0.7`, `poisson.maximal`. Numbers are written back in their
+// shortest round-trip form (canonicalKey). docs/hypotheses.md lists the variants that test readings of the paper.
 #pragma once
 
 #include <cstdint>
@@ -26,7 +26,8 @@ enum class Family {
   halton,
   hammersley,
   lhs,
-  poisson
+  poisson,
+  poissonMaximal  // maximal Poisson disk, conditioned on N points
 };
 
 inline constexpr double kDefaultPoissonRadius = 0.75;
@@ -39,9 +40,11 @@ struct SamplerSpec {
   Family family = Family::random;
   double sigma = 0;  // gjitter, bjitter, ugjitter: σ as a fraction of `sigmaUnit`
   SigmaUnit sigmaUnit = SigmaUnit::spacing;
-  bool radial = false;  // gjitter `.radial`: σ is the RMS length of the 2D offset (σ/√2 per axis), not per axis
-  bool clamp = false;   // gjitter, bjitter `.clamp`: points clamped into the square instead of wrapped (torus)
-  double beta = 0;      // ugjitter: the fraction of one uniform grid shift applied per realization
+  // `.radial`: σ is a 2D length, not per axis. gjitter: the RMS length of the offset (σ/√2 per axis); bjitter: the
+  // radius of the disc the offset is uniform in.
+  bool radial = false;
+  bool clamp = false;        // gjitter, bjitter `.clamp`: points clamped into the square instead of wrapped (torus)
+  double beta = 0;           // ugjitter: the fraction of one uniform grid shift applied per realization
   double poissonRadius = 0;  // poisson: minimum distance as a fraction of the densest (hexagonal) packing's
   std::string key;           // canonical key, as written to outputs
 
@@ -57,7 +60,7 @@ struct SamplerSpec {
     return family == Family::sobol || family == Family::sobolSkip || family == Family::sobolShift ||
            family == Family::sobolLinear || family == Family::sobolOwen;
   }
-  bool onGpu() const { return family != Family::poisson; }
+  bool onGpu() const { return family != Family::poisson && family != Family::poissonMaximal; }
 };
 
 // Throws Error(Exit::usage) for an unknown family or bad parameter: σ in [0, kMaxSigma] (common/limits.h), β in

@@ -27,6 +27,19 @@ double oneMinusSinc(double a) {
   return sum;
 }
 
+// 1 − 2J₁(a)/a: below |a| = 1 by its series Σ_{m≥1} (−1)^{m+1} (a²/4)^m / (m!(m+1)!), so that 1 − φ does not
+// cancel; its terms fall by at least 24× each, and 12 terms reach double precision at |a| = 1.
+double oneMinusJinc(double a) {
+  if (std::abs(a) >= 1) return 1 - 2 * std::cyl_bessel_j(1.0, std::abs(a)) / std::abs(a);
+  const double q = a * a / 4;
+  double term = q / 2, sum = 0;
+  for (int m = 1; m <= 12; ++m) {
+    sum += term;
+    term *= -q / ((m + 1) * (m + 2));
+  }
+  return sum;
+}
+
 // φ and 1 − φ² from the per-axis arguments a = 2π·s·ω.
 double characteristicOf(Offset offset, double ax, double ay) {
   switch (offset) {
@@ -36,6 +49,8 @@ double characteristicOf(Offset offset, double ax, double ay) {
       return std::exp(-0.5 * (ax * ax + ay * ay));
     case Offset::box:
       return sinc(ax) * sinc(ay);
+    case Offset::disc:
+      return 1 - oneMinusJinc(std::hypot(ax, ay));
   }
   return 1;
 }
@@ -51,6 +66,10 @@ double oneMinusSquareOf(Offset offset, double ax, double ay) {
       const double oneMinus = oneMinusSinc(ax) + sinc(ax) * oneMinusSinc(ay);
       return oneMinus * (2 - oneMinus);
     }
+    case Offset::disc: {
+      const double oneMinus = oneMinusJinc(std::hypot(ax, ay));
+      return oneMinus * (2 - oneMinus);
+    }
   }
   return 0;
 }
@@ -64,10 +83,11 @@ std::complex<double> shiftCharacteristic(const JitterModel& m, int wx, int wy) {
   return std::polar(amplitude, -2 * kPi * (turns - std::floor(turns)));
 }
 
-// σ of a gjitter or bjitter key as a per-axis fraction of the grid spacing 1/k: ×k/N for `.n`, ×k for `.unit`,
-// ×1/√2 for `.radial` (an RMS length σ of the 2D offset).
+// σ of a gjitter or bjitter key as a fraction of the grid spacing 1/k (per axis, or the disc's radius): ×k/N for
+// `.n`, ×k for `.unit`, ×1/√2 for gjitter `.radial` (an RMS length σ of the 2D offset).
 double spacingSigma(const SamplerSpec& spec, int k) {
-  const double perAxis = spec.radial ? spec.sigma * std::numbers::sqrt2 / 2 : spec.sigma;
+  const double perAxis =
+      spec.radial && spec.family == Family::gjitter ? spec.sigma * std::numbers::sqrt2 / 2 : spec.sigma;
   switch (spec.sigmaUnit) {
     case SigmaUnit::perN:
       return perAxis / k;
@@ -140,9 +160,9 @@ std::optional<JitterModel> jitterModel(const SamplerSpec& spec, int n) {
     case Family::gjitter:  // the readings of σ rescale it: the model's σ is per axis, in grid spacings
       if (spec.clamp) return std::nullopt;
       return JitterModel{k, Offset::gaussian, spacingSigma(spec, k), 0, 0};
-    case Family::bjitter:  // uniform in [−σ, σ)/k per axis
+    case Family::bjitter:  // uniform in [−σ, σ)/k per axis, or in the disc of radius σ/k
       if (spec.clamp) return std::nullopt;
-      return JitterModel{k, Offset::box, spacingSigma(spec, k), 0, 0};
+      return JitterModel{k, spec.radial ? Offset::disc : Offset::box, spacingSigma(spec, k), 0, 0};
     case Family::ugjitter:  // centres + β·[0, 1)/k, one draw per realization, + Gaussian σ/k per sample
       return JitterModel{k, Offset::gaussian, spec.sigma, spec.beta, 0};
     default:
@@ -182,7 +202,8 @@ std::complex<double> clampedAxis(Offset offset, double s, double c, int w) {
 
 SpectrumMoments clampedMoments(const SamplerSpec& spec, int n, int wx, int wy) {
   const int k = gridSide(n);
-  if (k == 0 || (spec.family != Family::gjitter && spec.family != Family::bjitter))
+  if (k == 0 || (spec.family != Family::gjitter && spec.family != Family::bjitter) ||
+      (spec.family == Family::bjitter && spec.radial))
     throw Error(Exit::usage, "clampedMoments: '" + spec.key + "' is not Gaussian or box jitter on a square grid");
   SamplerSpec wrapped = spec;
   wrapped.clamp = false;
@@ -228,8 +249,10 @@ double paperForm(Offset offset, Quantity quantity, double x) {
       return quantity == Quantity::amplitude ? 1 - x2 / 2 : x2 * (1 + x2 / 2);
     case Offset::box:
       return quantity == Quantity::amplitude ? 1 - x2 / 6 : x2 * (1.0 / 3 + x2 / 45);
+    case Offset::disc:
+      break;
   }
-  return 0;
+  throw Error(Exit::internal, "paperForm: the paper has no form for this offset");
 }
 
 int paperEquation(Offset offset, Quantity quantity) {
@@ -279,6 +302,8 @@ const char* offsetName(Offset offset) {
       return "gaussian";
     case Offset::box:
       return "box";
+    case Offset::disc:
+      return "disc";
   }
   return "";
 }

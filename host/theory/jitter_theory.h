@@ -27,7 +27,8 @@
 
 namespace stochspec {
 
-enum class Offset { none, gaussian, box };
+// disc: uniform in the disc of radius s (bjitter.radial), φ = 2J₁(2πs|ω|)/(2πs|ω|); no paper form.
+enum class Offset { none, gaussian, box, disc };
 
 // A k×k grid of cell centres c = ((i + ½)/k, (l + ½)/k), moved per realization by one common shift uniform in
 // [shiftLow, shiftLow + β)/k per axis, then each sample moved by an independent offset of scale s = σ/k.
@@ -59,15 +60,16 @@ double varianceN(const JitterModel& model, int wx, int wy);
 SpectrumStats expectedStats(const JitterModel& model, int k);
 
 // The model of a sampler key, where an exact form exists: grid, ujitter, jitter (box with σ = ½), gjitter and
-// bjitter in every reading of σ (`.n`, `.unit`, `.radial`), ugjitter; nothing for the others (not a jittered
-// grid, or no closed form on the torus: `.clamp`, rotgrid, poisson, …).
+// bjitter in every reading of σ (`.n`, `.unit`, `.radial`: a disc for bjitter), ugjitter; nothing for the others (not a
+// jittered grid, or no closed form on the torus: `.clamp`, rotgrid, poisson, …).
 std::optional<JitterModel> jitterModel(const SamplerSpec& spec, int n);
 
 // ⟨S(ω)⟩ and N·V(S(ω)) of gjitter or bjitter with the clamped border (`.clamp`), where the torus forms do not
 // hold: per axis, E exp(−2πiωX) of the clamped coordinate X = clamp(c + ψ, 0, 1) is the border masses plus a
 // Gauss–Legendre integral over the offset's density; ⟨S⟩ = Ax·Ay with A the mean over the k cells, and
 // N·V = 1 − Bx·By with B the mean of |E exp(−2πiωX)|² (independent samples and axes). Also exact for the wrapped
-// key where no sample can leave the square. Throws Error(Exit::usage) for other keys or n ≠ k².
+// key where no sample can leave the square. Throws Error(Exit::usage) for other keys (bjitter.radial's disc does not
+// split into axes) or n ≠ k².
 struct SpectrumMoments {
   std::complex<double> mean;
   double varianceN = 0;
@@ -85,7 +87,8 @@ enum class Quantity { amplitude, variance };  // |⟨S'⟩| : |⟨S⟩| on the a
 
 // Along the direction at angle `theta` from the ωx axis (the Gaussian is isotropic; the box is not).
 double exactForm(Offset offset, Quantity quantity, double x, double theta);
-double paperForm(Offset offset, Quantity quantity, double x);  // eq 8, 9 (gaussian), 10, 11 (box)
+// eq 8, 9 (gaussian), 10, 11 (box); throws Error(Exit::internal) for the disc, which the paper does not treat.
+double paperForm(Offset offset, Quantity quantity, double x);
 int paperEquation(Offset offset, Quantity quantity);
 
 // The smallest x at which |paper − exact| > threshold·|exact| (found by a scan, then bisection to 1e-12).

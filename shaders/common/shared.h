@@ -20,6 +20,8 @@ SS_CONST uint kStratGJitter = 3u;   // cell centres + Gaussian offsets (σ × sp
 SS_CONST uint kStratBJitter = 4u;   // cell centres + uniform offsets in [−σ, σ) × spacing per axis, wrapped
 SS_CONST uint kStratUGJitter = 5u;  // grid shifted by β × one uniform offset per realization, then Gaussian σ
 SS_CONST uint kStratRotGrid = 6u;   // the grid rotated by one random angle and shifted, per realization
+SS_CONST uint kStratBDisc = 7u;     // cell centres + offsets uniform in the disc of radius σ × spacing, wrapped
+SS_CONST uint kDiscBlocks = 32u;    // blocks of random words kStratBDisc draws its candidates from, at most
 
 // Index-based families of samplers/sequences.comp.
 SS_CONST uint kSeqSobolOwen = 0u;    // Sobol (0, 2)-sequence, Owen scrambled per realization

@@ -19,6 +19,28 @@ uint offsetAdd(uint u, double d, uint clampToSquare) {
 
 double unpackScale(uint lo, uint hi) { return packDouble2x32(uvec2(lo, hi)); }
 
+// Uniform in [−s, s) per axis: (2w − 2³²)·2⁻³²·s, exact in fp64 up to the one rounding of the product.
+dvec2 boxOffset(uvec2 w, double s) {
+  double scale = s * 2.3283064365386963e-10LF;
+  precise double dx = double(int64_t(w.x) * 2l - 4294967296l) * scale;
+  precise double dy = double(int64_t(w.y) * 2l - 4294967296l) * scale;
+  return dvec2(dx, dy);
+}
+
+// Uniform in the open disc of radius s: the first pair of words of randomWords(seed, realization, j, b),
+// b = 0, 1, …, whose box offset lies inside it (an exact integer test); 0 after kDiscBlocks blocks (< 1e-42).
+dvec2 discOffset(uint seed, uint realization, uint j, double s) {
+  for (uint b = 0u; b < kDiscBlocks; ++b) {
+    uvec4 w = randomWords(seed, realization, j, b);
+    for (uint pair = 0u; pair < 2u; ++pair) {
+      uvec2 u = pair == 0u ? w.xy : w.zw;
+      int64_t x = int64_t(u.x) - 2147483648l, y = int64_t(u.y) - 2147483648l;
+      if (uint64_t(x * x) + uint64_t(y * y) < 4611686018427387904ul) return boxOffset(u, s);
+    }
+  }
+  return dvec2(0.0LF);
+}
+
 uvec2 stratifiedPoint(SamplerPush p, uint j, uint realization) {
   uvec2 cell = uvec2(j % p.k, j / p.k);
   if (p.family == kStratGrid) return uvec2(centre(cell.x, p.k), centre(cell.y, p.k));
@@ -36,12 +58,12 @@ uvec2 stratifiedPoint(SamplerPush p, uint j, uint realization) {
     return uvec2(offsetAdd(centre(cell.x, p.k), d.x, p.clamp), offsetAdd(centre(cell.y, p.k), d.y, p.clamp));
   }
   if (p.family == kStratBJitter) {
-    // Uniform in [−σ/k, σ/k): (2w − 2³²)·2⁻³²·σ/k, exact in fp64 up to the one rounding of the product.
-    uvec2 w = randomWords(p.seed, realization, j, 0u).xy;
-    double scale = unpackScale(p.jitterLo, p.jitterHi) * 2.3283064365386963e-10LF;
-    precise double dx = double(int64_t(w.x) * 2l - 4294967296l) * scale;
-    precise double dy = double(int64_t(w.y) * 2l - 4294967296l) * scale;
-    return uvec2(offsetAdd(centre(cell.x, p.k), dx, p.clamp), offsetAdd(centre(cell.y, p.k), dy, p.clamp));
+    dvec2 d = boxOffset(randomWords(p.seed, realization, j, 0u).xy, unpackScale(p.jitterLo, p.jitterHi));
+    return uvec2(offsetAdd(centre(cell.x, p.k), d.x, p.clamp), offsetAdd(centre(cell.y, p.k), d.y, p.clamp));
+  }
+  if (p.family == kStratBDisc) {
+    dvec2 d = discOffset(p.seed, realization, j, unpackScale(p.jitterLo, p.jitterHi));
+    return uvec2(wrapAdd(centre(cell.x, p.k), d.x), wrapAdd(centre(cell.y, p.k), d.y));
   }
   if (p.family == kStratUGJitter) {
     uvec2 t = randomWords(p.seed, realization, kRealizationDraw, 0u).xy;
