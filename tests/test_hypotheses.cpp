@@ -118,38 +118,16 @@ n = [4, 16, 64, 256]
 realizations = 8
 instances = 2
 seed = 3
-[[hypothesis]]
-name = "paper-n"
-about = "the paper's N"
-n = [4, 16, 64]
-[[hypothesis]]
-name = "fewer-instances"
-instances = 1
-weighted = false
-[[hypothesis]]
-name = "sigma-per-n"
-strategies = ["gjitter:0.25"]
-modifier = "n"
-[[hypothesis]]
-name = "clamp"
-strategies = ["gjitter:0.25"]
-modifier = "radial.clamp"
-[[hypothesis]]
-name = "sobol-lms"
-strategies = ["sobol.owen"]
-sampler = "sobol.lms"
-[[hypothesis]]
-name = "sobol-unscrambled"
-strategies = ["sobol.owen"]
-sampler = "sobol"
-[[hypothesis]]
-name = "sigma-disc"
-strategies = ["bjitter:0.1"]
-modifier = "radial"
-[[hypothesis]]
-name = "poisson-maximal"
-strategies = ["poisson"]
-sampler = "poisson.maximal"
+hypothesis = [
+  {name = "paper-n", about = "the paper's N", n = [4, 16, 64]},
+  {name = "fewer-instances", instances = 1, weighted = false},
+  {name = "sigma-per-n", strategies = ["gjitter:0.25"], modifier = "n"},
+  {name = "clamp", strategies = ["gjitter:0.25"], modifier = "radial.clamp"},
+  {name = "sobol-lms", strategies = ["sobol.owen"], sampler = "sobol.lms"},
+  {name = "sobol-unscrambled", strategies = ["sobol.owen"], sampler = "sobol"},
+  {name = "sigma-disc", strategies = ["bjitter:0.1"], modifier = "radial"},
+  {name = "poisson-maximal", strategies = ["poisson"], sampler = "poisson.maximal"},
+]
 )");
   const Outcome r = run("run " + quoted(file.string()) + outArg());
   ASSERT_EQ(r.code, 0) << r.err;
