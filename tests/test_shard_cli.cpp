@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "cli_harness.h"
+#include "io/points_file.h"
 #include "shard/state_file.h"
 
 namespace stochspec {
@@ -24,12 +25,13 @@ const std::string kRun = smallRun();
 class ShardTest : public CliTest {
  protected:
   // Writes shards i/n of `args` into `dir`; returns their files in shard order.
-  std::vector<fs::path> shards(const std::string& args, int n, const fs::path& dir) const {
+  std::vector<fs::path> shards(const std::string& args, int n, const fs::path& dir,
+                               const std::string& stem = "jitter") const {
     std::vector<fs::path> files;
     for (int i = 0; i < n; ++i) {
       const Outcome r = run(args + " --shard " + std::to_string(i) + "/" + std::to_string(n) + " --out " + quoted(dir));
       EXPECT_EQ(r.code, 0) << r.err;
-      files.push_back(dir / ("jitter.shard-" + std::to_string(i) + "-of-" + std::to_string(n) + ".state"));
+      files.push_back(dir / (stem + ".shard-" + std::to_string(i) + "-of-" + std::to_string(n) + ".state"));
       EXPECT_TRUE(fs::exists(files.back())) << r.err;
     }
     return files;
@@ -42,16 +44,17 @@ class ShardTest : public CliTest {
   }
 
   // The whole run's state, written by `args --keep-state` into `dir`.
-  Accumulator stateOf(const std::string& args, const fs::path& dir) const {
+  Accumulator stateOf(const std::string& args, const fs::path& dir, const std::string& stem = "jitter") const {
     const Outcome r = run(args + " --keep-state --out " + quoted(dir));
     EXPECT_EQ(r.code, 0) << r.err;
-    return readStateFile(dir / "jitter.state").state;
+    return readStateFile(dir / (stem + ".state")).state;
   }
 
-  Accumulator merged(const std::vector<fs::path>& files, const fs::path& dir) const {
+  Accumulator merged(const std::vector<fs::path>& files, const fs::path& dir,
+                     const std::string& stem = "jitter") const {
     const Outcome r = run("merge" + joined(files) + " --keep-state --out " + quoted(dir));
     EXPECT_EQ(r.code, 0) << r.err;
-    return readStateFile(dir / "jitter.state").state;
+    return readStateFile(dir / (stem + ".state")).state;
   }
 };
 
@@ -98,6 +101,7 @@ TEST_F(ShardTest, MergedShardsAreBitwiseTheSplitRunAndCloseToAPlainRun) {
 
 TEST_F(ShardTest, ARunExperimentShardsAndMerges) {
   const fs::path toml = write("two.toml", R"(name = "two"
+description = "two runs"
 k = 16
 n = 16
 realizations = 5
@@ -106,6 +110,9 @@ seed = 2
 sampler = "jitter"
 [[spectrum]]
 sampler = "random"
+label = "white noise"
+[plot]
+script = "plot_radial"
 )");
   std::vector<fs::path> files;
   for (int i = 0; i < 2; ++i) {
@@ -115,8 +122,19 @@ sampler = "random"
   }
   for (const auto& e : fs::directory_iterator(dir_ / "shards")) files.push_back(e.path());
   EXPECT_EQ(files.size(), 4u);
+  // The runs of one experiment only: each run's files, but no experiment.json and no plot.
+  std::vector<fs::path> jitterOnly;
+  for (const auto& f : files)
+    if (f.filename().string().rfind("jitter.", 0) == 0) jitterOnly.push_back(f);
+  const Outcome part = run("merge" + joined(jitterOnly) + outArg("part"));
+  ASSERT_EQ(part.code, 0) << part.err;
+  EXPECT_NE(part.err.find("1 of its 2 runs merged"), std::string::npos) << part.err;
+  EXPECT_TRUE(fs::exists(out_ / "part" / "jitter.exr"));
+  EXPECT_FALSE(fs::exists(out_ / "part" / "experiment.json"));
+  // All of them: experiment.json and the experiment's plot (its suite script, by name), as a whole run writes.
   const Outcome r = run("merge" + joined(files) + outArg());
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(out_ / "two.png")) << r.err;
   const Outcome whole = run("run " + quoted(toml) + " --no-plot --split 2 --out " + quoted(dir_ / "whole"));
   ASSERT_EQ(whole.code, 0) << whole.err;
   int exrs = 0;
@@ -126,6 +144,94 @@ sampler = "random"
     ++exrs;
   }
   EXPECT_EQ(exrs, 2);
+  const auto merged = nlohmann::json::parse(readAll(out_ / "experiment.json"));
+  const auto single = nlohmann::json::parse(readAll(dir_ / "whole" / "experiment.json"));
+  EXPECT_EQ(merged["experiment"], "two");
+  EXPECT_EQ(merged["description"], "two runs");
+  ASSERT_EQ(merged["runs"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    for (const char* field : {"label", "sampler", "manifest", "check_passed"})
+      EXPECT_EQ(merged["runs"][i][field], single["runs"][i][field]) << field;
+    EXPECT_TRUE(fs::is_regular_file(out_ / merged["runs"][i]["manifest"].get<std::string>()));
+  }
+  // --no-plot skips it.
+  const Outcome noPlot = run("merge" + joined(files) + " --no-plot" + outArg("noplot"));
+  ASSERT_EQ(noPlot.code, 0) << noPlot.err;
+  EXPECT_TRUE(fs::exists(out_ / "noplot" / "experiment.json"));
+  EXPECT_FALSE(fs::exists(out_ / "noplot" / "two.png"));
+}
+
+// analyze's inputs: 11 files of one realization each (UTK text, full precision), so that shard i takes its share
+// of the files in the order given, with M = 11 uneven for every n but 1 and 11.
+class AnalyzeShardTest : public ShardTest {
+ protected:
+  void SetUp() override {
+    ShardTest::SetUp();
+    for (int f = 0; f < 11; ++f) files_.push_back(pointFile("p" + std::to_string(f) + ".txt", std::uint32_t(f)));
+    args_ = analyze(files_);
+  }
+
+  static std::string analyze(const std::vector<fs::path>& files, int k = 16) {
+    return "analyze" + joined(files) + " -r " + std::to_string(k) + " --stem pts --checkpoint-seconds 0";
+  }
+
+  // 16 points of a realization from a fixed hash of (realization, index), written to `name`.
+  fs::path pointFile(const std::string& name, std::uint32_t realization) const {
+    PointSet p;
+    p.n = 16, p.realizations = 1;
+    for (std::uint32_t j = 0; j < 32; ++j) p.xy.push_back((realization * 0x9e3779b9u + j) * 0x85ebca6bu ^ 0xc2b2ae35u);
+    const fs::path path = dir_ / name;
+    writeUtkText(path, p);
+    return path;
+  }
+
+  std::vector<fs::path> files_;
+  std::string args_;
+};
+
+TEST_F(AnalyzeShardTest, MergedShardsAreBitwiseTheSplitRunAndCloseToAPlainRun) {
+  const Accumulator plain = stateOf(args_, dir_ / "plain", "pts");
+  EXPECT_EQ(plain.count, 11);
+  for (int n : {1, 2, 3, 7}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const std::string tag = std::to_string(n);
+    std::vector<fs::path> states = shards(args_, n, dir_ / ("shards" + tag), "pts");
+    const Accumulator split = stateOf(args_ + " --split " + tag, dir_ / ("split" + tag), "pts");
+    std::reverse(states.begin(), states.end());
+    const Accumulator m = merged(states, out_ / tag, "pts");
+    expectBitwise(m, split);
+    if (n == 1) expectBitwise(m, plain);
+    EXPECT_LE(relativeDifference(m, plain), 1e-13);
+    EXPECT_EQ(readAll(out_ / tag / "pts.exr"), readAll(dir_ / ("split" + tag) / "pts.exr"));
+    const auto manifest = nlohmann::json::parse(readAll(out_ / tag / "pts.json"));
+    EXPECT_EQ(manifest["shards"].size(), std::size_t(n));
+    EXPECT_TRUE(manifest["check"]["passed"].get<bool>());
+    EXPECT_EQ(manifest["input"]["files"].size(), 11u);
+    EXPECT_EQ(manifest["input"]["files"][10]["path"], files_[10].string());
+  }
+  // Shard 1 of 3 is files 3 to 6: realizations [⌊11/3⌋, ⌊22/3⌋) = [3, 7).
+  const StateFile one = readStateFile(dir_ / "shards3" / "pts.shard-1-of-3.state");
+  EXPECT_EQ(one.manifest["shard"]["first"], 3);
+  EXPECT_EQ(one.manifest["shard"]["realizations"], 4);
+}
+
+TEST_F(AnalyzeShardTest, MergeRefusesShardsOfOtherPointsAndChangedFiles) {
+  const std::vector<fs::path> two = shards(args_, 2, dir_ / "two", "pts");
+  // The same file names, another realization in one of them: another fingerprint of the points.
+  std::vector<fs::path> others = files_;
+  others[10] = pointFile("other.txt", 99);
+  const std::vector<fs::path> other = shards(analyze(others), 2, dir_ / "other", "pts");
+  expectFailure("merge" + joined({two[0], other[1]}) + outArg(), 3, "input_crc32");
+  const std::vector<fs::path> k32 = shards(analyze(files_, 32), 2, dir_ / "k32", "pts");
+  expectFailure("merge" + joined({two[0], k32[1]}) + outArg(), 3, "k (16 vs 32)");
+  expectFailure(args_ + " --shard 1/2 --measures pcf" + outArg(), 2, "--measures");
+  // Merge reads the points again for its check: a file changed since the shards ran is refused.
+  const std::string kept = readAll(files_[4]);
+  pointFile(files_[4].filename().string(), 42);
+  expectFailure("merge" + joined(two) + outArg(), 3, "changed since their shards read them");
+  write(files_[4].filename().string(), kept);
+  const Outcome ok = run("merge" + joined(two) + outArg());
+  EXPECT_EQ(ok.code, 0) << ok.err;
 }
 
 // Rewrites a shard's manifest (with a valid checksum): what a shard of another run would say.

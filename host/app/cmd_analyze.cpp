@@ -1,4 +1,5 @@
-// `stochspec analyze FILE…`: the spectrum of the user's own point sets, written like `spectrum`'s.
+// `stochspec analyze FILE…`: the spectrum of the user's own point sets, written like `spectrum`'s, run as a
+// spectrum job (shards, splits, checkpoints and device lists as spectrum's; docs/shards.md).
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/progress.h"
@@ -7,8 +8,40 @@
 #include "io/experiment.h"
 #include "io/points_file.h"
 #include "measures/measure_files.h"
+#include "shard/state_file.h"
 
 namespace stochspec {
+
+nlohmann::json inputJson(const std::vector<std::filesystem::path>& paths, const std::vector<PointFormat>& formats,
+                         PointFormat requested, bool wrap, const PointSet& points) {
+  nlohmann::json files = nlohmann::json::array();
+  for (std::size_t i = 0; i < paths.size(); ++i)
+    files.push_back({{"path", paths[i].string()}, {"format", pointFormatName(formats[i])}});
+  return {{"files", files},
+          {"format", pointFormatName(requested)},
+          {"n", points.n},
+          {"realizations", points.realizations},
+          {"wrap", wrap},
+          {"crc32", crc32Of(0, points.xy.data(), points.xy.size() * sizeof(std::uint32_t))},
+          {"fixed_point",
+           "u = floor(x 2^32); coordinates outside [0, 1) " + std::string(wrap ? "taken modulo 1" : "rejected")}};
+}
+
+std::string inputComment(const nlohmann::json& input, int k) {
+  std::string names;
+  for (const auto& f : input["files"])
+    names += (names.empty() ? "" : ", ") + f["path"].get<std::string>() + " (" + f["format"].get<std::string>() + ")";
+  return "input: " + names + "  n: " + std::to_string(input["n"].get<int>()) +
+         "  realizations: " + std::to_string(input["realizations"].get<int>()) + "  k: " + std::to_string(k) +
+         "  wrap: " + (input["wrap"].get<bool>() ? "yes" : "no");
+}
+
+PointSet readInputPoints(const nlohmann::json& input) {
+  std::vector<std::filesystem::path> paths;
+  for (const auto& f : input.at("files")) paths.push_back(f.at("path").get<std::string>());
+  return readPoints(paths, parsePointFormat(input.at("format").get<std::string>()),
+                    input.at("wrap").get<bool>() ? WrapPolicy::wrap : WrapPolicy::reject);
+}
 
 Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand("analyze", "Spectral statistics of your own point sets (UTK, PSA, pbrt files)");
@@ -38,61 +71,45 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
       ->check(nonEmptyPath("the output stem"));
   auto method = std::make_shared<MethodOptions>();
   addMethodOptions(cmd, method);
+  auto shard = std::make_shared<ShardOptions>();
+  addShardOptions(cmd, shard);
   return [=, &global] {
     validateGrid(*k, 1);
     SpectrumOptions methodOnly;
     applyMethodOptions(*method, methodOnly);
     const PointFormat requested = parsePointFormat(*format);
     const std::vector<std::filesystem::path> paths(files->begin(), files->end());
-    SpectrumOutputs outputs;
-    outputs.rings = parseRingBinning(*rings);
-    outputs.outDir = *out;
-    outputs.stem = stem->empty() ? paths.front().stem().string() : *stem;
-    checkFileName("the output stem (--stem)", outputs.stem);
-    outputs.label = outputs.stem;
+    SpectrumJob job;
+    job.rings = parseRingBinning(*rings);
+    job.outDir = *out;
+    job.stem = stem->empty() ? paths.front().stem().string() : *stem;
+    checkFileName("the output stem (--stem)", job.stem);
+    job.label = job.stem;
 
-    // Everything is read and validated before the device is touched.
+    // Everything is read and validated before the device is touched; every shard reads every file, so that all
+    // of them number the realizations alike and carry the same fingerprint of the points.
     std::vector<PointFormat> formats;
     const PointSet points = readPoints(paths, requested, *wrap ? WrapPolicy::wrap : WrapPolicy::reject, &formats);
     validateGrid(*k, points.realizations);
     const bool measured = !measures->empty();
     const MeasureOptions measureOpts = measured ? measureOptions(*measures, *bins, points.n) : MeasureOptions{};
-    nlohmann::json inputs = nlohmann::json::array();
-    std::string names;
-    for (std::size_t i = 0; i < paths.size(); ++i) {
-      inputs.push_back({{"path", paths[i].string()}, {"format", pointFormatName(formats[i])}});
-      names += (i ? ", " : "") + paths[i].string() + " (" + pointFormatName(formats[i]) + ")";
-    }
-    outputs.originKey = "input";
-    outputs.origin = {{"files", inputs},
-                      {"n", points.n},
-                      {"realizations", points.realizations},
-                      {"wrap", *wrap},
-                      {"fixed_point", "u = floor(x 2^32); coordinates outside [0, 1) " +
-                                          std::string(*wrap ? "taken modulo 1" : "rejected")}};
-    outputs.originComment = "input: " + names + "  n: " + std::to_string(points.n) +
-                            "  realizations: " + std::to_string(points.realizations) + "  k: " + std::to_string(*k) +
-                            "  wrap: " + (*wrap ? "yes" : "no");
-    ensureWritableDir(outputs.outDir);
-    return withContext(global, [&](vk::Context& ctx) {
-      SpectrumOptions options;
-      options.k = int(*k);
-      options.realizations = points.realizations;
-      options.method = methodOnly.method, options.tolerance = methodOnly.tolerance;
-      Progress progress(outputs.stem);
-      options.progress = [&progress](int done, int total) { progress.update(done, total); };
-      const SpectrumResult result = computeSpectrumOfPoints(ctx, points, options);
-      // A fixed seed: every analysis of the same points checks the same frequencies.
-      double meanTolerance = kMeanTolerance, momentTolerance = kMomentTolerance;
-      if (result.method == Method::nufft)
-        nufftCheckTolerances(options.tolerance, points.n, meanTolerance, momentTolerance);
-      const CheckResult check = checkStatistics(points, 1, options.k, result.stats, meanTolerance, momentTolerance);
-      const nlohmann::json manifest = writeSpectrumOutputs({ctx.info}, ctx.timestamps, outputs, options, result, check);
+    job.points = &points;
+    job.input = inputJson(paths, formats, requested, *wrap, points);
+    job.options.k = int(*k);
+    job.options.realizations = points.realizations;
+    job.options.method = methodOnly.method, job.options.tolerance = methodOnly.tolerance;
+    applyShardOptions(*shard, global, job);
+    if (measured && job.shard.given)
+      throw Error(Exit::usage, "--measures: not with --shard (measures are not sharded; run them without --shard)");
+    ensureWritableDir(job.outDir);
+    return withContexts(global, [&](const std::vector<vk::Context*>& devices) {
+      const nlohmann::json manifest = runSpectrumJob(devices, job);
       if (measured) {
-        const MeasuresResult r = runMeasures(ctx, points, measureOpts, outputs.stem);
+        vk::Context& ctx = *devices.front();
+        const MeasuresResult r = runMeasures(ctx, points, measureOpts, job.stem);
         writeMeasureOutputs(
-            &ctx.info,
-            {outputs.outDir, outputs.stem, outputs.label, outputs.originKey, outputs.origin, outputs.originComment}, r);
+            &ctx.info, {job.outDir, job.stem, job.label, "input", job.input, inputComment(job.input, job.options.k)},
+            r);
       }
       return manifest["check"]["passed"].get<bool>() ? 0 : int(Exit::checkFailed);
     });

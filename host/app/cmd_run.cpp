@@ -8,11 +8,46 @@
 #include "io/experiment.h"
 #include "io/file_kind.h"
 #include "io/manifest.h"
+#include "io/suite_data.h"
 #include "io/toml_fields.h"
 #include "measures/measure_files.h"
 #include "samplers/gpu_samplers.h"
 
 namespace stochspec {
+
+nlohmann::json experimentJson(const Experiment& ex) {
+  nlohmann::json stems = nlohmann::json::array();
+  for (const ExperimentRun& r : ex.runs) stems.push_back(r.stem);
+  // Only a suite script, by name: merging a state file someone sent must not run a script it names.
+  const std::string name = ex.plotScript.stem().string();
+  const bool suite = !ex.plotScript.empty() && ex.plotScript == suiteDataDir() / "experiments" / (name + ".py");
+  return {{"name", ex.name},
+          {"description", ex.description},
+          {"stems", stems},
+          {"plot", {{"script", suite ? nlohmann::json(name) : nlohmann::json(nullptr)}, {"title", ex.plotTitle}}}};
+}
+
+nlohmann::json experimentRunJson(const std::string& label, const std::string& key, const std::string& stem,
+                                 const nlohmann::json& manifest) {
+  return {{"label", label},
+          {"sampler", key},
+          {"manifest", stem + ".json"},
+          {"spectrum_ms_per_realization", manifest["timings"]["spectrum_ms_per_realization"]},
+          {"check_passed", manifest["check"]["passed"]}};
+}
+
+void writeExperimentJson(const std::filesystem::path& outDir, const vk::DeviceInfo* device, const std::string& name,
+                         const std::string& description, const nlohmann::json& runs) {
+  writeJsonFile(outDir / "experiment.json",
+                provenanceJson(device, {{"experiment", name}, {"description", description}, {"runs", runs}}));
+}
+
+void plotExperiment(const std::filesystem::path& script, const std::string& title, const std::string& name,
+                    const std::filesystem::path& outDir) {
+  const std::string png = (outDir / (name + ".png")).string();
+  runPlotScript(script, {png, outDir.string(), "--title", title});
+  std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
+}
 
 int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard) {
   Experiment ex = loadExperiment(options.file);
@@ -29,6 +64,7 @@ int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options,
     job.stem = r.stem;
     job.label = r.label;
     job.gallery = ex.gallery;
+    job.experiment = experimentJson(ex);
     applyShardOptions(shard, global, job);
     jobs.push_back(job);
   }
@@ -46,11 +82,7 @@ int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options,
       nlohmann::json manifest = runSpectrumJob(devices, job);
       passed = passed && manifest["check"]["passed"].get<bool>();
       if (sharded) continue;  // a shard's state file is its manifest; merge writes the run's
-      runs.push_back({{"label", job.label},
-                      {"sampler", job.run.spec.key},
-                      {"manifest", job.stem + ".json"},
-                      {"spectrum_ms_per_realization", manifest["timings"]["spectrum_ms_per_realization"]},
-                      {"check_passed", manifest["check"]["passed"]}});
+      runs.push_back(experimentRunJson(job.label, job.run.spec.key, job.stem, manifest));
       if (const ExperimentRun& r = ex.runs[i]; r.measures) {
         // The measures of the same points, from the first device (the sampler stage gives every device the same).
         vk::Context& ctx = *devices.front();
@@ -67,15 +99,11 @@ int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options,
       }
     }
     if (sharded) return passed ? 0 : int(Exit::checkFailed);
-    writeJsonFile(outDir / "experiment.json",
-                  provenanceJson(&devices.front()->info,
-                                 {{"experiment", ex.name}, {"description", ex.description}, {"runs", runs}}));
+    writeExperimentJson(outDir, &devices.front()->info, ex.name, ex.description, runs);
     return passed ? 0 : int(Exit::checkFailed);
   });
   if (code != 0 || sharded || ex.plotScript.empty() || options.noPlot) return code;
-  const std::string png = (outDir / (ex.name + ".png")).string();
-  runPlotScript(ex.plotScript, {png, outDir.string(), "--title", ex.plotTitle});
-  std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
+  plotExperiment(ex.plotScript, ex.plotTitle, ex.name, outDir);
   return 0;
 }
 

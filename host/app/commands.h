@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "io/experiment.h"
+#include "io/points_file.h"
 #include "io/spectrum_files.h"
 #include "measures/measures.h"
 #include "samplers/sampler_key.h"
@@ -84,6 +86,12 @@ struct SpectrumJob {
   bool resume = false;
   double checkpointSeconds = 5;
   bool keepState = false;  // also <stem>.state: the whole run's accumulator state (fp64)
+  // The user's points (analyze) instead of the sampler's: every realization read, of which the job computes its
+  // range; `input` describes them (the manifest's "input", inputJson).
+  const PointSet* points = nullptr;
+  nlohmann::json input;
+  // A spectrum list's shards: what merge needs for experiment.json and the plot (experimentJson).
+  nlohmann::json experiment;
 };
 nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const SpectrumJob& job);
 
@@ -102,6 +110,25 @@ void applyShardOptions(const ShardOptions& options, const GlobalOptions& global,
 
 // A spectrum list (experiments/fig2.toml), whole or one shard of it.
 int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
+
+// What a spectrum list's shards carry for merge: the experiment's name, description, its runs' stems in order and
+// its plot (`script`: the suite script's name, null for none or the user's own; `title`).
+nlohmann::json experimentJson(const Experiment& ex);
+// experiment.json's entry for one run, from the run's manifest.
+nlohmann::json experimentRunJson(const std::string& label, const std::string& key, const std::string& stem,
+                                 const nlohmann::json& manifest);
+// experiment.json (`device`: null when merged from shards), and the experiment's plot, <name>.png.
+void writeExperimentJson(const std::filesystem::path& outDir, const vk::DeviceInfo* device, const std::string& name,
+                         const std::string& description, const nlohmann::json& runs);
+void plotExperiment(const std::filesystem::path& script, const std::string& title, const std::string& name,
+                    const std::filesystem::path& outDir);
+
+// analyze's "input" object (files and formats, n, realizations, wrap, the points' CRC-32) and the CSV's origin line
+// for it on K; merge re-reads the points from it for its check.
+nlohmann::json inputJson(const std::vector<std::filesystem::path>& paths, const std::vector<PointFormat>& formats,
+                         PointFormat requested, bool wrap, const PointSet& points);
+std::string inputComment(const nlohmann::json& input, int k);
+PointSet readInputPoints(const nlohmann::json& input);
 
 // What every verb that computes a spectrum writes: <stem>.exr, <stem>.radial.csv (with `extraColumns`, e.g. theory
 // curves) and <stem>.json into `outDir`, and all the points to `dumpPoints` when not empty (the result must then

@@ -30,12 +30,12 @@ const char* kNormalization =
 
 // What must agree for shards and checkpoints to belong to one run (the batch does not change results).
 nlohmann::json configJson(const SpectrumJob& job) {
-  nlohmann::json config = {{"sampler", job.run.spec.key},
-                           {"n", job.run.n},
-                           {"seed", job.run.seed},
-                           {"k", job.options.k},
-                           {"realizations", job.options.realizations},
-                           {"precision", precisionName(job.options.precision)}};
+  nlohmann::json config = job.points
+                              ? nlohmann::json{{"input_crc32", job.input["crc32"]}, {"n", job.points->n}}
+                              : nlohmann::json{{"sampler", job.run.spec.key}, {"n", job.run.n}, {"seed", job.run.seed}};
+  config.update({{"k", job.options.k},
+                 {"realizations", job.options.realizations},
+                 {"precision", precisionName(job.options.precision)}});
   // Only where it is not the direct sum, so that earlier state files still match.
   if (job.options.method != Method::direct)
     config["method"] = methodName(job.options.method), config["tolerance"] = job.options.tolerance;
@@ -73,8 +73,10 @@ nlohmann::json stateManifest(const SpectrumJob& job, const char* kind, const Rea
           {"stem", job.stem},
           {"label", job.label},
           {"gallery", job.gallery},
+          {"rings", ringBinningName(job.rings)},
           {"config", configJson(job)},
-          {"sampler", samplerJson(job.run)},
+          {job.points ? "input" : "sampler", job.points ? job.input : samplerJson(job.run)},
+          {"experiment", job.experiment},
           {"shard",
            {{"index", job.shard.index},
             {"count", job.shard.count},
@@ -139,6 +141,12 @@ SpectrumOutputs samplerOutputs(const SpectrumJob& job, const SpectrumOptions& op
   out.label = job.label;
   out.gallery = job.gallery;
   out.rings = job.rings;
+  if (job.points) {
+    out.originKey = "input";
+    out.origin = job.input;
+    out.originComment = inputComment(job.input, options.k);
+    return out;
+  }
   out.originKey = "sampler";
   out.origin = samplerJson(job.run);
   out.originComment = samplerComment(job.run, options.realizations, options.k);
@@ -237,6 +245,9 @@ nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const Sp
       }
     }
   }
+  auto compute = [&job](vk::Context& ctx, const SpectrumOptions& o) {
+    return job.points ? computeSpectrumOfPoints(ctx, *job.points, o) : computeSpectrum(ctx, job.run, o);
+  };
   const auto start = std::chrono::steady_clock::now();
   if (devices.size() > 1) {
     std::vector<std::exception_ptr> errors(devices.size());
@@ -244,7 +255,7 @@ nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const Sp
     for (std::size_t p = 0; p < devices.size(); ++p)
       threads.emplace_back([&, p] {
         try {
-          results[p] = computeSpectrum(*devices[p], job.run, partOptions[p]);
+          results[p] = compute(*devices[p], partOptions[p]);
         } catch (...) {
           errors[p] = std::current_exception();
         }
@@ -253,8 +264,7 @@ nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const Sp
     for (const auto& e : errors)
       if (e) std::rethrow_exception(e);
   } else {
-    for (int p = 0; p < parts; ++p)
-      results[std::size_t(p)] = computeSpectrum(*devices.front(), job.run, partOptions[std::size_t(p)]);
+    for (int p = 0; p < parts; ++p) results[std::size_t(p)] = compute(*devices.front(), partOptions[std::size_t(p)]);
   }
 
   // The parts merged in order; one part is its own state, untouched.
@@ -280,12 +290,13 @@ nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const Sp
                          {"realizations", partOptions[std::size_t(p)].realizations}});
     if (p < int(devices.size())) infos.push_back(ctx.info);
   }
-  whole.stats = finalizeAccumulator(whole.state, job.run.n);
+  whole.stats = finalizeAccumulator(whole.state, job.points ? job.points->n : job.run.n);
   whole.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   SpectrumOptions rangeOptions = job.options;
   rangeOptions.first = range.first;
   rangeOptions.realizations = range.count;
-  const CheckResult check = checkAgainstCpu(job.run, rangeOptions, whole);
+  const CheckResult check =
+      job.points ? checkAgainstPoints(*job.points, rangeOptions, whole) : checkAgainstCpu(job.run, rangeOptions, whole);
   bool timestamps = true;
   for (const vk::Context* c : devices) timestamps = timestamps && c->timestamps;
 
@@ -296,6 +307,7 @@ nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const Sp
     manifest["command"] = commandLine();
     manifest["devices"] = partsJson;
     manifest["batch"] = whole.batch;
+    manifest["method_used"] = methodName(whole.method);
     manifest["timings"] = {{"gpu_ms", whole.gpuMs}, {"spectrum_ms", whole.spectrumMs()}, {"wall_ms", whole.wallMs}};
     manifest["check"] = checkResultJson(check);
     const std::string path = (job.outDir / (shardStem(job.stem, job.shard) + ".state")).string();

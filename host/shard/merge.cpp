@@ -68,6 +68,9 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
       if (!diff.empty()) refuse(b.file, "configuration differs from " + a.file + ": " + diff);
       const auto ca = a.state.manifest["tool"]["commit"], cb = b.state.manifest["tool"]["commit"];
       if (ca != cb) refuse(b.file, "built from commit " + cb.dump() + ", " + a.file + " from " + ca.dump());
+      if (a.state.manifest.value("experiment", nlohmann::json()) !=
+          b.state.manifest.value("experiment", nlohmann::json()))
+        refuse(b.file, "is of another experiment than " + a.file + " (name, runs or plot differ)");
       if (b.count != a.count)
         refuse(b.file, "shard " + std::to_string(b.index) + "/" + std::to_string(b.count) + " overlaps " + a.file +
                            " (shard " + std::to_string(a.index) + "/" + std::to_string(a.count) +

@@ -34,8 +34,10 @@ T get(const std::string& in, std::size_t at) {
   return v;
 }
 
-// CRC-32 (zlib's, as Python's zlib.crc32) of `data`, continuing from `crc` (0 to start).
-std::uint32_t crcOf(std::uint32_t start, const char* data, std::size_t size) {
+}  // namespace
+
+std::uint32_t crc32Of(std::uint32_t start, const void* bytes, std::size_t size) {
+  const char* data = static_cast<const char*>(bytes);
   uLong crc = start;
   for (std::size_t done = 0; done < size;) {  // zlib takes uInt lengths
     const uInt step = uInt(std::min<std::size_t>(size - done, 1u << 30));
@@ -44,8 +46,6 @@ std::uint32_t crcOf(std::uint32_t start, const char* data, std::size_t size) {
   }
   return std::uint32_t(crc);
 }
-
-}  // namespace
 
 void writeStateFile(const std::filesystem::path& path, const StateFile& file, bool now) {
   const std::string manifest = file.manifest.dump();
@@ -59,7 +59,7 @@ void writeStateFile(const std::filesystem::path& path, const StateFile& file, bo
   put(bytes, std::uint64_t(manifest.size()));
   bytes += manifest;
   bytes.append(reinterpret_cast<const char*>(a.values.data()), a.values.size() * sizeof(double));
-  put(bytes, crcOf(0, bytes.data(), bytes.size()));
+  put(bytes, crc32Of(0, bytes.data(), bytes.size()));
   AtomicFile out(path);
   std::FILE* f = std::fopen(out.tempPath().c_str(), "wb");
   if (!f) throw Error(Exit::output, "cannot write " + path.string() + ": " + std::strerror(errno));
@@ -109,9 +109,9 @@ StateFile readStateFile(const std::filesystem::path& path, bool withState) {
     in.read(reinterpret_cast<char*>(file.state.values.data()), std::streamsize(valueBytes));
     in.read(reinterpret_cast<char*>(&stored), sizeof stored);
     if (!in) throw bad("cannot read the whole file");
-    std::uint32_t crc = crcOf(0, head.data(), head.size());
-    crc = crcOf(crc, manifest.data(), manifest.size());
-    crc = crcOf(crc, reinterpret_cast<const char*>(file.state.values.data()), valueBytes);
+    std::uint32_t crc = crc32Of(0, head.data(), head.size());
+    crc = crc32Of(crc, manifest.data(), manifest.size());
+    crc = crc32Of(crc, reinterpret_cast<const char*>(file.state.values.data()), valueBytes);
     if (crc != stored) throw bad("checksum mismatch: the state file is corrupt");
   }
   if (!in) throw bad("cannot read the whole file");

@@ -18,6 +18,10 @@ struct StateFile {
   Accumulator state;
 };
 
+// CRC-32 (zlib's, as Python's zlib.crc32) of `size` bytes, continuing from `start` (0 to start): the state
+// file's checksum, and the fingerprint of analyzed points that their shards must share.
+std::uint32_t crc32Of(std::uint32_t start, const void* data, std::size_t size);
+
 // Written atomically. `now`: renamed at once, not held for the open OutputSet (checkpoints must survive the run
 // that writes them being killed).
 void writeStateFile(const std::filesystem::path& path, const StateFile& file, bool now = false);

@@ -93,6 +93,20 @@ CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& option
   return c;
 }
 
+CheckResult checkAgainstPoints(const PointSet& all, const SpectrumOptions& options, const SpectrumResult& result) {
+  double meanTolerance = kMeanTolerance, momentTolerance = kMomentTolerance;
+  if (result.method == Method::nufft) nufftCheckTolerances(options.tolerance, all.n, meanTolerance, momentTolerance);
+  if (options.first == 0 && options.realizations == all.realizations)
+    return checkStatistics(all, 1, options.k, result.stats, meanTolerance, momentTolerance);
+  PointSet part;  // a shard's or part's realizations only
+  part.n = all.n;
+  part.realizations = options.realizations;
+  const std::size_t words = 2 * std::size_t(all.n);
+  part.xy.assign(all.xy.begin() + std::ptrdiff_t(words * std::size_t(options.first)),
+                 all.xy.begin() + std::ptrdiff_t(words * std::size_t(options.first + options.realizations)));
+  return checkStatistics(part, 1, options.k, result.stats, meanTolerance, momentTolerance);
+}
+
 nlohmann::json checkResultJson(const CheckResult& check) {
   return {{"passed", check.passed},
           {"points_max_diff", check.pointsMaxDiff},

@@ -36,6 +36,11 @@ CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, cons
 // Both checks for a sampler run: the twin's points, then its statistics.
 CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& options, const SpectrumResult& result);
 
+// The check of the user's points (analyze): realizations [options.first, options.first + options.realizations)
+// of `all` against the direct sum at seed 1's frequencies, so that every analysis of the same points checks the
+// same ω.
+CheckResult checkAgainstPoints(const PointSet& all, const SpectrumOptions& options, const SpectrumResult& result);
+
 // The check as every manifest records it ("check": passed, the errors, the tolerances, what failed or was skipped).
 nlohmann::json checkResultJson(const CheckResult& check);
 
