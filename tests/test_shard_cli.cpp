@@ -56,6 +56,11 @@ class ShardTest : public CliTest {
     EXPECT_EQ(r.code, 0) << r.err;
     return readStateFile(dir / (stem + ".state")).state;
   }
+
+  // Shards 0…n−1 of `args`, merged (named in reverse order: it does not matter), against the `--split n` run and
+  // the plain run's state `plain`; returns the merged manifest.
+  nlohmann::json expectMergeIsTheSplitRun(const std::string& args, int n, const Accumulator& plain,
+                                          const std::string& stem = "jitter") const;
 };
 
 void expectBitwise(const Accumulator& a, const Accumulator& b) {
@@ -78,24 +83,30 @@ double relativeDifference(const Accumulator& a, const Accumulator& b) {
   return worst;
 }
 
+nlohmann::json ShardTest::expectMergeIsTheSplitRun(const std::string& args, int n, const Accumulator& plain,
+                                                   const std::string& stem) const {
+  const std::string tag = std::to_string(n);
+  std::vector<fs::path> files = shards(args, n, dir_ / ("shards" + tag), stem);
+  const Accumulator split = stateOf(args + " --split " + tag, dir_ / ("split" + tag), stem);
+  std::reverse(files.begin(), files.end());
+  const Accumulator m = merged(files, out_ / tag, stem);
+  expectBitwise(m, split);
+  if (n == 1) expectBitwise(m, plain);
+  EXPECT_LE(relativeDifference(m, plain), 1e-13);
+  // The outputs too: the EXR of the merge is the EXR of the split run, byte for byte.
+  EXPECT_EQ(readAll(out_ / tag / (stem + ".exr")), readAll(dir_ / ("split" + tag) / (stem + ".exr")));
+  const auto manifest = nlohmann::json::parse(readAll(out_ / tag / (stem + ".json")));
+  EXPECT_EQ(manifest["shards"].size(), std::size_t(n));
+  EXPECT_TRUE(manifest["check"]["passed"].get<bool>());
+  return manifest;
+}
+
 TEST_F(ShardTest, MergedShardsAreBitwiseTheSplitRunAndCloseToAPlainRun) {
   const Accumulator plain = stateOf(kRun, dir_ / "plain");
   EXPECT_EQ(plain.count, 11);
   for (int n : {1, 2, 3, 7}) {
     SCOPED_TRACE("n = " + std::to_string(n));
-    const std::string tag = std::to_string(n);
-    std::vector<fs::path> files = shards(kRun, n, dir_ / ("shards" + tag));
-    const Accumulator split = stateOf(kRun + " --split " + tag, dir_ / ("split" + tag));
-    std::reverse(files.begin(), files.end());  // the order files are named in does not matter
-    const Accumulator m = merged(files, out_ / tag);
-    expectBitwise(m, split);
-    if (n == 1) expectBitwise(m, plain);
-    EXPECT_LE(relativeDifference(m, plain), 1e-13);
-    // The outputs too: the EXR of the merge is the EXR of the split run, byte for byte.
-    EXPECT_EQ(readAll(out_ / tag / "jitter.exr"), readAll(dir_ / ("split" + tag) / "jitter.exr"));
-    const auto manifest = nlohmann::json::parse(readAll(out_ / tag / "jitter.json"));
-    EXPECT_EQ(manifest["shards"].size(), std::size_t(n));
-    EXPECT_TRUE(manifest["check"]["passed"].get<bool>());
+    expectMergeIsTheSplitRun(kRun, n, plain);
   }
 }
 
@@ -194,18 +205,7 @@ TEST_F(AnalyzeShardTest, MergedShardsAreBitwiseTheSplitRunAndCloseToAPlainRun) {
   EXPECT_EQ(plain.count, 11);
   for (int n : {1, 2, 3, 7}) {
     SCOPED_TRACE("n = " + std::to_string(n));
-    const std::string tag = std::to_string(n);
-    std::vector<fs::path> states = shards(args_, n, dir_ / ("shards" + tag), "pts");
-    const Accumulator split = stateOf(args_ + " --split " + tag, dir_ / ("split" + tag), "pts");
-    std::reverse(states.begin(), states.end());
-    const Accumulator m = merged(states, out_ / tag, "pts");
-    expectBitwise(m, split);
-    if (n == 1) expectBitwise(m, plain);
-    EXPECT_LE(relativeDifference(m, plain), 1e-13);
-    EXPECT_EQ(readAll(out_ / tag / "pts.exr"), readAll(dir_ / ("split" + tag) / "pts.exr"));
-    const auto manifest = nlohmann::json::parse(readAll(out_ / tag / "pts.json"));
-    EXPECT_EQ(manifest["shards"].size(), std::size_t(n));
-    EXPECT_TRUE(manifest["check"]["passed"].get<bool>());
+    const nlohmann::json manifest = expectMergeIsTheSplitRun(args_, n, plain, "pts");
     EXPECT_EQ(manifest["input"]["files"].size(), 11u);
     EXPECT_EQ(manifest["input"]["files"][10]["path"], files_[10].string());
   }
