@@ -110,6 +110,24 @@ TEST_F(ShardTest, MergedShardsAreBitwiseTheSplitRunAndCloseToAPlainRun) {
   }
 }
 
+// The CSV's rings travel with the shards: a merge of --rings psa shards writes psa rings, as the split run.
+TEST_F(ShardTest, MergeWritesTheShardsRings) {
+  const std::vector<fs::path> files = shards(kRun + " --rings psa", 2, dir_ / "psa");
+  const Outcome r = run("merge" + joined(files) + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Outcome split = run(kRun + " --rings psa --split 2 --out " + quoted(dir_ / "split"));
+  ASSERT_EQ(split.code, 0) << split.err;
+  auto rows = [](const fs::path& csv) {  // the data, without the comment lines (command, device)
+    std::istringstream in(readAll(csv));
+    std::string line, kept;
+    while (std::getline(in, line))
+      if (line.rfind('#', 0) != 0) kept += line + "\n";
+    return kept;
+  };
+  EXPECT_EQ(rows(out_ / "jitter.radial.csv"), rows(dir_ / "split" / "jitter.radial.csv"));
+  EXPECT_NE(readAll(out_ / "jitter.radial.csv").find("(PSA's rings)"), std::string::npos);
+}
+
 TEST_F(ShardTest, ARunExperimentShardsAndMerges) {
   const fs::path toml = write("two.toml", R"(name = "two"
 description = "two runs"
@@ -264,6 +282,14 @@ TEST_F(ShardTest, MergeRefusesWhatDoesNotBelongTogether) {
   editManifest(
       two[1], [](nlohmann::json& m) { m["tool"]["commit"] = "0123456"; }, commit);
   expectFailure("merge" + joined({two[0], commit}) + outArg(), 3, "commit");
+  const fs::path experiment = dir_ / "experiment.state";
+  editManifest(
+      two[1],
+      [](nlohmann::json& m) {
+        m["experiment"] = {{"name", "other"}};
+      },
+      experiment);
+  expectFailure("merge" + joined({two[0], experiment}) + outArg(), 3, "another experiment");
   expectFailure("merge" + joined({two[0]}) + outArg(), 3, "missing shard(s) 1 of 2");
   fs::copy_file(two[0], dir_ / "copy.state");
   expectFailure("merge" + joined({two[0], two[1], dir_ / "copy.state"}) + outArg(), 3, "duplicates shard 0/2");
