@@ -149,6 +149,25 @@ CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& option
   return c;
 }
 
+CheckResult checkAgainstPoints(const PointSet& all, const SpectrumOptions& options, const SpectrumResult& result) {
+  const CheckTolerances tolerances =
+      checkTolerances(options.precision, result.method, options.tolerance, all.n, options.k);
+  CheckResult c;
+  if (options.first == 0 && options.realizations == all.realizations) {
+    c = checkStatistics(all, 1, options.k, result.stats, tolerances);
+  } else {
+    PointSet part;  // a shard's or part's realizations only
+    part.n = all.n;
+    part.realizations = options.realizations;
+    const std::size_t words = 2 * std::size_t(all.n);
+    part.xy.assign(all.xy.begin() + std::ptrdiff_t(words * std::size_t(options.first)),
+                   all.xy.begin() + std::ptrdiff_t(words * std::size_t(options.first + options.realizations)));
+    c = checkStatistics(part, 1, options.k, result.stats, tolerances);
+  }
+  c.points = "input points: the device received them";
+  return c;
+}
+
 nlohmann::json checkResultJson(const CheckResult& check) {
   return {{"status", check.status()},
           {"passed", check.passed},

@@ -49,6 +49,11 @@ CheckResult checkStatistics(const PointSet& all, std::uint32_t seed, int k, cons
 // device received, so there is no twin to compare: Poisson disk's are checked for their minimum distance.
 CheckResult checkAgainstCpu(const SamplerRun& run, const SpectrumOptions& options, const SpectrumResult& result);
 
+// The check of the user's points (analyze): realizations [options.first, options.first + options.realizations)
+// of `all` against the direct sum at seed 1's frequencies, so that every analysis of the same points checks the
+// same ω.
+CheckResult checkAgainstPoints(const PointSet& all, const SpectrumOptions& options, const SpectrumResult& result);
+
 // The check as every manifest records it ("check": status, passed, the errors, the tolerances, what failed or was
 // skipped, how the points were checked).
 nlohmann::json checkResultJson(const CheckResult& check);
