@@ -92,6 +92,8 @@ TEST_F(RenderCli, StrategiesThatCannotSampleADomainFailBeforeRendering) {
   const std::string scene = quoted(write("tiny.toml", kScene));
   expectFailure("render " + scene + " -s jitter --spp 8" + outArg(), 2, "square number");
   expectFailure("render " + scene + " -s nosuch" + outArg(), 2);
+  expectFailure("render " + scene + " -s poisson.maximal --effect motion-blur=on" + outArg(), 2,
+                "domain 'time' (strategy poisson.maximal) has no 1D form");
   expectFailure("render " + scene + " --effect bloom=on" + outArg(), 2, "unknown effect");
   expectFailure("render " + scene + " --domain shutter=random" + outArg(), 2, "unknown domain");
 }

@@ -79,6 +79,8 @@ Domain makeDomain(std::uint32_t id, int dims, int first, const std::string& key,
   d.n = n;
   const std::string what = "domain '" + d.name + "' (strategy " + d.spec.key + ")";
   if (dims == 1) {
+    if (d.spec.family == Family::poissonMaximal)
+      throw Error(Exit::usage, what + " has no 1D form (the maximal sampler fills the square); use poisson[:ρ]");
     // A rotation does nothing in 1D: rotgrid's 1D form is the shifted grid.
     if (d.spec.family == Family::rotgrid) d.spec.family = Family::ujitter;
   } else if (d.spec.gridBased() && gridSide(n) == 0) {
