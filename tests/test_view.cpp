@@ -186,5 +186,27 @@ TEST_F(ViewTest, MinimisedWindowKeepsAccumulatingAndRestores) {
   expectShows(png, readSpectrumExr(live / "jitter.exr"), gpu::kShowPeriodogram, "after restore");
 }
 
+// `view A.exr B.exr`: `]` steps to the next file, whose image `s` captures; then the window manager closes the
+// window as its close button would, once that screenshot exists, and the viewer ends at once (the script's
+// second save, 20 s later, never happens), with no validation message.
+TEST_F(ViewTest, FilesStepAndTheWindowManagerClosesTheWindow) {
+  const fs::path saved = out_ / "saved";
+  for (const char* key : {"jitter", "random"}) {
+    const Outcome h = run("spectrum -s " + std::string(key) + " -n 64 -m 4 -r 64 --out " + quoted(saved));
+    ASSERT_EQ(h.code, 0) << h.err;
+  }
+  const fs::path script = dir_ / "files.script", shot = out_ / "view" / "random.periodogram.png";
+  std::ofstream(script) << "key ]\nkey s\nwait 20\nkey 2\nkey s\nkey q\n";
+  const Outcome o = underXvfb("view --size 640x480 --script " + quoted(script) + " --out " + quoted(out_ / "view") +
+                                  " " + quoted(saved / "jitter.exr") + " " + quoted(saved / "random.exr"),
+                              quoted(STOCHSPEC_VIEW_WM) + " --close-when " + quoted(shot));
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.err.find("validation"), std::string::npos) << o.err;
+  ASSERT_TRUE(fs::exists(shot)) << o.err;
+  EXPECT_FALSE(fs::exists(out_ / "view" / "jitter.periodogram.png")) << "saved before stepping to the next file";
+  EXPECT_FALSE(fs::exists(out_ / "view" / "random.amplitude.png")) << "the window manager's close was ignored";
+  expectShows(readPng(shot), readSpectrumExr(saved / "random.exr"), gpu::kShowPeriodogram, "the second file");
+}
+
 }  // namespace
 }  // namespace stochspec

@@ -1,8 +1,10 @@
-// stochspec_view_wm COMMAND [ARGS...]: the smallest window manager the viewer's tests need. Xvfb has none, and
-// GLFW minimises a window by asking the window manager (ICCCM's WM_CHANGE_STATE message), so under a bare Xvfb
-// glfwIconifyWindow does nothing. This one takes over the root window, runs COMMAND, and until COMMAND exits maps
-// the windows that ask to be mapped (WM_STATE NormalState), unmaps those that ask to be minimised (IconicState)
-// and grants every configure request. It exits with COMMAND's status.
+// stochspec_view_wm [--close-when PATH] COMMAND [ARGS...]: the smallest window manager the viewer's tests need.
+// Xvfb has none, and GLFW minimises a window by asking the window manager (ICCCM's WM_CHANGE_STATE message), so
+// under a bare Xvfb glfwIconifyWindow does nothing. This one takes over the root window, runs COMMAND, and until
+// COMMAND exits maps the windows that ask to be mapped (WM_STATE NormalState), unmaps those that ask to be
+// minimised (IconicState) and grants every configure request. With --close-when, once PATH exists it asks the
+// last window it mapped to close, as a title bar's close button does (WM_PROTOCOLS WM_DELETE_WINDOW). It exits
+// with COMMAND's status.
 #include <X11/Xlib.h>
 #include <X11/Xutil.h>
 #include <poll.h>
@@ -10,6 +12,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstring>
 
 namespace {
 
@@ -18,8 +21,9 @@ void setState(Display* d, Atom wmState, Window w, long state) {
   XChangeProperty(d, w, wmState, wmState, 32, PropModeReplace, reinterpret_cast<unsigned char*>(data), 2);
 }
 
-void handle(Display* d, const XEvent& e, Atom wmState, Atom changeState) {
+void handle(Display* d, const XEvent& e, Atom wmState, Atom changeState, Window& mapped) {
   if (e.type == MapRequest) {
+    mapped = e.xmaprequest.window;
     XMapWindow(d, e.xmaprequest.window);
     setState(d, wmState, e.xmaprequest.window, NormalState);
   } else if (e.type == ConfigureRequest) {
@@ -32,11 +36,25 @@ void handle(Display* d, const XEvent& e, Atom wmState, Atom changeState) {
   }
 }
 
+void askToClose(Display* d, Window w) {
+  XEvent e{};
+  e.xclient.type = ClientMessage;
+  e.xclient.window = w;
+  e.xclient.message_type = XInternAtom(d, "WM_PROTOCOLS", False);
+  e.xclient.format = 32;
+  e.xclient.data.l[0] = static_cast<long>(XInternAtom(d, "WM_DELETE_WINDOW", False));
+  e.xclient.data.l[1] = CurrentTime;
+  XSendEvent(d, w, False, NoEventMask, &e);
+  XFlush(d);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  const char* closeWhen = nullptr;
+  if (argc > 2 && std::strcmp(argv[1], "--close-when") == 0) closeWhen = argv[2], argc -= 2, argv += 2;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: stochspec_view_wm COMMAND [ARGS...]\n");
+    std::fprintf(stderr, "usage: stochspec_view_wm [--close-when PATH] COMMAND [ARGS...]\n");
     return 2;
   }
   Display* d = XOpenDisplay(nullptr);
@@ -54,9 +72,14 @@ int main(int argc, char** argv) {
     std::perror(argv[1]);
     _exit(127);
   }
+  Window mapped = None;
   for (;;) {
     int status = 0;
     if (waitpid(child, &status, WNOHANG) == child) return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    if (closeWhen && mapped != None && access(closeWhen, F_OK) == 0) {
+      askToClose(d, mapped);
+      closeWhen = nullptr;
+    }
     if (XPending(d) == 0) {
       pollfd p{ConnectionNumber(d), POLLIN, 0};
       poll(&p, 1, 50);
@@ -64,6 +87,6 @@ int main(int argc, char** argv) {
     }
     XEvent e;
     XNextEvent(d, &e);
-    handle(d, e, wmState, changeState);
+    handle(d, e, wmState, changeState, mapped);
   }
 }
