@@ -7,6 +7,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "../shaders/render/render_shared.h"
 #include "common/error.h"
@@ -112,6 +113,25 @@ TEST(Effects, StrategiesThatCannotMakeADomainAreUsageErrors) {
   EXPECT_NO_THROW(packDomains(e, s, 8, "jitter", {{"pixel", "random"}, {"lens", "sobol.owen"}}, 1));
   EXPECT_THROW(packDomains(e, s, 16, "jitter", {{"shutter", "random"}}, 1), Error);  // no such domain
   EXPECT_THROW(parseEffect("bloom"), Error);
+}
+
+// σ is read as the key says in every domain: a fraction of the spacing (1/√n in 2D, 1/n in 1D), of 1/n (`.n`) or
+// of the unit square (`.unit`), as the spectrum's sampler reads it (gridScales).
+TEST(Effects, JitterScalesFollowTheKeysReadingOfSigma) {
+  const Scene s = fullScene();
+  const Effects e = deriveEffects(s);
+  for (const auto& [key, twoD, oneD] : {std::tuple{"gjitter:0.2", 0.2 / 4, 0.2 / 16},
+                                        {"gjitter.n:0.2", 0.2 / 16, 0.2 / 16},
+                                        {"gjitter.unit:0.2", 0.2, 0.2},
+                                        {"bjitter.n:0.2", 0.2 / 16, 0.2 / 16}})
+    for (const Domain& d : packDomains(e, s, 16, key, {}, 1)) {
+      SCOPED_TRACE(std::string(key) + " " + d.name);
+      EXPECT_DOUBLE_EQ(d.grid.jitter, d.dims == 1 ? oneD : twoD);
+      if (d.dims == 2) {
+        EXPECT_EQ(d.grid.jitter, gridScales(SamplerRun{d.spec, 16, d.seed}).jitter);
+      }
+    }
+  EXPECT_THROW(packDomains(e, s, 16, "gjitter.radial:0.2", {}, 1), Error);  // the time domain is 1D
 }
 
 // The n points of one realization of domain d, as unit coordinates.

@@ -79,8 +79,10 @@ Domain makeDomain(std::uint32_t id, int dims, int first, const std::string& key,
   d.n = n;
   const std::string what = "domain '" + d.name + "' (strategy " + d.spec.key + ")";
   if (dims == 1) {
-    if (d.spec.family == Family::poissonMaximal)
-      throw Error(Exit::usage, what + " has no 1D form (the maximal sampler fills the square); use poisson[:ρ]");
+    if (d.spec.family == Family::poissonMaximal || d.spec.radial)
+      throw Error(Exit::usage,
+                  what + " has no 1D form (" +
+                      (d.spec.radial ? "`.radial` reads σ in 2D" : "the maximal sampler fills the square") + ")");
     // A rotation does nothing in 1D: rotgrid's 1D form is the shifted grid.
     if (d.spec.family == Family::rotgrid) d.spec.family = Family::ujitter;
   } else if (d.spec.gridBased() && gridSide(n) == 0) {
@@ -99,8 +101,10 @@ Domain makeDomain(std::uint32_t id, int dims, int first, const std::string& key,
     d.points = gpu::kPointsSequence;
   } else if (d.spec.gridBased()) {
     d.points = gpu::kPointsStratified;
-    const auto k = std::uint32_t(dims == 1 ? n : gridSide(n));
-    d.grid = {k, d.spec.sigma / k, d.spec.beta / k};
+    // The sampler's own scales (σ's reading: `.n`, `.unit`, `.radial`) in 2D; a 1D domain's spacing is 1/n.
+    const double unit = d.spec.sigmaUnit == SigmaUnit::unit ? 1.0 : double(n);
+    d.grid = dims == 1 ? GridScales{std::uint32_t(n), d.spec.sigma / unit, d.spec.beta / n}
+                       : gridScales(SamplerRun{d.spec, n, d.seed});
   } else {  // poisson: made on the host, a pool of sets to pick from
     d.points = gpu::kPointsPool;
     d.poolSets = kPoolSets;
