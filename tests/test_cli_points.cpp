@@ -56,6 +56,25 @@ TEST_F(CliPoints, PointsThenAnalyzeReproducesSpectrumBitForBit) {
   }
 }
 
+// `-` is standard input, its format taken from its first bytes: the same spectrum as the file itself.
+TEST_F(CliPoints, AnalyzeReadsStandardInputByItsContent) {
+  const fs::path bin = dir_ / "p.bin", text = dir_ / "p.txt";
+  ASSERT_EQ(run("points -s jitter -n 16 -m 2 -o " + quoted(bin)).code, 0);
+  ASSERT_EQ(run("points -s jitter -n 16 -m 2 -o " + quoted(text)).code, 0);
+  const Outcome fromFile = run("analyze " + quoted(bin) + " -r 16 --stem f" + outArg("file"));
+  ASSERT_EQ(fromFile.code, 0) << fromFile.err;
+  const SpectrumStats want = readSpectrumExr(out_ / "file" / "f.exr");
+  for (const fs::path& file : {bin, text}) {
+    const std::string name = file.extension().string().substr(1);
+    const Outcome in = run("analyze - -r 16" + outArg(name) + " < " + quoted(file));
+    ASSERT_EQ(in.code, 0) << in.err;
+    expectSameStats(readSpectrumExr(out_ / name / "stdin.exr"), want);
+  }
+  const Outcome sharded = run("analyze - -r 16 --shard 0/2" + outArg("shard") + " < " + quoted(bin));
+  EXPECT_EQ(sharded.code, 2);
+  EXPECT_NE(sharded.err.find("standard input cannot be sharded"), std::string::npos) << sharded.err;
+}
+
 TEST_F(CliPoints, AnalyzeWritesWhatSpectrumWritesNamingItsInputs) {
   const fs::path a = write("a.txt", "0.1 0.2\n0.3 0.4\n#\n0.5 0.6\n0.7 0.8\n");
   const fs::path b = write("b.txt", "2\n0.15 0.25\n0.35 0.45\n");
@@ -112,7 +131,7 @@ TEST_F(CliPoints, BadCommandLinesAreUsageErrors) {
   const fs::path good = write("good.txt", "0.5 0.5\n");
   expectFailure("analyze" + outArg(), 2, "files");
   expectFailure("analyze " + quoted(good) + " -r 15" + outArg(), 2, "even");
-  expectFailure("analyze " + quoted(good) + " --format csv" + outArg(), 2, "unknown point format 'csv'");
+  expectFailure("analyze " + quoted(good) + " --format xyz" + outArg(), 2, "unknown point format 'xyz'");
   expectFailure("analyze " + quoted(good) + " --stem a/b" + outArg(), 2, "stem");
   const std::string o = " -o " + quoted(out_ / "p.txt");
   expectFailure("points -s nope -n 16 -m 2" + o, 2, "nope");

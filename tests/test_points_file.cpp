@@ -136,12 +136,63 @@ TEST_F(PointsFile, PsaTextAndRawFloatPairs) {
   EXPECT_EQ(readPoints(write("raw.dat", raw), PointFormat::raw).xy, want);
 }
 
+// A .npy file as numpy.save writes it (format 1.0): the header dict padded with spaces to a multiple of 64 bytes.
+std::string npy(const std::string& descr, const std::string& shape, const std::string& data, bool fortran = false) {
+  std::string header =
+      "{'descr': '" + descr + "', 'fortran_order': " + (fortran ? "True" : "False") + ", 'shape': " + shape + ", }";
+  header += std::string(63 - (10 + header.size()) % 64, ' ') + "\n";
+  return "\x93NUMPY" + std::string(1, '\x01') + std::string(1, '\0') + le(std::uint16_t(header.size())) + header + data;
+}
+
+TEST_F(PointsFile, NpyAndCsvReadBitExact) {
+  const PointSet p = randomPoints(50, 3, 4);
+  std::string f8, f4;
+  for (std::uint32_t u : p.xy) f8 += le(toUnit(u)), f4 += le(float(toUnit(u)));
+  expectSame(readPoints(write("p.npy", npy("<f8", "(3, 50, 2)", f8))), p);
+  PointSet one{50, 1, std::vector<std::uint32_t>(p.xy.begin(), p.xy.begin() + 100)};
+  expectSame(readPoints(write("one.npy", npy("<f8", "(50, 2)", f8.substr(0, 800)))), one);
+  // float32: each value as the float it is (1 − 2⁻³² rounds to 1.0f, wrapped to 0).
+  const PointSet p32 =
+      readPoints(write("p32.npy", npy("<f4", "(3, 50, 2)", f4)), PointFormat::automatic, WrapPolicy::wrap);
+  ASSERT_EQ(p32.xy.size(), p.xy.size());
+  for (std::size_t i = 0; i < p.xy.size(); ++i)
+    ASSERT_EQ(p32.xy[i], *unitToFixed(double(float(toUnit(p.xy[i]))), WrapPolicy::wrap)) << i;
+  // CSV: a header line, comments, blanks around the commas, CRLF; one set per file.
+  const PointSet csv = readPoints(write("p.csv", "x,y\r\n# comment\n0.5, 0.25\n 0 ,0.75\r\n\n0.125,0.5\n"));
+  EXPECT_EQ(csv.realizations, 1);
+  EXPECT_EQ(csv.xy, (std::vector<std::uint32_t>{1u << 31, 1u << 30, 0, 3u << 30, 1u << 29, 1u << 31}));
+  EXPECT_EQ(readPoints(write("p.txt", "0.5,0.5\n"), PointFormat::csv).xy,
+            (std::vector<std::uint32_t>{1u << 31, 1u << 31}));
+}
+
+TEST_F(PointsFile, MalformedNpyAndCsvNameTheirPosition) {
+  const std::string two = le(0.5) + le(0.5);
+  const std::size_t header = 10;  // where numpy.save's header dict starts (format 1.0)
+  expectInputError([&] { readPoints(write("a.npy", "NUMPY")); }, dir_ / "a.npy", 0, "not a .npy file");
+  expectInputError([&] { readPoints(write("b.npy", npy(">f8", "(1, 2)", two))); }, dir_ / "b.npy", header,
+                   "descr '>f8'");
+  expectInputError([&] { readPoints(write("c.npy", npy("<i4", "(1, 2)", two))); }, dir_ / "c.npy", header,
+                   "float64 or float32");
+  expectInputError([&] { readPoints(write("d.npy", npy("<f8", "(1, 2)", two, true))); }, dir_ / "d.npy", header,
+                   "fortran_order");
+  expectInputError([&] { readPoints(write("e.npy", npy("<f8", "(2, 1)", two))); }, dir_ / "e.npy", header,
+                   "expected (N, 2) or (M, N, 2)");
+  expectInputError([&] { readPoints(write("f.npy", npy("<f8", "(2, 2)", two))); }, dir_ / "f.npy",
+                   long(npy("<f8", "(2, 2)", two).size()), "bytes after the header");
+  expectInputError([&] { readPoints(write("g.npy", npy("<f8", "(0, 2)", ""))); }, dir_ / "g.npy", header, "no points");
+  expectInputError([&] { readPoints(write("h.npy", npy("<f8", "(1, 2)", le(0.5) + le(1.5)))); }, dir_ / "h.npy",
+                   long(npy("<f8", "(1, 2)", "").size() + 8), "y = 1.5");
+  expectInputError([&] { readPoints(write("a.csv", "0.5,0.5\n0.5\n")); }, dir_ / "a.csv", 2, "expected 2 values");
+  expectInputError([&] { readPoints(write("b.csv", "0.5,0.5\nx,y\n")); }, dir_ / "b.csv", 2, "cannot parse 'x'");
+  expectInputError([&] { readPoints(write("c.csv", "x,y\n")); }, dir_ / "c.csv", 1, "no points");
+}
+
 TEST_F(PointsFile, FormatNamesAndDetection) {
-  for (PointFormat f :
-       {PointFormat::automatic, PointFormat::utkText, PointFormat::utkBin, PointFormat::psaText, PointFormat::raw})
+  for (PointFormat f : {PointFormat::automatic, PointFormat::utkText, PointFormat::utkBin, PointFormat::psaText,
+                        PointFormat::raw, PointFormat::npy, PointFormat::csv})
     EXPECT_EQ(parsePointFormat(pointFormatName(f)), f);
   try {
-    parsePointFormat("csv");
+    parsePointFormat("xyz");
     ADD_FAILURE() << "expected an Error";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), Exit::usage);
@@ -151,12 +202,15 @@ TEST_F(PointsFile, FormatNamesAndDetection) {
                                        write("c.txt", "# 2\n0.5 0.5\n"),
                                        write("d.bin", utkHeader(5, 1, 1) + le(0.5) + le(0.5)),
                                        write("e.rps", le(0.5f) + le(0.5f)),
-                                       write("f", "0.5 0.5\n")};
+                                       write("f", "0.5 0.5\n"),
+                                       write("g.NPY", npy("<f8", "(1, 2)", le(0.5) + le(0.5))),
+                                       write("h.csv", "0.5,0.5\n")};
   std::vector<PointFormat> used;  // each call appends the format it read
   for (const fs::path& f : files)
     readPoints(std::vector<fs::path>{f}, PointFormat::automatic, WrapPolicy::reject, &used);
   EXPECT_EQ(used, (std::vector<PointFormat>{PointFormat::psaText, PointFormat::utkText, PointFormat::utkText,
-                                            PointFormat::utkBin, PointFormat::raw, PointFormat::utkText}));
+                                            PointFormat::utkBin, PointFormat::raw, PointFormat::utkText,
+                                            PointFormat::npy, PointFormat::csv}));
 }
 
 // ---- the text grammar and the fixed point --------------------------------------------------------------------------

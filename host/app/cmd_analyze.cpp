@@ -1,5 +1,7 @@
 // `stochspec analyze FILE…`: the spectrum of the user's own point sets, written like `spectrum`'s, run as a
 // spectrum job (shards, splits, checkpoints and device lists as spectrum's; docs/shards.md).
+#include <algorithm>
+
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/progress.h"
@@ -50,14 +52,18 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
   auto format = std::make_shared<std::string>("auto");
   auto wrap = std::make_shared<bool>(false);
   auto out = std::make_shared<std::string>(outputRoot() + "/analyze"), stem = std::make_shared<std::string>();
-  cmd->add_option("files", *files, "Point files; their realizations are analyzed together (all of the same N)")
+  cmd->add_option("files", *files,
+                  "Point files (utk, utk-bin, psa, raw, npy, csv; - reads standard input); their realizations are "
+                  "analyzed together (all of the same N)")
       ->required()
       ->check(nonEmptyPath("a point file name"));
   cmd->add_option("-r,--resolution", *k, "Frequency grid K×K (even)")
       ->check(inBound(kGridBound))
       ->capture_default_str();
-  cmd->add_option("--format", *format,
-                  "auto (from the extension), utk, utk-bin, psa, or raw (float32 pairs: PSA .rps, pbrt)")
+  cmd->add_option(
+         "--format", *format,
+         "auto (from the extension; - by its content), utk, utk-bin, psa, raw (float32 pairs: PSA .rps, pbrt), npy "
+         "(numpy.save of (N, 2) or (M, N, 2) float64/float32) or csv (x,y lines)")
       ->capture_default_str();
   cmd->add_flag("--wrap", *wrap, "Take coordinates modulo 1 (1.0 → 0) instead of rejecting those outside [0, 1)");
   auto rings = std::make_shared<std::string>("centred");
@@ -82,7 +88,7 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
     SpectrumJob job;
     job.rings = parseRingBinning(*rings);
     job.outDir = *out;
-    job.stem = stem->empty() ? paths.front().stem().string() : *stem;
+    job.stem = stem->empty() ? (paths.front() == "-" ? "stdin" : paths.front().stem().string()) : *stem;
     checkFileName("the output stem (--stem)", job.stem);
     job.label = job.stem;
 
@@ -99,6 +105,8 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
     job.options.realizations = points.realizations;
     job.options.method = methodOnly.method, job.options.tolerance = methodOnly.tolerance;
     applyShardOptions(*shard, global, job);
+    if (job.shard.given && std::count(paths.begin(), paths.end(), std::filesystem::path("-")))
+      throw Error(Exit::usage, "-: standard input cannot be sharded (merge reads the point files again)");
     if (measured && job.shard.given)
       throw Error(Exit::usage, "--measures: not with --shard (measures are not sharded; run them without --shard)");
     ensureWritableDir(job.outDir);

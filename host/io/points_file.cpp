@@ -40,11 +40,15 @@ struct Source {
 
 // One read of the whole file: the parsers below scan it in memory.
 std::string readFile(const fs::path& file) {
-  std::FILE* f = std::fopen(file.c_str(), "rb");
+  const bool standardInput = file == "-";
+  std::FILE* f = standardInput ? stdin : std::fopen(file.c_str(), "rb");
   if (!f) throw Error(Exit::input, "cannot read " + file.string() + ": " + std::strerror(errno));
-  ScopeExit close([f] { std::fclose(f); });
+  ScopeExit close([f, standardInput] {
+    if (!standardInput) std::fclose(f);
+  });
   std::error_code ec;
-  const std::uintmax_t size = fs::is_regular_file(file, ec) ? fs::file_size(file, ec) : 0;
+  const std::uintmax_t size = !standardInput && fs::is_regular_file(file, ec) ? fs::file_size(file, ec) : 0;
+  if (standardInput) ec = std::make_error_code(std::errc::not_supported);  // a pipe: no size to go by
   const std::string tooLong = "cannot read " + file.string() + ": longer than " +
                               showBound(static_cast<long long>(kMaxPointFileBytes)) +
                               " bytes, the most read from one point file";
@@ -100,6 +104,23 @@ Fields split(std::string_view line) {
     if (r.count < 2) r.field[std::size_t(r.count)] = line.substr(i, j - i);
     ++r.count;
     i = j;
+  }
+}
+
+// The fields of a CSV line, separated by commas, blanks around them dropped.
+Fields splitCsv(std::string_view line) {
+  Fields r;
+  auto blank = [](char c) { return c == ' ' || c == '\t'; };
+  if (line.find_first_not_of(" \t") == std::string_view::npos) return r;
+  for (std::size_t i = 0;;) {
+    std::size_t j = std::min(line.find(',', i), line.size());
+    std::string_view field = line.substr(i, j - i);
+    while (!field.empty() && blank(field.front())) field.remove_prefix(1);
+    while (!field.empty() && blank(field.back())) field.remove_suffix(1);
+    if (r.count < 2) r.field[std::size_t(r.count)] = field;
+    ++r.count;
+    if (j == line.size()) return r;
+    i = j + 1;
   }
 }
 
@@ -225,6 +246,29 @@ void readPsaText(const Source& src, std::string_view data, Collector& out) {
   out.close(src, header, 1);
 }
 
+// CSV: one point "x,y" per line, one set per file; '#' lines are comments, and a first line that is not two
+// numbers is a header (numpy.savetxt's, pandas').
+void readCsv(const Source& src, std::string_view data, Collector& out) {
+  Lines lines(data);
+  std::string_view text;
+  std::size_t first = 0;
+  double ignored = 0;
+  while (lines.next(text)) {
+    const Fields fields = splitCsv(text);
+    if (fields.count == 0 || fields.field[0].starts_with('#')) continue;
+    const auto number = [&](std::string_view t) {
+      return std::from_chars(t.data(), t.data() + t.size(), ignored).ptr == t.data() + t.size() && !t.empty();
+    };
+    if (!first && lines.number() == 1 && fields.count == 2 && !(number(fields.field[0]) && number(fields.field[1])))
+      continue;  // a header line
+    if (fields.count != 2) src.fail(lines.number(), "expected 2 values (x,y), found " + std::to_string(fields.count));
+    if (!first) first = lines.number();
+    readXY(src, lines.number(), fields, out);
+  }
+  if (!first) src.fail(1, "no points");
+  out.close(src, first, 1);
+}
+
 // Little-endian, whatever the host's byte order.
 std::uint64_t littleEndian(const unsigned char* p, std::size_t bytes) {
   std::uint64_t v = 0;
@@ -307,6 +351,68 @@ void readUtkBin(const Source& src, std::string_view data, Collector& out) {
   readBinaryPoints(src, data, kUtkHeader, dtype, m, n, 12, out);
 }
 
+// NumPy .npy (format 1.0 to 3.0): float64 or float32, little-endian, C order, shape (N, 2) (one set) or (M, N, 2)
+// (M sets), as numpy.save writes an array of points.
+void readNpy(const Source& src, std::string_view data, Collector& out) {
+  if (data.size() < 10 || data.substr(0, 6) != "\x93NUMPY")
+    src.fail(0, "not a .npy file: it does not start with \"\\x93NUMPY\"");
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+  const unsigned major = bytes[6];
+  if (major < 1 || major > 3) src.fail(6, "unknown .npy format version " + std::to_string(major));
+  const std::size_t lengthBytes = major == 1 ? 2 : 4, start = 8 + lengthBytes;
+  if (data.size() < start) src.fail(data.size(), "truncated header");
+  const std::size_t length = std::size_t(littleEndian(bytes + 8, lengthBytes));
+  if (data.size() - start < length)
+    src.fail(data.size(), "truncated header: " + std::to_string(length) + " bytes announced");
+  const std::string_view header = data.substr(start, length);
+  // The header is a Python dict literal: {'descr': '<f8', 'fortran_order': False, 'shape': (M, N, 2), }
+  const auto value = [&](std::string_view key) {
+    const std::size_t at = header.find("'" + std::string(key) + "'");
+    if (at == std::string_view::npos) src.fail(start, "the header has no '" + std::string(key) + "'");
+    const std::size_t colon = header.find(':', at);
+    if (colon == std::string_view::npos) src.fail(start + at, "'" + std::string(key) + "' has no value");
+    return header.substr(colon + 1);
+  };
+  // A value's first token: a quoted string's contents, or the word up to the next ',' or '}'.
+  const auto token = [](std::string_view v) {
+    v.remove_prefix(std::min(v.size(), v.find_first_not_of(' ')));
+    if (v.starts_with('\'')) return v.substr(1, v.find('\'', 1) - 1);
+    return v.substr(0, v.find_first_of(",} "));
+  };
+  const std::string_view descr = token(value("descr"));
+  const unsigned dtype = descr == "<f8" ? kF64 : descr == "<f4" ? 4u : 0u;
+  if (dtype == 0)
+    src.fail(start,
+             "descr '" + std::string(descr) + "': the points must be little-endian float64 or float32 ('<f8', '<f4')");
+  if (token(value("fortran_order")) != "False")
+    src.fail(start, "fortran_order is not False: save a C-ordered array (numpy.ascontiguousarray)");
+  const std::string_view shapeText = value("shape");
+  const std::size_t open = shapeText.find('('), close = shapeText.find(')');
+  if (open == std::string_view::npos || close == std::string_view::npos || close < open)
+    src.fail(start, "the shape is not a tuple");
+  std::vector<std::uint64_t> shape;
+  for (std::size_t i = open + 1; i < close;) {
+    while (i < close && (shapeText[i] == ' ' || shapeText[i] == ',')) ++i;
+    if (i == close) break;
+    std::uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(shapeText.data() + i, shapeText.data() + close, v);
+    if (ec != std::errc())
+      src.fail(start, "the shape " + std::string(shapeText.substr(open, close - open + 1)) + " is not of integers");
+    shape.push_back(v);
+    i = std::size_t(end - shapeText.data());
+  }
+  const std::string shown(shapeText.substr(open, close - open + 1));
+  if ((shape.size() != 2 && shape.size() != 3) || shape.back() != 2)
+    src.fail(start, "shape " + shown + ": expected (N, 2) or (M, N, 2) points");
+  const std::uint64_t m = shape.size() == 3 ? shape[0] : 1, n = shape[shape.size() - 2];
+  if (m == 0 || n == 0) src.fail(start, "shape " + shown + ": no points");
+  const std::size_t offset = start + length, pairBytes = 2 * kDtypeWidth[dtype], have = data.size() - offset;
+  if (m > have / pairBytes || m * n > have / pairBytes || m * n * pairBytes != have)
+    src.fail(data.size(), "shape " + shown + " needs " + (m * n > have ? "more" : "other") + " than the " +
+                              std::to_string(have) + " bytes after the header");
+  readBinaryPoints(src, data, offset, dtype, m, n, start, out);
+}
+
 std::string lowercase(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -316,15 +422,23 @@ PointFormat detect(const fs::path& file, std::string_view data) {
   const std::string ext = lowercase(file.extension().string());
   if (ext == ".bin") return PointFormat::utkBin;
   if (ext == ".rps" || ext == ".raw") return PointFormat::raw;
-  if (ext != ".txt") return PointFormat::utkText;
+  if (ext == ".npy") return PointFormat::npy;
+  if (ext == ".csv") return PointFormat::csv;
+  if (file == "-") {  // standard input: by its first bytes, then as text
+    if (data.starts_with("\x93NUMPY")) return PointFormat::npy;
+    if (data.starts_with("UTK!")) return PointFormat::utkBin;
+  } else if (ext != ".txt") {
+    return PointFormat::utkText;
+  }
   // .txt is PSA's extension and a common one for UTK text: PSA files open with the point count alone.
   Lines lines(data);
   std::string_view text;
   long long n = 0;
   while (lines.next(text)) {
     const Fields fields = split(text);
-    if (fields.count > 0)
-      return fields.count == 1 && parseInteger(fields.field[0], n) ? PointFormat::psaText : PointFormat::utkText;
+    if (fields.count == 0) continue;
+    if (file == "-" && text.find(',') != std::string_view::npos) return PointFormat::csv;
+    return fields.count == 1 && parseInteger(fields.field[0], n) ? PointFormat::psaText : PointFormat::utkText;
   }
   return PointFormat::utkText;
 }
@@ -332,7 +446,7 @@ PointFormat detect(const fs::path& file, std::string_view data) {
 PointFormat readInto(const fs::path& file, PointFormat format, WrapPolicy wrap, Collector& out) {
   const std::string data = readFile(file);
   if (format == PointFormat::automatic) format = detect(file, data);
-  const Source src{file.string(), wrap};
+  const Source src{file == "-" ? std::string("standard input") : file.string(), wrap};
   switch (format) {
     case PointFormat::utkBin:
       readUtkBin(src, data, out);
@@ -342,6 +456,12 @@ PointFormat readInto(const fs::path& file, PointFormat format, WrapPolicy wrap, 
       break;
     case PointFormat::raw:
       readRaw(src, data, out);
+      break;
+    case PointFormat::npy:
+      readNpy(src, data, out);
+      break;
+    case PointFormat::csv:
+      readCsv(src, data, out);
       break;
     default:
       readUtkText(src, data, out);
@@ -372,7 +492,7 @@ void putLittleEndian(std::string& out, std::uint64_t v, std::size_t bytes) {
   for (std::size_t i = 0; i < bytes; ++i, v >>= 8) out += char(v & 0xff);
 }
 
-const char* const kFormatNames[] = {"auto", "utk", "utk-bin", "psa", "raw"};
+const char* const kFormatNames[] = {"auto", "utk", "utk-bin", "psa", "raw", "npy", "csv"};
 
 }  // namespace
 
@@ -390,7 +510,7 @@ std::optional<std::uint32_t> unitToFixed(double x, WrapPolicy wrap) {
 PointFormat parsePointFormat(const std::string& name) {
   for (std::size_t i = 0; i < std::size(kFormatNames); ++i)
     if (name == kFormatNames[i]) return PointFormat(i);
-  throw Error(Exit::usage, "unknown point format '" + name + "' (auto, utk, utk-bin, psa, raw)");
+  throw Error(Exit::usage, "unknown point format '" + name + "' (auto, utk, utk-bin, psa, raw, npy, csv)");
 }
 
 const char* pointFormatName(PointFormat format) { return kFormatNames[std::size_t(format)]; }

@@ -8,6 +8,12 @@
 //            D must be 2. Integer values are read as the coordinates they are, so only 0 lies in [0, 1).
 //   psa      PSA text: the first non-empty line holds N, then N "x y" lines; one set per file.
 //   raw      little-endian float32 (x, y) pairs and nothing else (PSA .rps, pbrt's raw points); one set per file.
+//   npy      NumPy .npy (numpy.save): float64 or float32, little-endian, C order, shape (N, 2) for one set or
+//            (M, N, 2) for M sets.
+//   csv      one point "x,y" per line, one set per file; '#' lines are comments, and a first line that is not two
+//            numbers is a header.
+// The file "-" is standard input, its format taken from its first bytes when not given: .npy's or UTK .bin's
+// magic, else text (csv when the first point's line has a comma; psa or utk as for .txt).
 //
 // Coordinates: x (the double nearest the text, or the binary value) must lie in [0, 1) and becomes the fixed point
 // u = floor(x·2³²), exact in double arithmetic (scaling by 2³² loses nothing), so writeUtkText's output reads back
@@ -31,10 +37,10 @@
 
 namespace stochspec {
 
-enum class PointFormat { automatic, utkText, utkBin, psaText, raw };
+enum class PointFormat { automatic, utkText, utkBin, psaText, raw, npy, csv };
 enum class WrapPolicy { reject, wrap };
 
-// "auto", "utk", "utk-bin", "psa", "raw"; throws Error(Exit::usage) for anything else.
+// "auto", "utk", "utk-bin", "psa", "raw", "npy", "csv"; throws Error(Exit::usage) for anything else.
 PointFormat parsePointFormat(const std::string& name);
 const char* pointFormatName(PointFormat format);
 
@@ -42,8 +48,8 @@ const char* pointFormatName(PointFormat format);
 // reject) x outside [0, 1). The Python module converts arrays with it.
 std::optional<std::uint32_t> unitToFixed(double x, WrapPolicy wrap);
 
-// automatic: from the extension: .bin → utk-bin; .rps, .raw → raw; .txt → psa when the first non-empty line is a
-// single integer, else utk; anything else → utk.
+// automatic: from the extension: .bin → utk-bin; .rps, .raw → raw; .npy → npy; .csv → csv; .txt → psa when the
+// first non-empty line is a single integer, else utk; anything else → utk; "-" (standard input) by its content.
 PointSet readPoints(const std::filesystem::path& file, PointFormat format = PointFormat::automatic,
                     WrapPolicy wrap = WrapPolicy::reject);
 
