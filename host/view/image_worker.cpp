@@ -1,5 +1,9 @@
 #include "view/image_worker.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <utility>
 
@@ -86,6 +90,9 @@ Image ImageWorker::wait() {
 }
 
 void ImageWorker::loop() {
+  // Below the render thread and the driver's threads: on a CPU device (lavapipe) they share the cores, and the
+  // frame's slice should not wait for an image that can come a frame later. Linux gives each thread its own nice.
+  setpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid)), 10);
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     wake_.wait(lock, [this] { return stop_ || job_; });
