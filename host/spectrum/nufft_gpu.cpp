@@ -79,10 +79,14 @@ struct NufftSpectrum::Impl {
       if (p->pipeline) vk::destroyProgram(ctx, *p);
   }
 
-  void record(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count, const vk::Buffer& spectrum,
-              vk::GpuTimer* timer) {
+  void recordSpread(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count) {
     gpu::NufftSpreadPush sp{n, nf, std::uint32_t(plan.width), std::uint32_t(plan.degree), count, plan.scaleBits};
     dispatchLinear(ctx, cmd, spread, {&points, &coef, &grid}, &sp, std::uint64_t(count) * n);
+  }
+
+  void record(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count, const vk::Buffer& spectrum,
+              vk::GpuTimer* timer) {
+    recordSpread(cmd, points, count);
     vk::computeBarrier(cmd);
     if (timer) timer->mark(cmd, "spread");
     gpu::NufftConvertPush cp{std::uint32_t(count * cells), plan.scaleBits};
@@ -133,10 +137,8 @@ std::vector<std::int64_t> NufftSpectrum::spreadGrids(const vk::Buffer& points, s
   const VkDeviceSize bytes = count * s.cells * sizeof(std::int64_t);
   vk::Buffer host = vk::createBuffer(s.ctx, bytes, vk::Memory::host);
   ScopeExit release([&] { vk::destroyBuffer(s.ctx, host); });
-  gpu::NufftSpreadPush sp{
-      s.n, s.nf, std::uint32_t(s.plan.width), std::uint32_t(s.plan.degree), count, s.plan.scaleBits};
   vk::submitAndWait(s.ctx, [&](VkCommandBuffer cmd) {
-    dispatchLinear(s.ctx, cmd, s.spread, {&points, &s.coef, &s.grid}, &sp, std::uint64_t(count) * s.n);
+    s.recordSpread(cmd, points, count);
     vk::computeBarrier(cmd);
     const VkBufferCopy region{0, 0, bytes};
     vkCmdCopyBuffer(cmd, s.grid.buffer, host.buffer, 1, &region);
