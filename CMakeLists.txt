@@ -137,6 +137,7 @@ add_library(stochspec_core STATIC
   host/bench/bench.cpp
   host/theory/jitter_theory.cpp
   host/theory/theory_experiment.cpp
+  host/theory/theory_files.cpp
   host/integrate/integrands.cpp
   host/integrate/gpu_integrate.cpp
   host/integrate/convergence.cpp

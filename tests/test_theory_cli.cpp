@@ -85,6 +85,28 @@ TEST_F(TheoryCli, TinyFig4MeasuresOnTheDeviceAndWritesEveryOutput) {
   EXPECT_EQ(rows, 1 + 2 * 7);
 }
 
+// --method: fig4's measured spectra by the NUFFT, recorded per run with its kernel and grid.
+TEST_F(TheoryCli, Fig4TakesTheSpectrumMethodAndRecordsIt) {
+  const fs::path file = write("kind = \"fig4\"\nname = \"tiny\"\nn = 16\nk = 16\nrealizations = 4\nsigmas = [0.25]\n");
+  // The closed-form kinds compute no spectra: the flags are refused there, before any output.
+  expectFailure("theory " + quoted(experiment("departures.toml")) + " --method nufft" + outArg(), 2,
+                "computes no spectra");
+  expectFailure("theory " + quoted(file) + " --method fft" + outArg(), 2, "fft");
+  const Outcome r = run("theory " + quoted(file) + " --method nufft --tolerance 1e-5" + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto manifest = nlohmann::json::parse(readAll(out_ / "fig4.json"));
+  EXPECT_EQ(manifest["config"]["method"], "nufft");
+  EXPECT_EQ(manifest["config"]["tolerance"], 1e-5);
+  ASSERT_EQ(manifest["runs"].size(), 1u);
+  const auto& method = manifest["runs"][0]["method"];
+  EXPECT_EQ(method["asked"], "nufft");
+  EXPECT_EQ(method["used"], "nufft");
+  EXPECT_EQ(method["tolerance"], 1e-5);
+  EXPECT_GT(method["nufft"]["width"].get<int>(), 0);
+  EXPECT_GE(method["nufft"]["fine_grid"].get<int>(), 16);
+  EXPECT_TRUE(manifest["runs"][0]["check"]["passed"].get<bool>()) << manifest["runs"][0]["check"];
+}
+
 TEST_F(TheoryCli, SpectrumOfAJitteredGridCarriesTheTheoryColumns) {
   ASSERT_EQ(run("spectrum -s gjitter:0.25 -n 64 -m 4 -r 32" + outArg()).code, 0);
   EXPECT_EQ(csvHeader(out_ / "gjitter_0.25.radial.csv"),

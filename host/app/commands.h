@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "app/options.h"
 #include "io/experiment.h"
 #include "io/points_file.h"
 #include "io/spectrum_files.h"
@@ -53,7 +54,10 @@ struct FileOptions {
   std::string file, out, plotScript;
   bool noPlot = false;
 };
-int runTheoryFile(const GlobalOptions& global, const FileOptions& options);
+// `method`: theory's --method and --tolerance (fig4's measured spectra; `given`: on the command line, which the
+// closed-form kinds refuse).
+int runTheoryFile(const GlobalOptions& global, const FileOptions& options, const MethodOptions& method = {},
+                  bool methodGiven = false);
 int runIntegrationFile(const GlobalOptions& global, const FileOptions& options);
 int runSheetFile(const GlobalOptions& global, const FileOptions& options);
 // A scene rendered with the render verb's defaults (random sampling, 16 spp, a 1024 spp reference).
@@ -150,6 +154,10 @@ struct SpectrumOutputs {
 nlohmann::json writeSpectrumOutputs(const std::vector<vk::DeviceInfo>& devices, bool timestamps,
                                     const SpectrumOutputs& out, const SpectrumOptions& options,
                                     const SpectrumResult& result, const CheckResult& check);
+
+// The manifest's "method" object: the method asked for, what ran and why, and the NUFFT's tolerance, kernel width,
+// fine grid and fixed-point bits when it ran.
+nlohmann::json methodJson(const SpectrumOptions& options, const SpectrumResult& result);
 
 // The manifest's "sampler" object and the CSV's origin line for a sampler run of M realizations on K.
 nlohmann::json samplerJson(const SamplerRun& run);

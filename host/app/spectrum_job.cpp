@@ -42,7 +42,8 @@ nlohmann::json configJson(const SpectrumJob& job) {
   return config;
 }
 
-// What computed the spectrum: the method asked for, what ran and why, and the NUFFT's kernel and grids.
+}  // namespace
+
 nlohmann::json methodJson(const SpectrumOptions& options, const SpectrumResult& result) {
   nlohmann::json j = {
       {"asked", methodName(options.method)}, {"used", methodName(result.method)}, {"why", result.methodWhy}};
@@ -60,6 +61,8 @@ nlohmann::json methodJson(const SpectrumOptions& options, const SpectrumResult& 
   }
   return j;
 }
+
+namespace {
 
 std::string checkpointPath(const SpectrumJob& job) {
   const std::string stem = job.shard.given ? shardStem(job.stem, job.shard) : job.stem;
@@ -182,13 +185,14 @@ nlohmann::json writeSpectrumOutputs(const std::vector<vk::DeviceInfo>& devices, 
                              {"source", timestamps ? "timestamps" : "unavailable"}}},
                            {"check", checkResultJson(check)},
                            {"outputs", {{"exr", out.stem + ".exr"}, {"radial_csv", out.stem + ".radial.csv"}}}};
+  if (out.gallery)
+    fields["outputs"].update({{"points", out.stem + ".points.txt"}, {"spectra_npy", out.stem + ".spectra.npy"}});
   fields.update(out.extra);
   nlohmann::json manifest = provenanceJson(devices.size() == 1 ? &devices[0] : nullptr, fields);
   std::string deviceNames;
-  for (const auto& d : devices)
-    deviceNames += (deviceNames.empty() ? "" : "; ") + d.name + " (" + d.driver + " " + d.driverInfo + ")";
+  for (const auto& d : devices) deviceNames += (deviceNames.empty() ? "" : "; ") + deviceLine(d);
   const std::vector<std::string> comments = {
-      "stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")",
+      toolLine(),
       "label: " + out.label,
       out.originComment,
       devices.empty() ? "devices: merged from shards, each named in the manifest" : "device: " + deviceNames,

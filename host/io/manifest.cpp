@@ -13,6 +13,10 @@ std::string gCommandLine;
 
 nlohmann::json toolJson() { return {{"name", "stochspec"}, {"version", STOCHSPEC_VERSION}, {"commit", kGitCommit}}; }
 
+std::string toolLine() { return "stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")"; }
+
+std::string deviceLine(const vk::DeviceInfo& d) { return d.name + " (" + d.driver + " " + d.driverInfo + ")"; }
+
 nlohmann::json deviceJson(const vk::DeviceInfo& d) {
   return {{"name", d.name}, {"type", d.type}, {"driver", d.driver}, {"driver_info", d.driverInfo}, {"api", d.api}};
 }

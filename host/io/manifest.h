@@ -21,6 +21,10 @@ nlohmann::json hostJson();
 // `fields` plus what every results file records of where it came from: "tool", "command", "host" and, when a
 // device ran (device not null), "device".
 nlohmann::json provenanceJson(const vk::DeviceInfo* device, nlohmann::json fields);
+// What every text output (CSV comments, markdown reports) says of where it came from, as provenanceJson says it
+// in manifests: "stochspec VERSION (commit)" and a device as "name (driver driver_info)".
+std::string toolLine();
+std::string deviceLine(const vk::DeviceInfo& device);
 // "llvmpipe (LLVM 15.0.6, 256 bits)" → "llvmpipe-llvm-15.0.6-256-bits": a folder name per device.
 std::string deviceSlug(const std::string& name);
 // Pretty-printed, written atomically.
