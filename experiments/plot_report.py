@@ -85,8 +85,10 @@ def main():
 
     ax = axes[1][1]
     ax.plot(radius[1:], radial["anisotropy_db"][1:], color="C1", lw=1.2)
-    ax.axhline(10 * math.log10(1.0 / m), color="grey", lw=0.8, ls="--", label=f"white noise, M = {m}: -10 log10 M")
+    reference = 10 * math.log10(1.0 / m)
+    ax.axhline(reference, color="grey", lw=0.8, ls="--", label=f"white noise, M = {m}: -10 log10 M")
     ax.set_xlim(0, radius[-1])
+    ax.set_ylim(bottom=max(ax.get_ylim()[0], reference - 40))  # an exactly even ring is -inf dB (a lattice's)
     ax.set_xlabel("radial frequency |ω|")
     ax.set_ylabel("anisotropy (dB)")
     ax.set_title("(d) anisotropy 10 log10(var / mean²)", fontsize=10)
