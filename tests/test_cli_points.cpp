@@ -174,6 +174,20 @@ TEST_F(CliPoints, AnalyzeDrawsAReportUnlessNoPlot) {
   ASSERT_EQ(none.code, 0) << none.err;
   EXPECT_FALSE(fs::exists(out_ / "none" / "pts.png"));
   EXPECT_FALSE(fs::exists(out_ / "none" / "pts.spectra.npy"));
+
+  // Your own script gets OUT.png DIR STEM; one that fails is exit 7 with the data files written.
+  const fs::path mine = write("mine.py",
+                              "import sys\nopen(sys.argv[0] + '.args', 'w').write(' '.join(sys.argv[1:]))\n"
+                              "sys.exit(1 if sys.argv[3] == 'fail' else 0)\n");
+  const Outcome own = run("analyze " + quoted(file) + " -r 16 --plot-script " + quoted(mine) + outArg("own"));
+  ASSERT_EQ(own.code, 0) << own.err;
+  EXPECT_EQ(readAll(dir_ / "mine.py.args"),
+            (out_ / "own" / "pts.png").string() + " " + (out_ / "own").string() + " pts");
+  const Outcome failed =
+      run("analyze " + quoted(file) + " -r 16 --stem fail --plot-script " + quoted(mine) + outArg("failed"));
+  EXPECT_EQ(failed.code, 7) << failed.err;
+  EXPECT_TRUE(fs::is_regular_file(out_ / "failed" / "fail.exr"));
+  EXPECT_TRUE(fs::is_regular_file(out_ / "failed" / "fail.spectra.npy"));
 }
 
 TEST_F(CliPoints, WrapMakesOneTheSameAsZero) {
