@@ -43,7 +43,7 @@ grep -q "does not apply to a render sheet" "$tmp/log" || fail "render SHEET --sp
 step "$s" render "$tmp/prefix/share/stochspec/experiments/scenes/fig8-soft-shadow.toml" --explain
 step "$s" render "$tmp/prefix/share/stochspec/experiments/scenes/fig8-soft-shadow.toml" --spp 1 --reference-spp 2 --out r
 step "$s" help bench
-for f in stochspec-out/spectrum/jitter.exr stochspec-out/analyze/pts.exr stochspec-out/measure/jitter.pcf.csv stochspec-out/theory/fig11/fig11.png \
+for f in stochspec-out/spectrum/jitter.exr stochspec-out/analyze/pts.exr stochspec-out/analyze/pts.png stochspec-out/measure/jitter.pcf.csv stochspec-out/theory/fig11/fig11.png \
   stochspec-out/integrate/integrate.csv "$tmp/prefix/share/stochspec/bench/plot_pareto.py"; do
   [ -s "$f" ] || fail "missing $f"
 done
