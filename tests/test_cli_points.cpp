@@ -114,7 +114,8 @@ TEST_F(CliPoints, AnalyzeEachIsOneRunPerFileBitwise) {
   const fs::path a = dir_ / "a.txt", b = dir_ / "b.bin";
   ASSERT_EQ(run("points -s jitter -n 16 -m 3 --seed 4 -o " + quoted(a)).code, 0);
   ASSERT_EQ(run("points -s poisson -n 25 -m 2 --seed 5 -o " + quoted(b)).code, 0);
-  const Outcome each = run("analyze " + quoted(a) + " " + quoted(b) + " --each -r 16 --no-plot" + outArg("each"));
+  const Outcome each =
+      run("analyze " + quoted(a) + " " + quoted(b) + " --each -r 16 --no-plot --measures mindist" + outArg("each"));
   ASSERT_EQ(each.code, 0) << each.err;
   EXPECT_NE(each.err.find("2 files, one spectrum each (--each)"), std::string::npos) << each.err;
   for (const fs::path& file : {a, b}) {
@@ -129,6 +130,9 @@ TEST_F(CliPoints, AnalyzeEachIsOneRunPerFileBitwise) {
     EXPECT_EQ(m["input"]["files"][0]["path"], file.string());
     EXPECT_EQ(m["input"]["files_as"], "one point set per file (--each)");
     EXPECT_EQ(m["config"]["realizations"], file == a ? 3 : 2);
+    // Measures, too, are per file.
+    const auto measures = nlohmann::json::parse(readAll(out_ / "each" / (stem + ".measures.json")));
+    EXPECT_EQ(measures["input"]["files"][0]["path"], file.string());
   }
   EXPECT_EQ(readSpectrumExr(out_ / "each" / "b.exr").n, 25);
 }
