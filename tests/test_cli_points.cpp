@@ -245,7 +245,7 @@ TEST_F(CliPoints, HelpExitsZero) {
   for (const char* verb : {"analyze", "points"}) EXPECT_NE(top.out.find(verb), std::string::npos) << verb;
   const Outcome analyze = run("analyze --help");
   EXPECT_EQ(analyze.code, 0) << analyze.err;
-  for (const char* option : {"--wrap", "--format", "--stem", "--resolution", "--out"})
+  for (const char* option : {"--wrap", "--format", "--stem", "--resolution", "--out", "--each", "--no-plot"})
     EXPECT_NE(analyze.out.find(option), std::string::npos) << option;
   const Outcome points = run("points --help");
   EXPECT_EQ(points.code, 0) << points.err;
