@@ -115,6 +115,7 @@ add_library(stochspec_core STATIC
   host/spectrum/reference.cpp
   host/spectrum/gpu_spectrum.cpp
   host/spectrum/nufft.cpp
+  host/spectrum/cost_model.cpp
   host/spectrum/nufft_gpu.cpp
   host/spectrum/nufft_fft.cpp
   host/spectrum/check.cpp

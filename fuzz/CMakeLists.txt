@@ -16,6 +16,7 @@ add_library(stochspec_parsers STATIC
   ${src}/io/atomic_file.cpp
   ${src}/io/points_file.cpp
   ${src}/spectrum/stats.cpp
+  ${src}/spectrum/cost_model.cpp
   ${src}/theory/jitter_theory.cpp
   ${src}/theory/theory_experiment.cpp
   ${src}/integrate/integrands.cpp
@@ -39,7 +40,7 @@ target_link_libraries(stochspec_parsers PUBLIC glm::glm)
 target_compile_definitions(stochspec_parsers PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 stochspec_warnings(stochspec_parsers)
 
-set(targets experiment theory integrate scene sheet points sampler_key)
+set(targets experiment theory integrate scene sheet points sampler_key cost_model)
 foreach(name ${targets})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE stochspec_parsers)

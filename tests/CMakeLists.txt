@@ -77,7 +77,7 @@ add_dependencies(stochspec_hypotheses_tests stochspec)
 stochspec_test(stochspec_hard_tests "hard;gpu" test_hard_cases.cpp)
 # The NUFFT path (docs/nufft.md): host numerics and CPU twin; on the device, every frequency against the direct
 # sum, the hard cases, statistics and bitwise reruns.
-stochspec_test(stochspec_nufft_unit_tests unit test_nufft_unit.cpp)
+stochspec_test(stochspec_nufft_unit_tests unit test_nufft_unit.cpp test_cost_model.cpp)
 stochspec_test(stochspec_nufft_tests "hard;gpu" test_nufft.cpp)
 
 # The renderer: scene files and effects on the CPU; on the device its CPU twin, the effects-drive-sampling

@@ -83,5 +83,51 @@ TEST_F(BenchCli, QuickBenchReportsEveryModeWithConsistentCountsAndErrors) {
   EXPECT_NE(table.find("executed % of peak"), std::string::npos);
 }
 
+// --method nufft benches only NUFFT rows at the --tolerance asked, lists each row's hard cases against 10ε, and
+// fits a cost model that --cost-model hands to --method auto.
+TEST_F(BenchCli, NufftRowsAtTheAskedToleranceAndTheirFittedCostModel) {
+  const Outcome r = run("bench --quick --repetitions 1 --method nufft --tolerance 1e-2" + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto bench = nlohmann::json::parse(readAll(out_ / "bench.json"));
+  std::set<std::string> modes;
+  for (const auto& row : bench.at("benchmarks")) {
+    ASSERT_EQ(row.at("status"), "ok") << row.dump();
+    EXPECT_EQ(row.at("method"), "nufft");
+    EXPECT_EQ(row.at("tolerance").get<double>(), 1e-2);
+    EXPECT_LE(row.at("max_error").get<double>(), 10 * 1e-2);
+    modes.insert(row.at("mode").get<std::string>());
+  }
+  EXPECT_EQ(modes, std::set<std::string>{"nufft32-1e-02"});
+  int hard = 0;
+  for (const auto& h : bench.at("hard_cases")) {
+    EXPECT_EQ(h.at("mode"), "nufft32-1e-02");
+    EXPECT_EQ(h.at("tolerance").get<double>(), 10 * 1e-2);
+    EXPECT_TRUE(h.at("passed").get<bool>()) << h.dump();
+    ++hard;
+  }
+  EXPECT_EQ(hard, 4);
+  const auto& model = bench.at("cost_model");
+  EXPECT_NE(model.at("source").get<std::string>().find("fitted: nufft32"), std::string::npos) << model.dump();
+  EXPECT_GT(model.at("nufft32").at("spread_ns").get<double>(), 0);
+  EXPECT_NE(readAll(out_ / "bench.md").find("--cost-model"), std::string::npos);
+
+  const Outcome a = run("spectrum -s random -n 64 -m 2 -r 16 --method auto --cost-model " +
+                        quoted(out_ / "bench.json") + outArg("auto"));
+  ASSERT_EQ(a.code, 0) << a.err;
+  const auto manifest = nlohmann::json::parse(readAll(out_ / "auto" / "random.json"));
+  EXPECT_NE(manifest.dump().find((out_ / "bench.json").string()), std::string::npos)
+      << "the manifest names the cost model auto used";
+}
+
+TEST_F(BenchCli, FlagsThatBenchNothingAreRefused) {
+  expectFailure("bench --method direct --tolerance 1e-3" + outArg(), 2, "--tolerance");
+  expectFailure("bench --quick --method nufft" + outArg(), 2, "--tolerance");
+  expectFailure("bench --tolerance 1e-13" + outArg(), 2);
+  expectFailure("bench --method fast" + outArg(), 2);
+  const fs::path broken = write("broken.json", "{\"cost_model\": {}}");
+  expectFailure("spectrum -s random -n 16 -m 2 -r 16 --method auto --cost-model " + quoted(broken) + outArg(), 3,
+                "direct_ns_per_term");
+}
+
 }  // namespace
 }  // namespace stochspec

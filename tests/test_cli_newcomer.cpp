@@ -53,6 +53,27 @@ instances = 2
   EXPECT_TRUE(fs::is_regular_file(out_ / "integration" / "conv.csv"));
 }
 
+// run takes --method/--tolerance for what computes spectra (spectrum lists, theory's fig4) and refuses them
+// for files that compute none.
+TEST_F(Newcomer, RunPassesTheSpectrumMethodOnAndRefusesItWhereNoSpectrumIsComputed) {
+  const fs::path integration = write("conv.toml",
+                                     "name = \"conv\"\nkind = \"convergence\"\nstrategies = "
+                                     "[\"random\"]\nintegrands = [\"I\"]\nn = [16]\n"
+                                     "realizations = 4\ninstances = 2\n");
+  expectFailure("run " + quoted(integration) + " --method nufft" + outArg("x"), 2, "spectrum lists and theory");
+  expectFailure("run " + quoted(fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig11.toml") + " --tolerance 1e-3" +
+                    outArg("y"),
+                2, "computes no spectra");
+  const fs::path list = write("list.toml",
+                              "name = \"list\"\nk = 16\nn = 36\nrealizations = 2\n[[spectrum]]\n"
+                              "sampler = \"jitter\"\n");
+  const Outcome r = run("run " + quoted(list) + " --method nufft --tolerance 1e-3 --no-plot" + outArg("list"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto manifest = nlohmann::json::parse(readAll(out_ / "list" / "jitter.json"));
+  EXPECT_EQ(manifest.at("config").at("method").at("used"), "nufft") << manifest.at("config").dump();
+  EXPECT_EQ(manifest.at("config").at("method").at("tolerance").get<double>(), 1e-3);
+}
+
 TEST_F(Newcomer, AFileForAnotherVerbSaysWhatToRunInstead) {
   const fs::path fig2 = fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig2.toml";
   const fs::path fig6 = fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig6.toml";

@@ -68,10 +68,11 @@ TEST(NufftPlan, KernelFourierTransformByQuadrature) {
 }
 
 TEST(NufftMethod, AutoPicksDirectForFewPointsAndNufftForMany) {
-  EXPECT_EQ(chooseMethod(Method::automatic, 16, 512, 1e-6, false).method, Method::direct);
-  EXPECT_EQ(chooseMethod(Method::automatic, 65536, 512, 1e-6, false).method, Method::nufft);
-  EXPECT_EQ(chooseMethod(Method::direct, 65536, 512, 1e-6, false).method, Method::direct);
-  EXPECT_NE(chooseMethod(Method::automatic, 16, 512, 1e-6, false).why.find("cost model"), std::string::npos);
+  EXPECT_EQ(chooseMethod(Method::automatic, 16, 512, 1e-6, "exact32", builtinCostModel()).method, Method::direct);
+  EXPECT_EQ(chooseMethod(Method::automatic, 65536, 512, 1e-6, "exact32", builtinCostModel()).method, Method::nufft);
+  EXPECT_EQ(chooseMethod(Method::direct, 65536, 512, 1e-6, "exact32", builtinCostModel()).method, Method::direct);
+  EXPECT_NE(chooseMethod(Method::automatic, 16, 512, 1e-6, "exact32", builtinCostModel()).why.find("cost model"),
+            std::string::npos);
 }
 
 // The CPU twin alone is a NUFFT: within 10ε of the direct sum over every frequency, also at the wrap.

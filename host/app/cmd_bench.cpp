@@ -20,10 +20,24 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--quick", *quick, "Reduced workloads (under a minute on lavapipe)");
   addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/bench/<device>)");
   cmd->add_option("--json", *json, "Also write the JSON to FILE")->check(nonEmptyPath("the JSON file"));
+  auto method = std::make_shared<std::string>("both");
+  auto tolerances = std::make_shared<std::vector<double>>();
+  cmd->add_option("--method", *method, "Families of rows: direct (the precision modes), nufft, or both")
+      ->check(CLI::IsMember({"direct", "nufft", "both"}))
+      ->capture_default_str();
+  cmd->add_option("--tolerance", *tolerances,
+                  "The NUFFT rows' eps, comma separated (fp32 for eps >= 1e-6, else fp64; default 1e-2,1e-4,1e-6 "
+                  "and 1e-9,1e-12, none with --quick)")
+      ->delimiter(',')
+      ->check(CLI::Range(kNufftMinTolerance64, 0.1));
   cmd->add_option("--repetitions", *reps, "Timed repetitions per row (median)")
       ->check(inBound({"the number of repetitions", 1, 1000}))
       ->capture_default_str();
   return [=, &global] {
+    if (*method == "direct" && !tolerances->empty())
+      throw Error(Exit::usage, "--tolerance sets the NUFFT rows, which --method direct leaves out");
+    if (*method == "nufft" && *quick && tolerances->empty())
+      throw Error(Exit::usage, "--quick has no NUFFT rows unless --tolerance names them (e.g. --tolerance 1e-6)");
     return withContext(global, [&](vk::Context& ctx) {
       const std::filesystem::path dir =
           out->empty() ? (std::filesystem::path(outputRoot()) / "bench") / deviceSlug(ctx.info.name)
@@ -35,6 +49,9 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
       BenchOptions options;
       options.quick = *quick;
       options.repetitions = *reps;
+      options.direct = *method != "nufft";
+      options.nufft = *method != "direct";
+      options.tolerances = *tolerances;
       const nlohmann::json result = runBench(ctx, options);
       writeJsonFile(dir / "bench.json", result);
       if (!json->empty()) writeJsonFile(*json, result);

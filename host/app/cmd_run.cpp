@@ -49,7 +49,8 @@ void plotExperiment(const std::filesystem::path& script, const std::string& titl
   std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
 }
 
-int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard) {
+int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard,
+                        const MethodOptions& method) {
   Experiment ex = loadExperiment(options.file);
   if (!options.plotScript.empty()) ex.plotScript = options.plotScript;
   const std::filesystem::path outDir =
@@ -60,6 +61,7 @@ int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options,
     job.run = r.sampler;
     job.options.k = ex.k;
     job.options.realizations = r.realizations;
+    applyMethodOptions(method, job.options);
     job.outDir = outDir;
     job.stem = r.stem;
     job.label = r.label;
@@ -121,18 +123,26 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
   auto shard = std::make_shared<ShardOptions>();
   const std::vector<CLI::Option*> shardFlags = addShardOptions(cmd, shard);
+  auto method = std::make_shared<MethodOptions>();
+  const std::vector<CLI::Option*> methodFlags = addMethodOptions(cmd, method);
   return [=, &global] {
     const FileKind kind = classifyFile(options->file, parseExperimentFile(options->file));
-    if (kind != FileKind::spectrumList)
-      for (const CLI::Option* o : shardFlags)
+    const auto refuse = [&](const std::vector<CLI::Option*>& flags, const char* kinds) {
+      for (const CLI::Option* o : flags)
         if (o->count() > 0)
-          throw Error(Exit::usage, o->get_name() + " applies to spectrum lists only; " + options->file + " is " +
-                                       fileKindName(kind));
+          throw Error(Exit::usage,
+                      o->get_name() + " applies to " + kinds + " only; " + options->file + " is " + fileKindName(kind));
+    };
+    if (kind != FileKind::spectrumList) refuse(shardFlags, "spectrum lists");
+    if (kind != FileKind::spectrumList && kind != FileKind::theory)
+      refuse(methodFlags, "spectrum lists and theory files");
+    bool methodGiven = false;
+    for (const CLI::Option* o : methodFlags) methodGiven = methodGiven || o->count() > 0;
     switch (kind) {
       case FileKind::spectrumList:
-        return runSpectrumListFile(global, *options, *shard);
+        return runSpectrumListFile(global, *options, *shard, *method);
       case FileKind::theory:
-        return runTheoryFile(global, *options);
+        return runTheoryFile(global, *options, *method, methodGiven);
       case FileKind::integration:
         return runIntegrationFile(global, *options);
       case FileKind::sheet:

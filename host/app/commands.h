@@ -113,7 +113,8 @@ std::vector<CLI::Option*> addShardOptions(CLI::App* cmd, const std::shared_ptr<S
 void applyShardOptions(const ShardOptions& options, const GlobalOptions& global, SpectrumJob& job);
 
 // A spectrum list (experiments/fig2.toml), whole or one shard of it.
-int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
+int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard,
+                        const MethodOptions& method);
 
 // What a spectrum list's shards carry for merge: the experiment's name, description, its runs' stems in order and
 // its plot (`script`: the suite script's name, null for none or the user's own; `title`).

@@ -53,19 +53,29 @@ CLI::Option* addPlotScriptOption(CLI::App* cmd, const std::shared_ptr<std::strin
       ->check(CLI::ExistingFile);
 }
 
-void addMethodOptions(CLI::App* cmd, const std::shared_ptr<MethodOptions>& options) {
-  cmd->add_option("--method", options->method,
-                  "Spectrum algorithm: direct (exact sum), nufft (type-1 NUFFT within --tolerance), auto (the "
-                  "cheaper on this device's cost model)")
-      ->capture_default_str();
-  cmd->add_option("--tolerance", options->tolerance,
-                  "NUFFT accuracy eps: |S - S_direct| <= 10 eps (fp32 down to 1e-6, fp64 down to 1e-12)")
-      ->capture_default_str();
+std::vector<CLI::Option*> addMethodOptions(CLI::App* cmd, const std::shared_ptr<MethodOptions>& options) {
+  CLI::Option* method =
+      cmd->add_option("--method", options->method,
+                      "Spectrum algorithm: direct (exact sum), nufft (type-1 NUFFT within --tolerance), auto (the "
+                      "cheaper on this device's cost model)")
+          ->capture_default_str();
+  CLI::Option* tolerance =
+      cmd->add_option("--tolerance", options->tolerance,
+                      "NUFFT accuracy eps: |S - S_direct| <= 10 eps (fp32 down to 1e-6, fp64 down to 1e-12)")
+          ->capture_default_str();
+  CLI::Option* costModel =
+      cmd->add_option("--cost-model", options->costModel,
+                      "bench.json of this device (stochspec bench) whose fitted constants --method auto uses "
+                      "(default: the built-in lavapipe ones)")
+          ->check(CLI::ExistingFile);
+  return {method, tolerance, costModel};
 }
 
 void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum) {
   spectrum.method = parseMethod(options.method);
   spectrum.tolerance = options.tolerance;
+  if (!options.costModel.empty())
+    spectrum.costModel = std::make_shared<const CostModel>(readCostModel(options.costModel));
   if (spectrum.method == Method::direct) return;
   if (spectrum.precision == Precision::naive32)
     throw Error(Exit::usage,

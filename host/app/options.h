@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/limits.h"
 #include "spectrum/gpu_spectrum.h"
@@ -38,10 +39,14 @@ CLI::Option* addPlotScriptOption(CLI::App* cmd, const std::shared_ptr<std::strin
 struct MethodOptions {
   std::string method = "direct";
   double tolerance = 1e-6;
+  std::string costModel;  // --cost-model FILE: auto's constants from a bench.json; empty: the built-in ones
 };
-void addMethodOptions(CLI::App* cmd, const std::shared_ptr<MethodOptions>& options);
+// Returns the options (--method, --tolerance, --cost-model), so that a verb can refuse them for inputs that compute no
+// spectrum.
+std::vector<CLI::Option*> addMethodOptions(CLI::App* cmd, const std::shared_ptr<MethodOptions>& options);
 // Copies them into `spectrum`; throws Error(Exit::usage) for an unknown method, or, where the NUFFT may run, a
-// tolerance its precision does not reach or a naive32 mode (set spectrum.precision first).
+// tolerance its precision does not reach or a naive32 mode (set spectrum.precision first), and reads the cost
+// model (Error(Exit::input) for a file it cannot use).
 void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum);
 
 }  // namespace stochspec

@@ -8,6 +8,7 @@
 #include <ctime>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "common/rng.h"
 #include "common/scope_exit.h"
@@ -78,12 +79,24 @@ PointSet singlePointSet(std::vector<std::uint32_t> xy) {
   return p;
 }
 
+}  // namespace
+
+std::string BenchMode::name() const {
+  if (method == Method::direct) return precisionName(precision);
+  char t[16];
+  std::snprintf(t, sizeof t, "%.0e", tolerance);
+  return std::string(precision == Precision::fp64 ? "nufft64-" : "nufft32-") + t;
+}
+
+namespace {
 // Largest |S(ω) − expected(ω)| over the grid for a one-realization set.
 template <class Expected>
-double maxDeviation(vk::Context& ctx, const PointSet& set, Precision precision, Expected expected, int k = 512) {
+double maxDeviation(vk::Context& ctx, const PointSet& set, const BenchMode& mode, Expected expected, int k = 512) {
   SpectrumOptions o;
   o.k = k;
-  o.precision = precision;
+  o.precision = mode.precision;
+  o.method = mode.method;
+  o.tolerance = mode.tolerance;
   const SpectrumStats s = computeSpectrumOfPoints(ctx, set, o).stats;
   double worst = 0;
   for (int wy = -k / 2; wy < k / 2; ++wy)
@@ -187,30 +200,32 @@ double measurePeakGflops(vk::Context& ctx) {
   return best;
 }
 
-std::vector<HardCaseResult> benchHardCases(vk::Context& ctx, Precision precision) {
+std::vector<HardCaseResult> benchHardCases(vk::Context& ctx, const BenchMode& mode) {
   std::vector<HardCaseResult> out;
+  // A NUFFT row is held to its promise, 10ε at every frequency, in place of the direct modes' bounds.
+  const auto bound = [&](double direct) { return mode.method == Method::nufft ? 10 * mode.tolerance : direct; };
   // Case 2: one point at (½, ½): S = (−1)^(ωx+ωy) at every frequency.
   out.push_back({"one point at (1/2, 1/2)",
-                 maxDeviation(ctx, singlePointSet({0x80000000u, 0x80000000u}), precision,
+                 maxDeviation(ctx, singlePointSet({0x80000000u, 0x80000000u}), mode,
                               [](int wx, int wy) { return std::complex<double>((wx + wy) % 2 ? -1.0 : 1.0, 0.0); }),
-                 1e-6});
+                 bound(1e-6)});
   // Case 3: x = 1 − 2⁻²⁴ against the fp64 phasor of the same point.
   constexpr std::uint32_t u = 0xffffff00u;
   out.push_back({"x = 1 - 2^-24",
-                 maxDeviation(ctx, singlePointSet({u, u}), precision,
+                 maxDeviation(ctx, singlePointSet({u, u}), mode,
                               [](int wx, int wy) { return referencePhasor(wx, u) * referencePhasor(wy, u); }),
-                 1e-6});
+                 bound(1e-6)});
   // Case 4: 64×64 centred grid, N = 4096: |S| = 1 with sign (−1)^(a+b) at the aliases ω = 64(a, b), 0 elsewhere.
   std::vector<std::uint32_t> grid;
   for (std::uint32_t y = 0; y < 64; ++y)
     for (std::uint32_t x = 0; x < 64; ++x) grid.insert(grid.end(), {(2 * x + 1) << 25, (2 * y + 1) << 25});
   out.push_back({"64x64 grid aliases",
-                 maxDeviation(ctx, singlePointSet(grid), precision,
+                 maxDeviation(ctx, singlePointSet(grid), mode,
                               [](int wx, int wy) {
                                 if (wx % 64 || wy % 64) return std::complex<double>(0, 0);
                                 return std::complex<double>((wx / 64 + wy / 64) % 2 ? -1.0 : 1.0, 0.0);
                               }),
-                 2e-6});
+                 bound(2e-6)});
   // Case 11: 65 536 copies of one point (K = 128): every chunk's sum is the same number, so fp32 chunk sums
   // accumulate their rounding; |S| = 1 with the point's phase.
   const std::uint32_t px = 0x12345678u, py = 0xdeadbeefu;
@@ -218,37 +233,71 @@ std::vector<HardCaseResult> benchHardCases(vk::Context& ctx, Precision precision
   for (int j = 0; j < 65536; ++j) copies.insert(copies.end(), {px, py});
   out.push_back({"65536 copies of one point",
                  maxDeviation(
-                     ctx, singlePointSet(copies), precision,
+                     ctx, singlePointSet(copies), mode,
                      [&](int wx, int wy) { return referencePhasor(wx, px) * referencePhasor(wy, py); }, 128),
-                 1e-6});
+                 bound(1e-6)});
   return out;
 }
 
-// One bench row's configuration: a direct precision mode, or a NUFFT at a tolerance (fp32 kernel and FFT with
-// exact32-acc64 statistics, or everything fp64).
 namespace {
-struct BenchMode {
-  Precision precision;
-  Method method = Method::direct;
-  double tolerance = 0;
-  std::string name() const {
-    if (method == Method::direct) return precisionName(precision);
-    char t[16];
-    std::snprintf(t, sizeof t, "%.0e", tolerance);
-    return std::string(precision == Precision::fp64 ? "nufft64-" : "nufft32-") + t;
-  }
-};
-
-// The direct modes, then (not with --quick) the NUFFT at ε ∈ {1e-2, 1e-4, 1e-6} in fp32 and {1e-9, 1e-12} in fp64.
-std::vector<BenchMode> benchModes(bool quick) {
+// The direct modes, then the NUFFT at options.tolerances or, by default (not with --quick), at
+// ε ∈ {1e-2, 1e-4, 1e-6} in fp32 and {1e-9, 1e-12} in fp64.
+std::vector<BenchMode> benchModes(const BenchOptions& options) {
   std::vector<BenchMode> modes;
-  for (Precision p : kPrecisions) modes.push_back({p});
-  if (quick) return modes;
-  for (double eps : {1e-2, 1e-4, 1e-6}) modes.push_back({Precision::exact32acc64, Method::nufft, eps});
-  for (double eps : {1e-9, 1e-12}) modes.push_back({Precision::fp64, Method::nufft, eps});
+  if (options.direct)
+    for (Precision p : kPrecisions) modes.push_back({p});
+  if (!options.nufft) return modes;
+  for (double eps : nufftTolerances(options))
+    modes.push_back({eps >= kNufftMinTolerance32 ? Precision::exact32acc64 : Precision::fp64, Method::nufft, eps});
   return modes;
 }
 }  // namespace
+
+std::vector<double> nufftTolerances(const BenchOptions& options) {
+  if (!options.tolerances.empty()) return options.tolerances;
+  if (options.quick) return {};
+  return {1e-2, 1e-4, 1e-6, 1e-9, 1e-12};
+}
+
+CostModel fitCostModel(const nlohmann::json& rows, const std::string& device) {
+  CostModel model = builtinCostModel();
+  std::map<std::string, int> directN;  // the most points a direct mode's row had
+  std::map<bool, std::vector<NufftCost>> perRow;
+  for (const auto& r : rows) {
+    if (r["status"] != "ok") continue;
+    const int n = r["n"].get<int>(), k = r["k"].get<int>(), m = r["realizations"].get<int>();
+    const double ms = r["time_per_realization_ms"].get<double>();
+    if (r["method"] == "direct") {
+      const std::string mode = r["mode"].get<std::string>();
+      if (n <= directN[mode]) continue;
+      directN[mode] = n;
+      model.directNs[mode] = ms * 1e6 / (double(n) * (k / 2 + 1) * (k / 2 + 1));
+      continue;
+    }
+    // Stage times are summed over the realizations of the last repetition.
+    const auto stage = [&](const char* name) { return r["stage_ms"].value(name, 0.0) * 1e6 / m; };
+    const double nf2 = 4.0 * k * k, w = r["nufft_width"].get<int>();
+    perRow[r["mode"].get<std::string>().rfind("nufft64", 0) == 0].push_back(
+        {stage("fft") / (nf2 * std::log2(nf2)), (stage("convert") + stage("deconvolve")) / nf2,
+         stage("spread") / (double(n) * w * w)});
+  }
+  std::string fitted, builtIn;
+  const auto add = [](std::string& list, const std::string& name) { list += (list.empty() ? "" : ", ") + name; };
+  for (const auto& [mode, ns] : model.directNs) add(directN.count(mode) ? fitted : builtIn, mode);
+  for (const auto& [fp64, costs] : perRow) {
+    const auto middle = [&costs](double NufftCost::*stage) {
+      std::vector<double> v;
+      for (const NufftCost& c : costs) v.push_back(c.*stage);
+      return median(v);
+    };
+    (fp64 ? model.nufft64 : model.nufft32) = {middle(&NufftCost::fftNs), middle(&NufftCost::gridNs),
+                                              middle(&NufftCost::spreadNs)};
+  }
+  for (const bool fp64 : {false, true}) add(perRow.count(fp64) ? fitted : builtIn, fp64 ? "nufft64" : "nufft32");
+  model.source = "stochspec bench on " + device + "; fitted: " + (fitted.empty() ? "none" : fitted) +
+                 (builtIn.empty() ? "" : "; built in: " + builtIn);
+  return model;
+}
 
 nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
   const double peak = measurePeakGflops(ctx);
@@ -257,11 +306,11 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
   std::vector<BenchWorkload> workloads = benchWorkloads(options.quick);
   // W4 (docs/nufft.md): N = 65 536, where the NUFFT pays; of the direct modes only exact32 runs there (the others
   // take seconds per realization on lavapipe).
-  if (!options.quick) workloads.push_back({"W4", 65536, 4});
+  if (!options.quick && (options.nufft || options.direct)) workloads.push_back({"W4", 65536, 4});
   for (const BenchWorkload& w : workloads) {
     SamplerRun run{parseSamplerKey("random"), w.n, options.seed};
     std::optional<Reference> ref;
-    for (const BenchMode& bm : benchModes(options.quick)) {
+    for (const BenchMode& bm : benchModes(options)) {
       const Precision precision = bm.precision;
       const std::string modeName = bm.name();
       if (needsFloat64(precision) && !ctx.info.float64) {
@@ -358,15 +407,16 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
   }
   const nlohmann::json sharding = benchSharding(ctx, options, benchWorkloads(options.quick).back());
   nlohmann::json hard = nlohmann::json::array();
-  for (Precision precision : kPrecisions) {
-    if (needsFloat64(precision) && !ctx.info.float64) continue;
-    for (const HardCaseResult& h : benchHardCases(ctx, precision))
-      hard.push_back({{"mode", precisionName(precision)},
+  for (const BenchMode& bm : benchModes(options)) {
+    if (needsFloat64(bm.precision) && !ctx.info.float64) continue;
+    for (const HardCaseResult& h : benchHardCases(ctx, bm))
+      hard.push_back({{"mode", bm.name()},
                       {"case", h.name},
                       {"max_error", h.error},
                       {"tolerance", h.tolerance},
                       {"passed", h.passed()}});
   }
+  const CostModel model = fitCostModel(rows, ctx.info.name);
   char date[32];
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
@@ -384,9 +434,69 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
              "8 N (K/2+1)^2 multiplies and adds the outer product executes; both over the spectrum stage time"},
             {"quick", options.quick}})},
       {"benchmarks", rows},
+      {"cost_model", costModelJson(model)},
       {"sharding", sharding},
       {"hard_cases", hard}};
 }
+
+namespace {
+// The fitted constants, and from them the crossover N of each NUFFT row's ε against each direct mode benched.
+std::string costModelMarkdown(const nlohmann::json& bench) {
+  const auto& cm = bench["cost_model"];
+  const CostModel model = [&] {
+    CostModel m;
+    for (const auto& [mode, ns] : cm["direct_ns_per_term"].items()) m.directNs[mode] = ns.get<double>();
+    for (const auto& [key, cost] : {std::pair{"nufft32", &m.nufft32}, std::pair{"nufft64", &m.nufft64}})
+      *cost = {cm[key]["fft_ns"].get<double>(), cm[key]["grid_ns"].get<double>(), cm[key]["spread_ns"].get<double>()};
+    return m;
+  }();
+  char line[256];
+  std::string md = "\n## `--method auto`'s cost model, fitted in this run (docs/nufft.md)\n\n" +
+                   cm["source"].get<std::string>() +
+                   ". `--cost-model bench.json` on `spectrum`, `run` or `analyze` makes `--method auto` use "
+                   "these constants.\n\n| constant | ns |\n|---|---|\n";
+  for (const auto& [mode, ns] : model.directNs) {
+    std::snprintf(line, sizeof line, "| direct %s, per term N·(K/2+1)² | %.3g |\n", mode.c_str(), ns);
+    md += line;
+  }
+  for (const auto& [name, c] : {std::pair{"nufft32", model.nufft32}, std::pair{"nufft64", model.nufft64}}) {
+    std::snprintf(line, sizeof line,
+                  "| %s FFT, per nf²·log2(nf²) | %.3g |\n| %s convert + deconvolve, per nf² | %.3g |\n| %s "
+                  "spreading, per N·w² | %.3g |\n",
+                  name, c.fftNs, name, c.gridNs, name, c.spreadNs);
+    md += line;
+  }
+  std::map<std::string, std::pair<bool, int>> nufftModes;  // name → (fp64, width)
+  std::set<std::string> directModes;
+  int k = 0;
+  for (const auto& r : bench["benchmarks"]) {
+    if (r["status"] != "ok") continue;
+    k = r["k"].get<int>();
+    if (r["method"] == "direct")
+      directModes.insert(r["mode"].get<std::string>());
+    else
+      nufftModes[r["mode"].get<std::string>()] = {r["mode"].get<std::string>().rfind("nufft64", 0) == 0,
+                                                  r["nufft_width"].get<int>()};
+  }
+  if (nufftModes.empty() || directModes.empty()) return md;
+  std::snprintf(line, sizeof line,
+                "\n### Crossover: the fewest points N at which the NUFFT is estimated faster (K = %d)\n\n| NUFFT |", k);
+  md += line;
+  for (const std::string& d : directModes) md += " vs " + d + " |";
+  md += "\n|---|";
+  for (std::size_t i = 0; i < directModes.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& [name, fw] : nufftModes) {
+    md += "| " + name + " |";
+    for (const std::string& d : directModes) {
+      const long long n = crossoverN(model, d, fw.first, k, fw.second);
+      md += n == 0 ? std::string(" never |") : " " + std::to_string(n) + " |";
+    }
+    md += "\n";
+  }
+  return md;
+}
+}  // namespace
 
 std::string benchMarkdown(const nlohmann::json& bench) {
   const auto& c = bench["context"];
@@ -439,6 +549,7 @@ std::string benchMarkdown(const nlohmann::json& bench) {
         "\n## NUFFT against exact32 direct (same run; docs/nufft.md)\n\n| workload | mode | kernel width | fine "
         "grid | ms / realization | exact32 ms | exact32 / NUFFT |\n|---|---|---|---|---|---|---|\n" +
         nufftRows;
+  if (bench.contains("cost_model")) md += costModelMarkdown(bench);
   const auto& sh = bench["sharding"];
   std::snprintf(line, sizeof line,
                 "\n## Sharding overhead\n\n%s (N = %d, M = %d, exact32-acc64) as %d shards one after another on this "

@@ -91,8 +91,7 @@ struct SpectrumAccumulator::Impl {
                                       precisionName(options.precision) + " (exact32 works without it)");
     mode = shadersFor(options.precision);
     k = std::uint32_t(options.k), n = std::uint32_t(pointCount);
-    const MethodChoice choice =
-        chooseMethod(options.method, pointCount, options.k, options.tolerance, options.precision == Precision::fp64);
+    const MethodChoice choice = chooseMethod(options, pointCount);
     method = choice.method, methodWhy = choice.why;
     if (method == Method::nufft) {
       if (options.precision == Precision::naive32)
@@ -311,6 +310,11 @@ Precision parsePrecision(const std::string& name) {
     known += std::string(known.empty() ? "" : ", ") + precisionName(p);
   }
   throw Error(Exit::usage, "unknown precision mode '" + name + "' (known: " + known + ")");
+}
+
+MethodChoice chooseMethod(const SpectrumOptions& options, int n) {
+  return chooseMethod(options.method, n, options.k, options.tolerance, precisionName(options.precision),
+                      options.costModel ? *options.costModel : builtinCostModel());
 }
 
 double SpectrumResult::spectrumMs() const {

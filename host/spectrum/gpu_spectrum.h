@@ -38,6 +38,7 @@ struct SpectrumOptions {
   // precision fp64, else fp32; docs/nufft.md); automatic: the cheaper by chooseMethod.
   Method method = Method::direct;
   double tolerance = 1e-6;
+  std::shared_ptr<const CostModel> costModel;  // automatic's model; null: builtinCostModel()
   int lanes = 0;               // outer-product workgroup size; 0 = kOpLanes (results do not depend on it)
   bool keepAllPoints = false;  // keep every realization's points (for --dump-points); realization 0 is always kept
   std::function<void(int done, int total)> progress;
@@ -47,6 +48,9 @@ struct SpectrumOptions {
   std::function<void(const Accumulator&)> checkpoint;
   double checkpointSeconds = 5;
 };
+
+// What `options` computes N points with: --method, or auto's choice by its cost model.
+MethodChoice chooseMethod(const SpectrumOptions& options, int n);
 
 // Stages that make up the spectrum computation proper (the per-realization time reported everywhere).
 inline const char* const kSpectrumStages[] = {"phasors", "outer_product", "spread",    "convert",

@@ -213,25 +213,16 @@ std::vector<double> nufftSpectrumCpu(const NufftPlan& plan, const std::uint32_t*
   return out;
 }
 
-// Calibrated on lavapipe (llvmpipe, Mesa 22.3.6) on the 2-core AMD EPYC, from one run of W3 and W4 at K = 512
-// per stage (docs/nufft.md): exact32 direct 2.8 ns per term N·(K/2 + 1)²; VkFFT fp32 21 ns per nf²·log2(nf²);
-// convert, deconvolve and accumulate 70 ns per fine cell; spreading 120 ns per kernel cell N·w² (int64 atomics).
-// The same constants serve fp64, whose direct and NUFFT paths are both slower.
-namespace {
-constexpr double kDirectNs = 2.8, kFftNs = 21, kGridNs = 70, kSpreadNs = 120;
-}
-
-MethodChoice chooseMethod(Method asked, int n, int k, double tolerance, bool fp64) {
+MethodChoice chooseMethod(Method asked, int n, int k, double tolerance, const std::string& precision,
+                          const CostModel& model) {
   if (asked != Method::automatic) return {asked, std::string("asked for (--method ") + methodName(asked) + ")"};
-  const double half = k / 2 + 1;
-  const double direct = kDirectNs * n * half * half;
+  const bool fp64 = precision == "fp64";
   const int width = nufftWidth(tolerance);
-  const double nf2 = 4.0 * k * k;
-  const double nufft = kFftNs * nf2 * std::log2(nf2) + kGridNs * nf2 + kSpreadNs * n * width * width;
+  const double direct = directCostMs(model, precision, n, k), nufft = nufftCostMs(model, fp64, n, k, width);
   char buf[200];
-  std::snprintf(buf, sizeof buf, "cost model: direct %.3g ms, nufft (w = %d, %s) %.3g ms per realization",
-                direct * 1e-6, width, fp64 ? "fp64" : "fp32", nufft * 1e-6);
-  return {nufft < direct ? Method::nufft : Method::direct, buf};
+  std::snprintf(buf, sizeof buf, "cost model: direct %.3g ms, nufft (w = %d, %s) %.3g ms per realization; ", direct,
+                width, fp64 ? "fp64" : "fp32", nufft);
+  return {nufft < direct ? Method::nufft : Method::direct, buf + model.source};
 }
 
 }  // namespace stochspec

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "spectrum/cost_model.h"
+
 namespace stochspec {
 
 // How the spectrum is computed: the direct sum O(N·K²), or a type-1 NUFFT O(nf² log nf + N·w²); auto picks by
@@ -51,12 +53,13 @@ std::vector<std::int64_t> spreadCpu(const NufftPlan& plan, const std::uint32_t* 
 // For tests at small K.
 std::vector<double> nufftSpectrumCpu(const NufftPlan& plan, const std::uint32_t* xy, int n);
 
-// auto: the cheaper of the two by a cost model calibrated on lavapipe (docs/nufft.md): direct a·N·(K/2 + 1)²,
-// NUFFT b·nf² log2(nf²) + c·nf² + d·N·w². `why` states both estimates.
+// auto: the cheaper of the two by `model` (cost_model.h; `precision` is the mode's name): direct a·N·(K/2 + 1)²,
+// NUFFT b·nf² log2(nf²) + c·nf² + d·N·w². `why` states both estimates and the model's source.
 struct MethodChoice {
   Method method = Method::direct;
   std::string why;
 };
-MethodChoice chooseMethod(Method asked, int n, int k, double tolerance, bool fp64);
+MethodChoice chooseMethod(Method asked, int n, int k, double tolerance, const std::string& precision,
+                          const CostModel& model);
 
 }  // namespace stochspec

@@ -380,9 +380,7 @@ struct Viewer {
 
   // The spectrum method that runs: --method, or what auto chose for this N and K (the accumulator's choice).
   std::string methodShown() const {
-    const Method used = chooseMethod(o.spectrum.method, o.run.n, o.spectrum.k, o.spectrum.tolerance,
-                                     o.spectrum.precision == Precision::fp64)
-                            .method;
+    const Method used = chooseMethod(o.spectrum, o.run.n).method;
     return std::string(methodName(used)) + (o.spectrum.method == Method::automatic ? " (AUTO)" : "");
   }
 

@@ -1,0 +1,152 @@
+// --method auto's cost model (spectrum/cost_model.h): the crossover it states, and the file bench writes and
+// --cost-model reads, refused whole when any constant is missing or unusable.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bench/bench.h"
+#include "common/error.h"
+#include "spectrum/cost_model.h"
+#include "spectrum/nufft.h"
+#include "temp_dir.h"
+
+namespace stochspec {
+namespace {
+
+TEST(CostModel, CrossoverIsWhereTheNufftBecomesCheaper) {
+  const CostModel& m = builtinCostModel();
+  for (const char* mode : {"exact32", "fp64"})
+    for (int k : {64, 512, 2048})
+      for (double eps : {1e-2, 1e-6, 1e-12}) {
+        const int w = nufftWidth(eps);
+        const long long n = crossoverN(m, mode, mode == std::string("fp64"), k, w);
+        if (n == 0) {  // never: the direct sum's per-point cost is the smaller
+          EXPECT_LE(directCostMs(m, mode, 1 << 20, k), nufftCostMs(m, mode == std::string("fp64"), 1 << 20, k, w));
+          continue;
+        }
+        const bool fp64 = mode == std::string("fp64");
+        EXPECT_LT(nufftCostMs(m, fp64, int(n), k, w), directCostMs(m, mode, int(n), k)) << mode << k << eps;
+        EXPECT_GE(nufftCostMs(m, fp64, int(n - 1), k, w), directCostMs(m, mode, int(n - 1), k)) << mode << k << eps;
+        EXPECT_EQ(chooseMethod(Method::automatic, int(n), k, eps, mode, m).method, Method::nufft);
+        EXPECT_EQ(chooseMethod(Method::automatic, int(n - 1), k, eps, mode, m).method, Method::direct);
+      }
+}
+
+// Rows as runBench writes them, timed by a known model: the fit must give it back.
+TEST(CostModel, BenchFitRecoversTheConstantsThatTimedItsRows) {
+  CostModel truth = builtinCostModel();
+  truth.directNs["exact32"] = 3.5;
+  truth.nufft32 = {11, 55, 90};
+  truth.nufft64 = {25, 80, 300};
+  nlohmann::json rows = nlohmann::json::array();
+  const int k = 64, m = 4;
+  rows.push_back({{"status", "unsupported"}, {"name", "spectrum/fp64/W1"}});
+  for (int n : {256, 4096}) {
+    rows.push_back({{"status", "ok"},
+                    {"method", "direct"},
+                    {"mode", "exact32"},
+                    {"n", n},
+                    {"k", k},
+                    {"realizations", m},
+                    {"time_per_realization_ms", directCostMs(truth, "exact32", n, k)}});
+    for (const auto& [mode, eps] : {std::pair{"nufft32-1e-06", 1e-6}, std::pair{"nufft64-1e-12", 1e-12}}) {
+      const NufftCost& c = eps < 1e-6 ? truth.nufft64 : truth.nufft32;
+      const int w = nufftWidth(eps);
+      const double nf2 = 4.0 * k * k;
+      rows.push_back({{"status", "ok"},
+                      {"method", "nufft"},
+                      {"mode", mode},
+                      {"n", n},
+                      {"k", k},
+                      {"realizations", m},
+                      {"nufft_width", w},
+                      {"time_per_realization_ms", 1.0},
+                      {"stage_ms",
+                       {{"spread", c.spreadNs * n * w * w * m * 1e-6},
+                        {"convert", 0.5 * c.gridNs * nf2 * m * 1e-6},
+                        {"deconvolve", 0.5 * c.gridNs * nf2 * m * 1e-6},
+                        {"fft", c.fftNs * nf2 * std::log2(nf2) * m * 1e-6},
+                        {"accumulate", 7.0}}}});
+    }
+  }
+  const CostModel fit = fitCostModel(rows, "test device");
+  EXPECT_NEAR(fit.directNs.at("exact32"), 3.5, 1e-12);
+  EXPECT_EQ(fit.directNs.at("fp64"), builtinCostModel().directNs.at("fp64")) << "no fp64 row: built in";
+  for (const auto& [got, want] : {std::pair{fit.nufft32, truth.nufft32}, std::pair{fit.nufft64, truth.nufft64}}) {
+    EXPECT_NEAR(got.fftNs, want.fftNs, 1e-9 * want.fftNs);
+    EXPECT_NEAR(got.gridNs, want.gridNs, 1e-9 * want.gridNs);
+    EXPECT_NEAR(got.spreadNs, want.spreadNs, 1e-9 * want.spreadNs);
+  }
+  EXPECT_NE(fit.source.find("test device"), std::string::npos);
+  EXPECT_NE(fit.source.find("fitted: exact32, nufft32, nufft64; built in: exact32-acc64, fp64, naive32"),
+            std::string::npos)
+      << fit.source;
+}
+
+class CostModelFile : public TempDirTest {};
+
+TEST_F(CostModelFile, WhatBenchWritesReadsBack) {
+  CostModel m = builtinCostModel();
+  m.directNs["fp64"] = 9.5;
+  m.nufft64.spreadNs = 333;
+  m.source = "test";
+  const fs::path file = write("bench.json", nlohmann::json{{"cost_model", costModelJson(m)}}.dump());
+  const CostModel back = readCostModel(file);
+  EXPECT_EQ(back.directNs, m.directNs);
+  EXPECT_EQ(back.nufft64.spreadNs, 333);
+  EXPECT_EQ(back.nufft32.fftNs, m.nufft32.fftNs);
+  EXPECT_NE(back.source.find(file.string()), std::string::npos);
+  EXPECT_NE(chooseMethod(Method::automatic, 4096, 512, 1e-6, "fp64", back).why.find(file.string()), std::string::npos);
+}
+
+TEST_F(CostModelFile, AnythingIncompleteIsRefused) {
+  nlohmann::json good = costModelJson(builtinCostModel());
+  std::vector<std::pair<std::string, std::string>> bad = {
+      {"not json", "{"},
+      {"array", "[1, 2]"},
+      {"missing mode",
+       [&] {
+         nlohmann::json j = good;
+         j["direct_ns_per_term"].erase("naive32");
+         return j.dump();
+       }()},
+      {"negative",
+       [&] {
+         nlohmann::json j = good;
+         j["nufft32"]["spread_ns"] = -1;
+         return j.dump();
+       }()},
+      {"zero",
+       [&] {
+         nlohmann::json j = good;
+         j["nufft64"]["fft_ns"] = 0;
+         return j.dump();
+       }()},
+      {"string",
+       [&] {
+         nlohmann::json j = good;
+         j["direct_ns_per_term"]["fp64"] = "2";
+         return j.dump();
+       }()},
+      {"no nufft64",
+       [&] {
+         nlohmann::json j = good;
+         j.erase("nufft64");
+         return j.dump();
+       }()},
+  };
+  for (const auto& [what, text] : bad) {
+    const fs::path file = write("model.json", text);
+    try {
+      readCostModel(file);
+      ADD_FAILURE() << what << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), Exit::input) << what;
+      EXPECT_EQ(std::string(e.what()).rfind(file.string() + ":", 0), 0u) << what << ": " << e.what();
+    }
+  }
+  EXPECT_THROW(readCostModel(dir_ / "absent.json"), Error);
+}
+
+}  // namespace
+}  // namespace stochspec
