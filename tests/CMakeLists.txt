@@ -23,7 +23,7 @@ endfunction()
 stochspec_test(stochspec_unit_tests unit test_stats.cpp test_io.cpp test_samplers.cpp test_reference.cpp test_check.cpp
                test_experiment.cpp test_sampler_properties.cpp test_points_file.cpp test_theory.cpp
                test_exact_math.cpp)
-stochspec_test(stochspec_gpu_tests gpu test_gpu_spectrum.cpp test_theory_gpu.cpp)
+stochspec_test(stochspec_gpu_tests gpu test_gpu_spectrum.cpp test_theory_gpu.cpp test_samplers_gpu.cpp)
 stochspec_test(stochspec_cli_tests cli test_cli.cpp test_cli_newcomer.cpp test_cli_points.cpp test_theory_cli.cpp test_render_cli.cpp
                test_bench_cli.cpp)
 target_compile_definitions(stochspec_cli_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>"

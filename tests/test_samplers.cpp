@@ -82,6 +82,28 @@ TEST(SamplerKey, GridBasedAndDeviceFamilies) {
   EXPECT_TRUE(parseSamplerKey("gjitter:0.1").onGpu());
 }
 
+// The kinds come from the one list (shaders/common/shared.h) and the twins follow them: a family of another kind
+// is refused with an internal error, never computed as some other strategy.
+TEST(SamplerKey, TwinsRefuseEveryFamilyNotOfTheirKind) {
+  const GridScales g{8, 0.01, 0.01};
+  for (const Family f : allFamilies()) {
+    SamplerSpec spec;
+    spec.family = f;
+    const bool grid = familyKind(f) == FamilyKind::grid, sequence = familyKind(f) == FamilyKind::sequence;
+    EXPECT_EQ(spec.gridBased(), grid);
+    EXPECT_EQ(spec.sequence(), sequence);
+    EXPECT_EQ(spec.onGpu(), familyKind(f) != FamilyKind::host);
+    if (grid)
+      EXPECT_NO_THROW(stratifiedPoint(spec, 1, g, 0, 3)) << std::uint32_t(f);
+    else
+      EXPECT_THROW(stratifiedPoint(spec, 1, g, 0, 3), Error) << std::uint32_t(f);
+    if (sequence)
+      EXPECT_NO_THROW(sequenceCoord(spec, 1, 64, 0, 3, 0)) << std::uint32_t(f);
+    else
+      EXPECT_THROW(sequenceCoord(spec, 1, 64, 0, 3, 0), Error) << std::uint32_t(f);
+  }
+}
+
 TEST(SamplerKey, CanonicalKeyIsStableUnderReparsing) {
   for (const char* key : {"random", "grid", "ujitter", "jitter", "gjitter:0.25", "gjitter:0", "poisson:0.5"}) {
     const SamplerSpec spec = parseSamplerKey(key);

@@ -95,27 +95,33 @@ Domain makeDomain(std::uint32_t id, int dims, int first, const std::string& key,
   // scrambled independently. The others draw independent sets per domain.
   d.seed = d.spec.sequence() ? seed : randomWords(seed, id, 0, 10)[0];
   d.shuffle = !d.spec.sequence();
-  if (d.spec.family == Family::random) {
-    d.points = gpu::kPointsRandom;
-  } else if (d.spec.sequence()) {
-    d.points = gpu::kPointsSequence;
-  } else if (d.spec.gridBased()) {
-    d.points = gpu::kPointsStratified;
-    // The sampler's own scales (σ's reading: `.n`, `.unit`, `.radial`) in 2D; a 1D domain's spacing is 1/n.
-    const double unit = d.spec.sigmaUnit == SigmaUnit::unit ? 1.0 : double(n);
-    d.grid = dims == 1 ? GridScales{std::uint32_t(n), d.spec.sigma / unit, d.spec.beta / n}
-                       : gridScales(SamplerRun{d.spec, n, d.seed});
-  } else {  // poisson: made on the host, a pool of sets to pick from
-    d.points = gpu::kPointsPool;
-    d.poolSets = kPoolSets;
-    d.pool.resize(2 * std::size_t(n) * kPoolSets);
-    if (dims == 1) {
-      for (int r = 0; r < kPoolSets; ++r)
-        poissonLine(n, d.spec.poissonRadius, d.seed, std::uint32_t(r), d.pool.data() + 2 * std::size_t(r) * n);
-    } else {
-      SamplerRun run{d.spec, n, d.seed};
-      d.pool = generatePoints(run, 0, kPoolSets).xy;
+  switch (familyKind(d.spec.family)) {
+    case FamilyKind::random:
+      d.points = gpu::kPointsRandom;
+      break;
+    case FamilyKind::sequence:
+      d.points = gpu::kPointsSequence;
+      break;
+    case FamilyKind::grid: {
+      d.points = gpu::kPointsStratified;
+      // The sampler's own scales (σ's reading: `.n`, `.unit`, `.radial`) in 2D; a 1D domain's spacing is 1/n.
+      const double unit = d.spec.sigmaUnit == SigmaUnit::unit ? 1.0 : double(n);
+      d.grid = dims == 1 ? GridScales{std::uint32_t(n), d.spec.sigma / unit, d.spec.beta / n}
+                         : gridScales(SamplerRun{d.spec, n, d.seed});
+      break;
     }
+    case FamilyKind::host:  // a pool of sets made on the host to pick from; 1D: poisson's line (checked above)
+      d.points = gpu::kPointsPool;
+      d.poolSets = kPoolSets;
+      d.pool.resize(2 * std::size_t(n) * kPoolSets);
+      if (dims == 1) {
+        for (int r = 0; r < kPoolSets; ++r)
+          poissonLine(n, d.spec.poissonRadius, d.seed, std::uint32_t(r), d.pool.data() + 2 * std::size_t(r) * n);
+      } else {
+        SamplerRun run{d.spec, n, d.seed};
+        d.pool = generatePoints(run, 0, kPoolSets).xy;
+      }
+      break;
   }
   return d;
 }

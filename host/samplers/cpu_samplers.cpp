@@ -5,9 +5,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/error.h"
 #include "common/exact_math.h"
 #include "common/rng.h"
 #include "samplers/poisson.h"
+#include "sequence_tables.h"
 #include "shared.h"
 
 namespace stochspec {
@@ -67,13 +69,15 @@ std::uint32_t owenBase2(std::uint32_t x, std::uint32_t seed) {
   return reverseBits(x);
 }
 
-// Sobol dimensions (Joe & Kuo 2008, new-joe-kuo-6.21201): degree s, coefficients a, initial m_1…m_s;
-// dimension 0 is van der Corput.
-constexpr std::uint32_t kSobolS[kSequenceDims] = {0, 1, 2, 3, 3, 4, 4, 5};
-constexpr std::uint32_t kSobolA[kSequenceDims] = {0, 0, 1, 1, 2, 1, 4, 2};
-constexpr std::uint32_t kSobolM[kSequenceDims][5] = {{1},       {1},          {1, 3},        {1, 3, 1},
-                                                     {1, 1, 1}, {1, 1, 3, 3}, {1, 3, 5, 13}, {1, 1, 5, 5, 17}};
-constexpr std::uint32_t kPrimes[kSequenceDims] = {2, 3, 5, 7, 11, 13, 17, 19};
+// The Sobol direction numbers (Joe & Kuo 2008, new-joe-kuo-6.21201: degree s, coefficients a, initial m_1…m_s;
+// dimension 0 is van der Corput), the Halton bases and the base-3 digit permutations, generated from
+// shaders/samplers/sequence_tables.txt as the shaders' are.
+using tables::kBase3Permutations;
+using tables::kPrimes;
+using tables::kSobolA;
+using tables::kSobolM;
+using tables::kSobolS;
+static_assert(tables::kSequenceDims == kSequenceDims);
 
 // Unscrambled point j of Sobol dimension d: XOR of v_k = m_k·2^(32−k) over the set bits of j, with
 // m_k = ⊕_{i<s} 2^i a_i m_{k−i} ⊕ 2^s m_{k−s} ⊕ m_{k−s}.
@@ -111,18 +115,17 @@ std::uint32_t linearScramble(std::uint32_t x, std::uint32_t seed) {
   return y ^ randomWords(seed, 8, kRealizationDraw, 0)[0];
 }
 
-// Radical inverse of i in base 3 with 20 digits (3²⁰ < 2³²), digit d permuted by one of the six permutations
-// of {0, 1, 2} picked by a hash of (seed, d, the digits before it): Owen scrambling in base 3.
+// Radical inverse of i in base 3 with kBase3Digits digits (3²⁰ < 2³²), digit d permuted by one of the six
+// permutations of {0, 1, 2} picked by a hash of (seed, d, the digits before it): Owen scrambling in base 3.
 std::uint32_t halton3(std::uint32_t i, std::uint32_t seed) {
-  static constexpr int kPermutations[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
   std::uint32_t rest = i, prefix = 0, numerator = 0;
-  for (std::uint32_t d = 0; d < 20; ++d) {
+  for (std::uint32_t d = 0; d < gpu::kBase3Digits; ++d) {
     const std::uint32_t digit = rest % 3;
     rest /= 3;
-    numerator = numerator * 3 + std::uint32_t(kPermutations[randomWords(seed, d, prefix, 3)[0] % 6][digit]);
+    numerator = numerator * 3 + kBase3Permutations[randomWords(seed, d, prefix, 3)[0] % 6][digit];
     prefix = prefix * 3 + digit;
   }
-  return std::uint32_t((std::uint64_t(numerator) << 32) / 3486784401u);
+  return std::uint32_t((std::uint64_t(numerator) << 32) / gpu::kBase3Power);
 }
 
 // Kensler's hash permutation of [0, l) (Correlated Multi-Jittered Sampling, 2013), cycle-walked into range.
@@ -159,6 +162,36 @@ std::uint32_t haltonCoord(std::uint32_t j, std::uint32_t d, std::uint32_t seed) 
   return radicalInverse(j, kPrimes[d], seed);
 }
 
+// One realization of a family made on the host (samplers/poisson.h).
+void hostPoints(const SamplerRun& run, std::uint32_t realization, std::uint32_t* out) {
+  switch (run.spec.family) {
+    case Family::poisson:
+      poissonDisk(run, realization, out);
+      return;
+    case Family::poissonMaximal:
+      maximalPoissonDisk(run, realization, out);
+      return;
+    case Family::random:
+    case Family::grid:
+    case Family::ujitter:
+    case Family::jitter:
+    case Family::gjitter:
+    case Family::bjitter:
+    case Family::ugjitter:
+    case Family::rotgrid:
+    case Family::sobol:
+    case Family::sobolSkip:
+    case Family::sobolShift:
+    case Family::sobolLinear:
+    case Family::sobolOwen:
+    case Family::halton:
+    case Family::hammersley:
+    case Family::lhs:
+      break;
+  }
+  throw Error(Exit::internal, "hostPoints: '" + run.spec.key + "' is made on the device");
+}
+
 }  // namespace
 
 std::array<std::uint32_t, 2> stratifiedPoint(const SamplerSpec& spec, std::uint32_t seed, const GridScales& g,
@@ -187,13 +220,26 @@ std::array<std::uint32_t, 2> stratifiedPoint(const SamplerSpec& spec, std::uint3
       return {wrapAdd(centre(cx, k), double(once[0]) * s + gx * g.jitter),
               wrapAdd(centre(cy, k), double(once[1]) * s + gy * g.jitter)};
     }
-    default: {  // rotgrid: the grid centred on (½, ½), rotated by θ = 2π·once[2]·2⁻³², then shifted
+    case Family::rotgrid: {  // the grid centred on (½, ½), rotated by θ = 2π·once[2]·2⁻³², then shifted
       const double a = double(std::int32_t(centre(cx, k) - 0x80000000u)) * 0x1p-32;  // relative to (½, ½)
       const double b = double(std::int32_t(centre(cy, k) - 0x80000000u)) * 0x1p-32;
       const auto [c, s] = cosSinTurns64(once[2]);
       return {wrapAdd(once[0] + 0x80000000u, c * a - s * b), wrapAdd(once[1] + 0x80000000u, s * a + c * b)};
     }
+    case Family::random:
+    case Family::sobol:
+    case Family::sobolSkip:
+    case Family::sobolShift:
+    case Family::sobolLinear:
+    case Family::sobolOwen:
+    case Family::halton:
+    case Family::hammersley:
+    case Family::lhs:
+    case Family::poisson:
+    case Family::poissonMaximal:
+      break;
   }
+  throw Error(Exit::internal, "stratifiedPoint: '" + spec.key + "' is not grid-based");
 }
 
 std::uint32_t sequenceCoord(const SamplerSpec& spec, std::uint32_t seed, std::uint32_t n, std::uint32_t realization,
@@ -216,12 +262,24 @@ std::uint32_t sequenceCoord(const SamplerSpec& spec, std::uint32_t seed, std::ui
     case Family::hammersley:
       return d == 0 ? owenBase2(std::uint32_t((std::uint64_t(j) << 32) / n), scramble)
                     : haltonCoord(j, d - 1, scramble);
-    default: {  // lhs: stratum π_d(j) jittered, π_0 the identity, π_d for d ≥ 1 drawn per realization
+    case Family::lhs: {  // stratum π_d(j) jittered, π_0 the identity, π_d for d ≥ 1 drawn per realization
       const std::uint32_t t = randomWords(seed, realization, j, d / 4)[d % 4];
       const std::uint32_t stratum = d == 0 ? j : permute(j, n, d % 2 == 1 ? seeds[2] : seeds[3]);
       return inStratum(stratum, t, n);
     }
+    case Family::random:
+    case Family::grid:
+    case Family::ujitter:
+    case Family::jitter:
+    case Family::gjitter:
+    case Family::bjitter:
+    case Family::ugjitter:
+    case Family::rotgrid:
+    case Family::poisson:
+    case Family::poissonMaximal:
+      break;
   }
+  throw Error(Exit::internal, "sequenceCoord: '" + spec.key + "' is not index-based");
 }
 
 std::uint32_t permuteIndex(std::uint32_t i, std::uint32_t l, std::uint32_t seed) { return permute(i, l, seed); }
@@ -256,25 +314,29 @@ PointSet generatePoints(const SamplerRun& run, std::uint32_t first, int count) {
   for (int r = 0; r < count; ++r) {
     const std::uint32_t realization = first + std::uint32_t(r);
     std::uint32_t* out = set.xy.data() + 2 * std::size_t(r) * run.n;
-    if (run.spec.family == Family::random) {
-      for (std::uint32_t j = 0; j < std::uint32_t(run.n); ++j) {
-        const auto w = randomWords(run.seed, realization, j, 0);
-        out[2 * j] = w[0], out[2 * j + 1] = w[1];
+    switch (familyKind(run.spec.family)) {
+      case FamilyKind::random:
+        for (std::uint32_t j = 0; j < std::uint32_t(run.n); ++j) {
+          const auto w = randomWords(run.seed, realization, j, 0);
+          out[2 * j] = w[0], out[2 * j + 1] = w[1];
+        }
+        break;
+      case FamilyKind::grid: {
+        const GridScales g = gridScales(run);
+        for (std::uint32_t j = 0; j < std::uint32_t(run.n); ++j) {
+          const auto u = stratifiedPoint(run.spec, run.seed, g, realization, j);
+          out[2 * j] = u[0], out[2 * j + 1] = u[1];
+        }
+        break;
       }
-    } else if (run.spec.family == Family::poisson) {
-      poissonDisk(run, realization, out);
-    } else if (run.spec.family == Family::poissonMaximal) {
-      maximalPoissonDisk(run, realization, out);
-    } else if (run.spec.sequence()) {
-      for (std::uint32_t j = 0; j < std::uint32_t(run.n); ++j)
-        for (std::uint32_t d = 0; d < 2; ++d)
-          out[2 * j + d] = sequenceCoord(run.spec, run.seed, std::uint32_t(run.n), realization, j, d);
-    } else {
-      const GridScales g = gridScales(run);
-      for (std::uint32_t j = 0; j < std::uint32_t(run.n); ++j) {
-        const auto u = stratifiedPoint(run.spec, run.seed, g, realization, j);
-        out[2 * j] = u[0], out[2 * j + 1] = u[1];
-      }
+      case FamilyKind::sequence:
+        for (std::uint32_t j = 0; j < std::uint32_t(run.n); ++j)
+          for (std::uint32_t d = 0; d < 2; ++d)
+            out[2 * j + d] = sequenceCoord(run.spec, run.seed, std::uint32_t(run.n), realization, j, d);
+        break;
+      case FamilyKind::host:
+        hostPoints(run, realization, out);
+        break;
     }
   }
   return set;

@@ -1,5 +1,5 @@
 // CPU twins of the sampler shaders, written from the definitions: the same counter-based random words give
-// the same points (bit for bit, except gjitter whose Gaussian is fp64 here and fp32 on the GPU).
+// the same points, bit for bit (tests/test_samplers_gpu.cpp).
 #pragma once
 
 #include <array>

@@ -21,56 +21,8 @@ gpu::SamplerPush samplerPush(const SamplerRun& run, std::uint32_t first) {
   const std::uint64_t shift = std::bit_cast<std::uint64_t>(samplerShiftScale(run));
   push.jitterLo = std::uint32_t(jitter), push.jitterHi = std::uint32_t(jitter >> 32);
   push.shiftLo = std::uint32_t(shift), push.shiftHi = std::uint32_t(shift >> 32);
-  push.clamp = run.spec.clamp ? 1 : 0;
-  switch (run.spec.family) {
-    case Family::grid:
-      push.family = gpu::kStratGrid;
-      break;
-    case Family::ujitter:
-      push.family = gpu::kStratUJitter;
-      break;
-    case Family::jitter:
-      push.family = gpu::kStratJitter;
-      break;
-    case Family::gjitter:
-      push.family = gpu::kStratGJitter;
-      break;
-    case Family::bjitter:
-      push.family = run.spec.radial ? gpu::kStratBDisc : gpu::kStratBJitter;
-      break;
-    case Family::ugjitter:
-      push.family = gpu::kStratUGJitter;
-      break;
-    case Family::rotgrid:
-      push.family = gpu::kStratRotGrid;
-      break;
-    case Family::sobol:
-      push.family = gpu::kSeqSobol;
-      break;
-    case Family::sobolSkip:
-      push.family = gpu::kSeqSobolSkip;
-      break;
-    case Family::sobolShift:
-      push.family = gpu::kSeqSobolShift;
-      break;
-    case Family::sobolLinear:
-      push.family = gpu::kSeqSobolLinear;
-      break;
-    case Family::sobolOwen:
-      push.family = gpu::kSeqSobolOwen;
-      break;
-    case Family::halton:
-      push.family = gpu::kSeqHalton;
-      break;
-    case Family::hammersley:
-      push.family = gpu::kSeqHammersley;
-      break;
-    case Family::lhs:
-      push.family = gpu::kSeqLhs;
-      break;
-    default:
-      break;  // random and host families need no family index
-  }
+  push.family = std::uint32_t(run.spec.family);  // the shaders number families as Family does (shared.h)
+  push.flags = (run.spec.clamp ? gpu::kSamplerClamp : 0) | (run.spec.radial ? gpu::kSamplerRadial : 0);
   return push;
 }
 
@@ -90,17 +42,26 @@ void destroySamplerStage(vk::Context& ctx, SamplerStage& s) {
 
 void recordSampler(vk::Context& ctx, const SamplerStage& stage, VkCommandBuffer cmd, const SamplerRun& run,
                    std::uint32_t first, int count, const vk::Buffer& points) {
-  if (!run.spec.onGpu()) {
-    PointSet set = generatePoints(run, first, count);
-    std::memcpy(points.mapped, set.xy.data(), set.xy.size() * sizeof(std::uint32_t));
-    return;
+  const vk::Program* program = nullptr;
+  switch (familyKind(run.spec.family)) {
+    case FamilyKind::random:
+      program = &stage.random;
+      break;
+    case FamilyKind::grid:
+      program = &stage.stratified;
+      break;
+    case FamilyKind::sequence:
+      program = &stage.sequences;
+      break;
+    case FamilyKind::host: {
+      PointSet set = generatePoints(run, first, count);
+      std::memcpy(points.mapped, set.xy.data(), set.xy.size() * sizeof(std::uint32_t));
+      return;
+    }
   }
   const gpu::SamplerPush push = samplerPush(run, first);
-  const vk::Program& program = run.spec.family == Family::random ? stage.random
-                               : run.spec.sequence()             ? stage.sequences
-                                                                 : stage.stratified;
   std::uint32_t groups = (push.n + gpu::kSamplerGroup - 1) / gpu::kSamplerGroup;
-  vk::dispatch(ctx, cmd, program, {&points}, &push, groups, std::uint32_t(count));
+  vk::dispatch(ctx, cmd, *program, {&points}, &push, groups, std::uint32_t(count));
 }
 
 void warmUpSamplerStage(vk::Context& ctx, const SamplerStage& stage, VkCommandBuffer cmd, const vk::Buffer& points) {

@@ -30,7 +30,8 @@ std::string shortest(double value) {
 
 namespace {
 
-// Families by name; `params` is how many numbers follow the colon (poisson's one is optional).
+// Families by name, one entry per family in the list's order (checked below); `params` is how many numbers
+// follow the colon (poisson's one is optional).
 struct FamilyName {
   const char* name;
   Family family;
@@ -57,6 +58,13 @@ constexpr FamilyName kFamilies[] = {
     {"poisson", Family::poisson, 1, "poisson[:ρ]"},
     {"poisson.maximal", Family::poissonMaximal, 0, "poisson.maximal"},
 };
+constexpr bool everyFamilyNamedInOrder() {
+  if (std::size(kFamilies) != kFamilyCount) return false;
+  for (std::size_t i = 0; i < kFamilyCount; ++i)
+    if (kFamilies[i].family != Family(i)) return false;
+  return true;
+}
+static_assert(everyFamilyNamedInOrder(), "kFamilies needs one entry per SS_FAMILIES entry, in its order");
 
 // Spellings that name the same sampler (the randomization is always Owen scrambling).
 std::string unalias(const std::string& family) {
@@ -109,21 +117,32 @@ std::string takeJitterModifiers(const std::string& key, const std::string& name,
 }  // namespace
 
 std::string canonicalKey(const SamplerSpec& spec) {
-  for (const FamilyName& f : kFamilies) {
-    if (f.family != spec.family) continue;
-    switch (spec.family) {
-      case Family::gjitter:
-      case Family::bjitter:
-        return std::string(f.name) + jitterModifiers(spec) + ":" + shortest(spec.sigma);
-      case Family::ugjitter:
-        return "ugjitter:" + shortest(spec.beta) + "," + shortest(spec.sigma);
-      case Family::poisson:
-        return spec.poissonRadius == kDefaultPoissonRadius ? "poisson" : "poisson:" + shortest(spec.poissonRadius);
-      default:
-        return f.name;
-    }
+  const std::string name = kFamilies[std::size_t(spec.family)].name;
+  switch (spec.family) {
+    case Family::gjitter:
+    case Family::bjitter:
+      return name + jitterModifiers(spec) + ":" + shortest(spec.sigma);
+    case Family::ugjitter:
+      return name + ":" + shortest(spec.beta) + "," + shortest(spec.sigma);
+    case Family::poisson:
+      return spec.poissonRadius == kDefaultPoissonRadius ? name : name + ":" + shortest(spec.poissonRadius);
+    case Family::random:
+    case Family::grid:
+    case Family::ujitter:
+    case Family::jitter:
+    case Family::rotgrid:
+    case Family::sobol:
+    case Family::sobolSkip:
+    case Family::sobolShift:
+    case Family::sobolLinear:
+    case Family::sobolOwen:
+    case Family::halton:
+    case Family::hammersley:
+    case Family::lhs:
+    case Family::poissonMaximal:
+      return name;  // no parameters
   }
-  return "";
+  throw Error(Exit::internal, "canonicalKey: family number " + std::to_string(std::uint32_t(spec.family)));
 }
 
 std::vector<std::string> knownFamilies() {
@@ -178,8 +197,21 @@ SamplerSpec parseSamplerKey(const std::string& key) {
                                      "': relative radius must be in (0, 0.75] (dart throwing jams "
                                      "near 0.78)");
       break;
-    default:
-      break;
+    case Family::random:
+    case Family::grid:
+    case Family::ujitter:
+    case Family::jitter:
+    case Family::rotgrid:
+    case Family::sobol:
+    case Family::sobolSkip:
+    case Family::sobolShift:
+    case Family::sobolLinear:
+    case Family::sobolOwen:
+    case Family::halton:
+    case Family::hammersley:
+    case Family::lhs:
+    case Family::poissonMaximal:
+      break;  // no parameters
   }
   spec.key = canonicalKey(spec);
   return spec;

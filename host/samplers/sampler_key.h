@@ -3,32 +3,55 @@
 // shortest round-trip form (canonicalKey). docs/hypotheses.md lists the variants that test readings of the paper.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <string>
 #include <vector>
 
+#include "shared.h"
+
 namespace stochspec {
 
-enum class Family {
-  random,
-  grid,
-  ujitter,
-  jitter,
-  gjitter,
-  bjitter,
-  ugjitter,
-  rotgrid,
-  sobol,        // unscrambled: realization r is points [r·N, (r + 1)·N) of the sequence
-  sobolSkip,    // unscrambled, from a random start index per realization
-  sobolShift,   // random digital shift (XOR with one random word per dimension)
-  sobolLinear,  // random linear matrix scrambling (Matoušek) and a digital shift
-  sobolOwen,    // nested uniform (Owen) scrambling
-  halton,
-  hammersley,
-  lhs,
-  poisson,
-  poissonMaximal  // maximal Poisson disk, conditioned on N points
+// The strategies of shaders/common/shared.h's SS_FAMILIES, numbered as the shaders number them. Switches over a
+// Family have no `default:`, so a new strategy fails to compile (-Wswitch is an error) wherever it needs a case.
+enum class Family : std::uint32_t {
+#define SS_FAMILY_ENUMERATOR(name, glslName, number, kind) name = number,
+  SS_FAMILIES(SS_FAMILY_ENUMERATOR)
+#undef SS_FAMILY_ENUMERATOR
 };
+
+// Where a family's points are made: random.comp, the grid shader (stratified_point.glsl), the sequence shader
+// (sequence_point.glsl) or the host.
+enum class FamilyKind { random, grid, sequence, host };
+
+inline constexpr FamilyKind kFamilyKinds[] = {
+#define SS_FAMILY_KIND(name, glslName, number, kind) FamilyKind::kind,
+    SS_FAMILIES(SS_FAMILY_KIND)
+#undef SS_FAMILY_KIND
+};
+inline constexpr std::size_t kFamilyCount = std::size(kFamilyKinds);
+
+// The list's numbers are 0, 1, … in order: tables indexed by a Family (the kinds, the key names) line up.
+constexpr bool familiesNumberedInOrder() {
+  std::uint32_t next = 0;
+#define SS_FAMILY_IN_ORDER(name, glslName, number, kind) \
+  if (number != next++) return false;
+  SS_FAMILIES(SS_FAMILY_IN_ORDER)
+#undef SS_FAMILY_IN_ORDER
+  return true;
+}
+static_assert(familiesNumberedInOrder(), "SS_FAMILIES must number its entries 0, 1, … in order");
+
+constexpr FamilyKind familyKind(Family f) { return kFamilyKinds[std::size_t(f)]; }
+
+// Every family, in the list's order (for tests and tables that must cover them all).
+constexpr std::array<Family, kFamilyCount> allFamilies() {
+  std::array<Family, kFamilyCount> all{};
+  for (std::size_t i = 0; i < kFamilyCount; ++i) all[i] = Family(i);
+  return all;
+}
 
 inline constexpr double kDefaultPoissonRadius = 0.75;
 
@@ -48,19 +71,9 @@ struct SamplerSpec {
   double poissonRadius = 0;  // poisson: minimum distance as a fraction of the densest (hexagonal) packing's
   std::string key;           // canonical key, as written to outputs
 
-  bool gridBased() const {
-    return family == Family::grid || family == Family::ujitter || family == Family::jitter ||
-           family == Family::gjitter || family == Family::bjitter || family == Family::ugjitter ||
-           family == Family::rotgrid;
-  }
-  bool sequence() const {
-    return sobolFamily() || family == Family::halton || family == Family::hammersley || family == Family::lhs;
-  }
-  bool sobolFamily() const {
-    return family == Family::sobol || family == Family::sobolSkip || family == Family::sobolShift ||
-           family == Family::sobolLinear || family == Family::sobolOwen;
-  }
-  bool onGpu() const { return family != Family::poisson && family != Family::poissonMaximal; }
+  bool gridBased() const { return familyKind(family) == FamilyKind::grid; }
+  bool sequence() const { return familyKind(family) == FamilyKind::sequence; }
+  bool onGpu() const { return familyKind(family) != FamilyKind::host; }
 };
 
 // Throws Error(Exit::usage) for an unknown family or bad parameter: σ in [0, kMaxSigma] (common/limits.h), β in

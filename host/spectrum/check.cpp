@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/error.h"
 #include "common/rng.h"
 #include "samplers/cpu_samplers.h"
 #include "samplers/poisson.h"
@@ -18,9 +19,29 @@ double toroidalDistance(std::uint32_t a, std::uint32_t b) { return std::abs(doub
 // what defines them. Poisson disk: no two of realization 0's points closer than the radius on the torus, in O(N)
 // with a grid of cells at least r wide (so a pair closer than r is in neighbouring cells).
 void checkHostPoints(const SamplerRun& run, const PointSet& device, CheckResult& c) {
-  if (run.spec.family != Family::poisson) {
-    c.points = "host sampler: not compared (the device receives the host's points)";
-    return;
+  switch (run.spec.family) {
+    case Family::poisson:
+      break;
+    case Family::poissonMaximal:  // its radius is its own (returned by the sampler), not the key's
+      c.points = "host sampler: not compared (the device receives the host's points)";
+      return;
+    case Family::random:
+    case Family::grid:
+    case Family::ujitter:
+    case Family::jitter:
+    case Family::gjitter:
+    case Family::bjitter:
+    case Family::ugjitter:
+    case Family::rotgrid:
+    case Family::sobol:
+    case Family::sobolSkip:
+    case Family::sobolShift:
+    case Family::sobolLinear:
+    case Family::sobolOwen:
+    case Family::halton:
+    case Family::hammersley:
+    case Family::lhs:
+      throw Error(Exit::internal, "checkHostPoints: '" + run.spec.key + "' is made on the device");
   }
   const double r = poissonMinDistance(run.n, run.spec.poissonRadius);
   const int cells = std::max(1, int(1 / r));

@@ -165,9 +165,21 @@ std::optional<JitterModel> jitterModel(const SamplerSpec& spec, int n) {
       return JitterModel{k, spec.radial ? Offset::disc : Offset::box, spacingSigma(spec, k), 0, 0};
     case Family::ugjitter:  // centres + β·[0, 1)/k, one draw per realization, + Gaussian σ/k per sample
       return JitterModel{k, Offset::gaussian, spec.sigma, spec.beta, 0};
-    default:
+    case Family::random:  // not a grid with independent per-sample offsets: no model here
+    case Family::rotgrid:
+    case Family::sobol:
+    case Family::sobolSkip:
+    case Family::sobolShift:
+    case Family::sobolLinear:
+    case Family::sobolOwen:
+    case Family::halton:
+    case Family::hammersley:
+    case Family::lhs:
+    case Family::poisson:
+    case Family::poissonMaximal:
       return std::nullopt;
   }
+  throw Error(Exit::internal, "jitterModel: family number " + std::to_string(std::uint32_t(spec.family)));
 }
 
 namespace {

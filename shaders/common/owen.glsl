@@ -1,4 +1,5 @@
-// Digit permutations for randomized low-discrepancy sets. CPU twin: host/samplers/cpu_samplers.cpp.
+// Base-2 digit permutation for randomized low-discrepancy sets (bases 3 and up: samplers/sequence_point.glsl).
+// CPU twin: host/samplers/cpu_samplers.cpp.
 #ifndef STOCHSPEC_OWEN_GLSL
 #define STOCHSPEC_OWEN_GLSL
 
@@ -13,15 +14,6 @@ uint owenBase2(uint x, uint seed) {
   x ^= x * 0x05526c56u;
   x ^= x * 0x53a22864u;
   return bitfieldReverse(x);
-}
-
-// Base-3 Owen scramble of the radical inverse of i with kBase3Digits digits: digit d is permuted by one of
-// the six permutations of {0, 1, 2}, chosen by a hash of (seed, d, the digits before it).
-const uint kBase3Digits = 20u;  // 3²⁰ < 2³²: numerators fit in uint32
-uint permute3(uint digit, uint choice) {
-  // The six permutations of {0, 1, 2}, packed two bits per image.
-  const uint table[6] = uint[6](0x24u, 0x18u, 0x21u, 0x09u, 0x12u, 0x06u);
-  return (table[choice] >> (2u * digit)) & 3u;
 }
 
 #endif

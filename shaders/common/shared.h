@@ -4,6 +4,7 @@
 #define STOCHSPEC_SHARED_H
 
 #ifdef __cplusplus
+#include <cstddef>
 #include <cstdint>
 namespace stochspec::gpu {
 using uint = std::uint32_t;
@@ -12,26 +13,51 @@ using uint = std::uint32_t;
 #define SS_CONST const
 #endif
 
-// Sampler families of the stratified shader (samplers/stratified.comp).
-SS_CONST uint kStratGrid = 0u;      // cell centres
-SS_CONST uint kStratUJitter = 1u;   // the whole grid shifted by one uniform toroidal offset per realization
-SS_CONST uint kStratJitter = 2u;    // one uniform point per stratum
-SS_CONST uint kStratGJitter = 3u;   // cell centres + Gaussian offsets (σ × spacing), wrapped
-SS_CONST uint kStratBJitter = 4u;   // cell centres + uniform offsets in [−σ, σ) × spacing per axis, wrapped
-SS_CONST uint kStratUGJitter = 5u;  // grid shifted by β × one uniform offset per realization, then Gaussian σ
-SS_CONST uint kStratRotGrid = 6u;   // the grid rotated by one random angle and shifted, per realization
-SS_CONST uint kStratBDisc = 7u;     // cell centres + offsets uniform in the disc of radius σ × spacing, wrapped
-SS_CONST uint kDiscBlocks = 32u;    // blocks of random words kStratBDisc draws its candidates from, at most
+// The sampling strategies, once for GLSL and C++: X(key name, GLSL name, number, kind). C++ expands the list
+// into `enum class Family` and its kinds (samplers/sampler_key.h), GLSL into the constants kFamily<GLSL name> that
+// the shaders dispatch on, so both read the same numbers (0, 1, … in order: C++ indexes tables by them). Kinds:
+// random (samplers/random.comp), grid (k×k grid, samplers/stratified_point.glsl), sequence (index-based,
+// samplers/sequence_point.glsl), host (made on the host, host/samplers/poisson.cpp). docs/developing.md lists
+// the places a new entry needs.
+#define SS_FAMILIES(X)                                                                                               \
+  X(random, Random, 0u, random)         /* independent uniform points */                                             \
+  X(grid, Grid, 1u, grid)               /* cell centres */                                                           \
+  X(ujitter, UJitter, 2u, grid)         /* the whole grid shifted by one uniform toroidal offset per realization */  \
+  X(jitter, Jitter, 3u, grid)           /* one uniform point per stratum */                                          \
+  X(gjitter, GJitter, 4u, grid)         /* cell centres + Gaussian offsets (σ × spacing), wrapped or clamped */    \
+  X(bjitter, BJitter, 5u, grid)         /* cell centres + uniform offsets in [−σ, σ) × spacing (or the disc) */ \
+  X(ugjitter, UGJitter, 6u, grid)       /* grid shifted by β × one uniform offset per realization, then σ */      \
+  X(rotgrid, RotGrid, 7u, grid)         /* the grid rotated by one random angle and shifted, per realization */      \
+  X(sobol, Sobol, 8u, sequence)         /* unscrambled: realization r is points [r·n, (r + 1)·n) */                \
+  X(sobolSkip, SobolSkip, 9u, sequence) /* unscrambled, from a random start index per realization */                 \
+  X(sobolShift, SobolShift, 10u, sequence)     /* random digital shift */                                            \
+  X(sobolLinear, SobolLinear, 11u, sequence)   /* random linear matrix scrambling (Matoušek) and digital shift */   \
+  X(sobolOwen, SobolOwen, 12u, sequence)       /* nested uniform (Owen) scrambling per realization */                \
+  X(halton, Halton, 13u, sequence)             /* Halton bases 2, 3, Owen scrambled per realization */               \
+  X(hammersley, Hammersley, 14u, sequence)     /* (i/N, radical inverse of i), Owen scrambled per realization */     \
+  X(lhs, Lhs, 15u, sequence)                   /* Latin hypercube: x in stratum j, y in stratum π(j), jittered */   \
+  X(poisson, Poisson, 16u, host)               /* dart throwing at a minimum distance, N points */                   \
+  X(poissonMaximal, PoissonMaximal, 17u, host) /* maximal Poisson disk conditioned on N points */
 
-// Index-based families of samplers/sequences.comp.
-SS_CONST uint kSeqSobolOwen = 0u;    // Sobol (0, 2)-sequence, Owen scrambled per realization
-SS_CONST uint kSeqHalton = 1u;       // Halton bases 2, 3, Owen scrambled per realization
-SS_CONST uint kSeqHammersley = 2u;   // (i/N, radical inverse of i), Owen scrambled per realization
-SS_CONST uint kSeqLhs = 3u;          // Latin hypercube: x in stratum j, y in stratum π(j), jittered
-SS_CONST uint kSeqSobol = 4u;        // Sobol, unscrambled: realization r is points [r·n, (r + 1)·n)
-SS_CONST uint kSeqSobolSkip = 5u;    // Sobol, unscrambled, from a random start index per realization
-SS_CONST uint kSeqSobolShift = 6u;   // Sobol, random digital shift
-SS_CONST uint kSeqSobolLinear = 7u;  // Sobol, random linear matrix scrambling and digital shift
+#ifndef __cplusplus
+#define SS_FAMILY_CONSTANT(name, glslName, number, kind) const uint kFamily##glslName = number;
+SS_FAMILIES(SS_FAMILY_CONSTANT)
+#undef SS_FAMILY_CONSTANT
+#endif
+
+// What a sampler shader writes, every coordinate of every point, for a family number it has no branch for: a
+// strategy missing from a shader then fails its twin test (tests/test_samplers_gpu.cpp) instead of silently
+// running another strategy. (1 − 2⁻³² is a valid coordinate, but no strategy puts all N points there.)
+SS_CONST uint kUnknownFamilyWord = 0xffffffffu;
+
+// Bits of SamplerPush::flags: the key's modifiers that change what the shader computes.
+SS_CONST uint kSamplerClamp = 1u;   // gjitter, bjitter `.clamp`: clamp offsets into the square, else wrap (torus)
+SS_CONST uint kSamplerRadial = 2u;  // bjitter `.radial`: offsets uniform in the disc of radius σ·spacing
+SS_CONST uint kDiscBlocks = 32u;    // blocks of random words bjitter.radial draws its candidates from, at most
+
+// Base-3 digits of the Owen-scrambled Halton coordinate: 3²⁰ < 2³², so numerators fit in 32 bits.
+SS_CONST uint kBase3Digits = 20u;
+SS_CONST uint kBase3Power = 3486784401u;  // 3²⁰
 
 // Counter-based random numbers: value = hash(seed, realization, sample, dimension). A draw made once per
 // realization (e.g. the shift of uniform jitter) uses this sample index.
@@ -69,12 +95,12 @@ struct SamplerPush {
   uint realization0;  // global index of the first realization in this batch
   uint n;             // points per realization
   uint k;             // strata per axis (n = k²) for stratified families
-  uint family;
-  uint jitterLo;  // σ/k: per-sample offset scale (gjitter, bjitter, ugjitter)
+  uint family;        // Family's number (kFamily*)
+  uint jitterLo;      // σ/k: per-sample offset scale (gjitter, bjitter, ugjitter)
   uint jitterHi;
   uint shiftLo;  // β/k: shift scale of ugjitter
   uint shiftHi;
-  uint clamp;  // gjitter, bjitter: 1 clamps offsets into the square, 0 wraps them on the torus
+  uint flags;  // kSamplerClamp | kSamplerRadial
 };
 
 // Phasor tables of one sample chunk: table[(r·samples + i)·width + f] = exp(−2πi (f + freq0)·u·2⁻³²) for the
@@ -173,6 +199,23 @@ struct MeasurePush {
 };
 
 #ifdef __cplusplus
+// The C++ layout is the GLSL one: a struct of `words` 32-bit scalars whose size is 4·words and whose last member
+// is at 4·(words − 1) has no padding, so every member sits at 4·(its index), as in std430 and push constants. A
+// push-constant block also fits the 128 bytes every Vulkan device provides.
+#define SS_ASSERT_LAYOUT(type, words, last) \
+  static_assert(sizeof(type) == 4 * (words) && offsetof(type, last) == 4 * ((words)-1), #type ": not the GLSL layout")
+#define SS_ASSERT_PUSH(type, words, last) \
+  SS_ASSERT_LAYOUT(type, words, last);    \
+  static_assert(sizeof(type) <= 128, #type ": larger than the guaranteed push-constant range")
+SS_ASSERT_PUSH(SamplerPush, 10, flags);
+SS_ASSERT_PUSH(PhasorPush, 7, realizations);
+SS_ASSERT_PUSH(OuterProductPush, 7, n);
+SS_ASSERT_PUSH(AccumulatePush, 3, realizations);
+SS_ASSERT_PUSH(NufftSpreadPush, 6, scaleBits);
+SS_ASSERT_PUSH(NufftConvertPush, 2, scaleBits);
+SS_ASSERT_PUSH(NufftDeconvolvePush, 4, realizations);
+SS_ASSERT_PUSH(PeakPush, 1, iterations);
+SS_ASSERT_PUSH(MeasurePush, 6, bins);
 }  // namespace stochspec::gpu
 #endif
 #endif

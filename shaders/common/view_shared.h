@@ -6,6 +6,7 @@
 
 #ifdef __cplusplus
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 namespace stochspec::gpu {
 using uint = std::uint32_t;
@@ -135,6 +136,11 @@ SS_ARRAY(uint, kFont, 192) = SS_INIT(uint)
     0x0842109fu, 0x00000001u, 0xa318c631u, 0x00000003u, 0x1518c631u, 0x00000001u, 0xab5ac631u, 0x00000002u,
     0x62a22a31u, 0x00000004u, 0x08422a31u, 0x00000001u, 0xc222221fu, 0x00000007u, 0x08411098u, 0x00000006u,
     0x08421084u, 0x00000001u, 0xc8441083u, 0x00000000u, 0x008a8800u, 0x00000000u, 0x00000000u, 0x00000000u SS_END;
+#endif
+
+#ifdef __cplusplus
+// 32-bit scalars only: size 4·9 with the last member at 4·8 means no padding, every member where GLSL puts it.
+static_assert(sizeof(ViewPush) == 36 && offsetof(ViewPush, textRows) == 32, "ViewPush: not the GLSL layout");
 #endif
 
 #undef SS_CONST

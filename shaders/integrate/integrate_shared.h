@@ -42,6 +42,10 @@ struct IntegratePush {
 };
 
 #ifdef __cplusplus
+SS_ASSERT_PUSH(IntegratePush, 5, stride);
+// std430: the double at 0, then the two words; the array stride is 16 (the double's alignment) in both.
+static_assert(sizeof(IntegrateSum) == 16 && offsetof(IntegrateSum, covered) == 8 && offsetof(IntegrateSum, pad) == 12,
+              "IntegrateSum: not the GLSL layout");
 }  // namespace stochspec::gpu
 #endif
 #endif

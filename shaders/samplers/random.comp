@@ -13,5 +13,6 @@ void main() {
   uint j = gl_GlobalInvocationID.x;
   uint r = gl_GlobalInvocationID.y;
   if (j >= p.n) return;
-  points[r * p.n + j] = randomWords(p.seed, p.realization0 + r, j, 0u).xy;
+  points[r * p.n + j] = p.family == kFamilyRandom ? randomWords(p.seed, p.realization0 + r, j, 0u).xy
+                                                  : uvec2(kUnknownFamilyWord);
 }

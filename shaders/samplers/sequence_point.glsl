@@ -5,18 +5,11 @@
 #ifndef STOCHSPEC_SEQUENCE_POINT_GLSL
 #define STOCHSPEC_SEQUENCE_POINT_GLSL
 
-// Sobol dimensions 1… (Joe & Kuo 2008, new-joe-kuo-6.21201): degree s, polynomial coefficients a and initial
-// direction numbers m_1…m_s of each. Dimension 0 is the van der Corput sequence (bitfieldReverse).
-const uint kSobolDims = 8u;
-const uint kSobolS[kSobolDims] = uint[](0u, 1u, 2u, 3u, 3u, 4u, 4u, 5u);
-const uint kSobolA[kSobolDims] = uint[](0u, 0u, 1u, 1u, 2u, 1u, 4u, 2u);
-const uint kSobolM[kSobolDims][5] = uint[][](uint[](1u, 0u, 0u, 0u, 0u), uint[](1u, 0u, 0u, 0u, 0u),
-                                             uint[](1u, 3u, 0u, 0u, 0u), uint[](1u, 3u, 1u, 0u, 0u),
-                                             uint[](1u, 1u, 1u, 0u, 0u), uint[](1u, 1u, 3u, 3u, 0u),
-                                             uint[](1u, 3u, 5u, 13u, 0u), uint[](1u, 1u, 5u, 5u, 17u));
-const uint kPrimes[kSobolDims] = uint[](2u, 3u, 5u, 7u, 11u, 13u, 17u, 19u);
+// kSequenceDims, the Sobol direction numbers (kSobolS, kSobolA, kSobolM), the Halton bases (kPrimes) and the
+// base-3 digit permutations: generated from samplers/sequence_tables.txt, as the CPU twin's.
+#include "sequence_tables.glsl"
 
-// Point j of Sobol dimension d (d < kSobolDims), unscrambled: the XOR of direction numbers v_k = m_k·2^(32−k)
+// Point j of Sobol dimension d (d < kSequenceDims), unscrambled: the XOR of direction numbers v_k = m_k·2^(32−k)
 // over the set bits of j, m_k from the recurrence m_k = ⊕_{i<s} 2^i a_i m_{k−i} ⊕ 2^s m_{k−s} ⊕ m_{k−s}.
 uint sobol(uint j, uint d) {
   if (d == 0u) return bitfieldReverse(j);
@@ -52,7 +45,11 @@ uint linearScramble(uint x, uint seed) {
   return y ^ randomWords(seed, 8u, kRealizationDraw, 0u).x;
 }
 
-// Owen-scrambled radical inverse of i in base 3, as fixed point floor(x·2³²).
+// Digit `digit` under permutation `choice` of {0, 1, 2} (kBase3Permutations packs p_i at bit 2i).
+uint permute3(uint digit, uint choice) { return (kBase3Permutations[choice] >> (2u * digit)) & 3u; }
+
+// Owen-scrambled radical inverse of i in base 3 with kBase3Digits digits, as fixed point floor(x·2³²): digit d is
+// permuted by one of the six permutations of {0, 1, 2}, chosen by a hash of (seed, d, the digits before it).
 uint halton3(uint i, uint seed) {
   uint rest = i, prefix = 0u, numerator = 0u;
   for (uint d = 0u; d < kBase3Digits; ++d) {
@@ -61,7 +58,7 @@ uint halton3(uint i, uint seed) {
     numerator = numerator * 3u + permute3(digit, pcg4d(uvec4(seed, d, prefix, 3u)).x % 6u);
     prefix = prefix * 3u + digit;
   }
-  return uint((uint64_t(numerator) << 32) / 3486784401ul);  // 3²⁰
+  return uint((uint64_t(numerator) << 32) / uint64_t(kBase3Power));
 }
 
 // A pseudo-random permutation of [0, l) (Kensler 2013, "Correlated Multi-Jittered Sampling"): a hash
@@ -106,18 +103,20 @@ uint scrambleSeed(uvec4 block, uint d) { return d % 2u == 0u ? block.x : block.y
 uint sequenceCoord(SamplerPush p, uint j, uint realization, uint d) {
   uvec4 seeds = randomWords(p.seed, realization, kRealizationDraw, 1u + d / 2u);
   uint seed = scrambleSeed(seeds, d);
-  if (p.family == kSeqSobolOwen) return owenBase2(sobol(j, d), seed);
-  if (p.family == kSeqSobol) return sobol(j + realization * p.n, d);  // successive blocks of the sequence
-  if (p.family == kSeqSobolSkip) return sobol(j + randomWords(p.seed, realization, kRealizationDraw, 1u).x, d);
-  if (p.family == kSeqSobolShift) return sobol(j, d) ^ seed;
-  if (p.family == kSeqSobolLinear) return linearScramble(sobol(j, d), seed);
-  if (p.family == kSeqHalton) return haltonCoord(j, d, seed);
-  if (p.family == kSeqHammersley)
+  if (p.family == kFamilySobolOwen) return owenBase2(sobol(j, d), seed);
+  if (p.family == kFamilySobol) return sobol(j + realization * p.n, d);  // successive blocks of the sequence
+  if (p.family == kFamilySobolSkip) return sobol(j + randomWords(p.seed, realization, kRealizationDraw, 1u).x, d);
+  if (p.family == kFamilySobolShift) return sobol(j, d) ^ seed;
+  if (p.family == kFamilySobolLinear) return linearScramble(sobol(j, d), seed);
+  if (p.family == kFamilyHalton) return haltonCoord(j, d, seed);
+  if (p.family == kFamilyHammersley)
     return d == 0u ? owenBase2(uint((uint64_t(j) << 32) / uint64_t(p.n)), seed) : haltonCoord(j, d - 1u, seed);
-  // kSeqLhs: stratum π_d(j) jittered, π_0 the identity, π_d for d ≥ 1 drawn per realization.
-  uint t = randomWords(p.seed, realization, j, d / 4u)[d % 4u];
-  uint stratum = d == 0u ? j : permute(j, p.n, d % 2u == 1u ? seeds.z : seeds.w);
-  return inStratum(stratum, t, p.n);
+  if (p.family == kFamilyLhs) {  // stratum π_d(j) jittered, π_0 the identity, π_d for d ≥ 1 drawn per realization
+    uint t = randomWords(p.seed, realization, j, d / 4u)[d % 4u];
+    uint stratum = d == 0u ? j : permute(j, p.n, d % 2u == 1u ? seeds.z : seeds.w);
+    return inStratum(stratum, t, p.n);
+  }
+  return kUnknownFamilyWord;
 }
 
 #endif

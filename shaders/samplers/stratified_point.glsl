@@ -43,29 +43,30 @@ dvec2 discOffset(uint seed, uint realization, uint j, double s) {
 
 uvec2 stratifiedPoint(SamplerPush p, uint j, uint realization) {
   uvec2 cell = uvec2(j % p.k, j / p.k);
-  if (p.family == kStratGrid) return uvec2(centre(cell.x, p.k), centre(cell.y, p.k));
-  if (p.family == kStratUJitter) {
+  uint clampToSquare = p.flags & kSamplerClamp;
+  if (p.family == kFamilyGrid) return uvec2(centre(cell.x, p.k), centre(cell.y, p.k));
+  if (p.family == kFamilyUJitter) {
     uvec2 t = randomWords(p.seed, realization, kRealizationDraw, 0u).xy;
     return uvec2(inStratum(cell.x, t.x, p.k), inStratum(cell.y, t.y, p.k));
   }
-  if (p.family == kStratJitter) {
+  if (p.family == kFamilyJitter) {
     uvec2 t = randomWords(p.seed, realization, j, 0u).xy;
     return uvec2(inStratum(cell.x, t.x, p.k), inStratum(cell.y, t.y, p.k));
   }
-  if (p.family == kStratGJitter) {
+  if (p.family == kFamilyGJitter) {
     dvec2 g = gaussianPair64(randomWords(p.seed, realization, j, 0u).xy);
     precise dvec2 d = g * unpackScale(p.jitterLo, p.jitterHi);
-    return uvec2(offsetAdd(centre(cell.x, p.k), d.x, p.clamp), offsetAdd(centre(cell.y, p.k), d.y, p.clamp));
+    return uvec2(offsetAdd(centre(cell.x, p.k), d.x, clampToSquare), offsetAdd(centre(cell.y, p.k), d.y, clampToSquare));
   }
-  if (p.family == kStratBJitter) {
-    dvec2 d = boxOffset(randomWords(p.seed, realization, j, 0u).xy, unpackScale(p.jitterLo, p.jitterHi));
-    return uvec2(offsetAdd(centre(cell.x, p.k), d.x, p.clamp), offsetAdd(centre(cell.y, p.k), d.y, p.clamp));
-  }
-  if (p.family == kStratBDisc) {
+  if (p.family == kFamilyBJitter && (p.flags & kSamplerRadial) != 0u) {
     dvec2 d = discOffset(p.seed, realization, j, unpackScale(p.jitterLo, p.jitterHi));
     return uvec2(wrapAdd(centre(cell.x, p.k), d.x), wrapAdd(centre(cell.y, p.k), d.y));
   }
-  if (p.family == kStratUGJitter) {
+  if (p.family == kFamilyBJitter) {
+    dvec2 d = boxOffset(randomWords(p.seed, realization, j, 0u).xy, unpackScale(p.jitterLo, p.jitterHi));
+    return uvec2(offsetAdd(centre(cell.x, p.k), d.x, clampToSquare), offsetAdd(centre(cell.y, p.k), d.y, clampToSquare));
+  }
+  if (p.family == kFamilyUGJitter) {
     uvec2 t = randomWords(p.seed, realization, kRealizationDraw, 0u).xy;
     double shift = unpackScale(p.shiftLo, p.shiftHi) * 2.3283064365386963e-10LF;  // β/k per unit of t·2⁻³²
     dvec2 g = gaussianPair64(randomWords(p.seed, realization, j, 0u).xy);
@@ -73,14 +74,16 @@ uvec2 stratifiedPoint(SamplerPush p, uint j, uint realization) {
     precise dvec2 d = dvec2(t) * shift + g * scale;
     return uvec2(wrapAdd(centre(cell.x, p.k), d.x), wrapAdd(centre(cell.y, p.k), d.y));
   }
-  // kStratRotGrid: rotate the cell centres about (½, ½), then shift, all on the torus.
-  uvec4 t = randomWords(p.seed, realization, kRealizationDraw, 0u);
-  dvec2 cs = cosSinTurns64(t.z);
-  // The fixed-point cell centre relative to (½, ½), exact in fp64 (no division).
-  double a = double(int(centre(cell.x, p.k) - 0x80000000u)) * 2.3283064365386963e-10LF;
-  double b = double(int(centre(cell.y, p.k) - 0x80000000u)) * 2.3283064365386963e-10LF;
-  precise dvec2 d = dvec2(cs.x * a - cs.y * b, cs.y * a + cs.x * b);
-  return uvec2(wrapAdd(t.x + 0x80000000u, d.x), wrapAdd(t.y + 0x80000000u, d.y));
+  if (p.family == kFamilyRotGrid) {  // rotate the cell centres about (½, ½), then shift, all on the torus
+    uvec4 t = randomWords(p.seed, realization, kRealizationDraw, 0u);
+    dvec2 cs = cosSinTurns64(t.z);
+    // The fixed-point cell centre relative to (½, ½), exact in fp64 (no division).
+    double a = double(int(centre(cell.x, p.k) - 0x80000000u)) * 2.3283064365386963e-10LF;
+    double b = double(int(centre(cell.y, p.k) - 0x80000000u)) * 2.3283064365386963e-10LF;
+    precise dvec2 d = dvec2(cs.x * a - cs.y * b, cs.y * a + cs.x * b);
+    return uvec2(wrapAdd(t.x + 0x80000000u, d.x), wrapAdd(t.y + 0x80000000u, d.y));
+  }
+  return uvec2(kUnknownFamilyWord);
 }
 
 #endif
