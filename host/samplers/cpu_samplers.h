@@ -19,7 +19,8 @@ double samplerShiftScale(const SamplerRun& run);
 // Bit i of x moved to bit 31 − i (GLSL bitfieldReverse): the base-2 radical inverse in fixed point.
 std::uint32_t reverseBits(std::uint32_t x);
 
-// Dimensions the index-based strategies provide per point (sequenceCoord's `d` < kSequenceDims).
+// Dimensions the index-based strategies provide per point (sequenceCoord's `d` < kSequenceDims): as many as
+// shaders/samplers/sequence_tables.txt has (checked where cpu_samplers.cpp reads the tables).
 inline constexpr int kSequenceDims = 8;
 
 // Strata per axis and offset scales of a grid-based strategy. For a 2D set of n = k² points (gridScales): k,
