@@ -1,5 +1,5 @@
 // CPU twins of the sampler shaders, written from the definitions: the same counter-based random words give
-// the same points (bit for bit, except gjitter whose Gaussian is fp64 here and fp32 on the GPU).
+// the same points, bit for bit (tests/test_samplers_gpu.cpp).
 #pragma once
 
 #include <array>
@@ -19,7 +19,8 @@ double samplerShiftScale(const SamplerRun& run);
 // Bit i of x moved to bit 31 − i (GLSL bitfieldReverse): the base-2 radical inverse in fixed point.
 std::uint32_t reverseBits(std::uint32_t x);
 
-// Dimensions the index-based strategies provide per point (sequenceCoord's `d` < kSequenceDims).
+// Dimensions the index-based strategies provide per point (sequenceCoord's `d` < kSequenceDims): as many as
+// shaders/samplers/sequence_tables.txt has (checked where cpu_samplers.cpp reads the tables).
 inline constexpr int kSequenceDims = 8;
 
 // Strata per axis and offset scales of a grid-based strategy. For a 2D set of n = k² points (gridScales): k,
