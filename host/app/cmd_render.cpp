@@ -32,20 +32,6 @@
 #include "vk/embedded_shaders.h"
 
 namespace stochspec {
-namespace {
-
-namespace fs = std::filesystem;
-
-constexpr const char* kReferenceStrategy = "sobol.owen";     // unbiased, and the lowest variance per sample here
-constexpr std::uint32_t kReferenceSeedOffset = 0x9e3779b9u;  // the reference's noise is independent of the render's
-
-struct RenderRequest {
-  std::string strategy = "jitter";
-  int spp = 16;
-  std::map<std::string, std::string> domainStrategies;
-  std::map<Effect, bool> forced;
-  std::uint32_t seed = 1;
-};
 
 RenderSetup makeSetup(const Scene& scene, const RenderRequest& r) {
   checked(kSppBound, r.spp);
@@ -56,6 +42,13 @@ RenderSetup makeSetup(const Scene& scene, const RenderRequest& r) {
   setup.spp = r.spp;
   return setup;
 }
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kReferenceStrategy = "sobol.owen";     // unbiased, and the lowest variance per sample here
+constexpr std::uint32_t kReferenceSeedOffset = 0x9e3779b9u;  // the reference's noise is independent of the render's
 
 double meanSquaredError(const Image& a, const Image& b) {
   double sum = 0;

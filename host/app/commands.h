@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,6 +14,7 @@
 #include "io/points_file.h"
 #include "io/spectrum_files.h"
 #include "measures/measures.h"
+#include "render/effects.h"
 #include "samplers/sampler_key.h"
 #include "shard/shard.h"
 #include "spectrum/check.h"
@@ -58,6 +60,16 @@ int runIntegrationFile(const GlobalOptions& global, const FileOptions& options);
 int runSheetFile(const GlobalOptions& global, const FileOptions& options);
 // A scene rendered with the render verb's defaults (random sampling, 16 spp, a 1024 spp reference).
 int runSceneFile(const GlobalOptions& global, const FileOptions& options);
+// What `render SCENE` takes from its flags (-s, --spp, --domain, --effect, --seed), and the setup it renders:
+// makeSetup checks spp and the domains' strategies (Error(Exit::usage)) before any device work.
+struct RenderRequest {
+  std::string strategy = "jitter";
+  int spp = 16;
+  std::map<std::string, std::string> domainStrategies;
+  std::map<Effect, bool> forced;
+  std::uint32_t seed = 1;
+};
+RenderSetup makeSetup(const Scene& scene, const RenderRequest& request);
 Command addViewCommand(CLI::App& app, const GlobalOptions& global);
 
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn

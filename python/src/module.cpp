@@ -1,6 +1,10 @@
 // stochspec._stochspec: the suite's device pipelines for Python (docs/python.md). Everything here calls the functions
 // the CLI verbs call (`points`, `spectrum`, `analyze`), with the same validation and the same statistics; this file
 // only converts arrays and exceptions. python/stochspec/__init__.py wraps the results into Spectrum objects.
+#include <Iex.h>
+#include <ImfChannelList.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -14,11 +18,20 @@
 #include "common/error.h"
 #include "common/limits.h"
 #include "common/scope_exit.h"
+#include "integrate/convergence.h"
+#include "integrate/gpu_integrate.h"
+#include "integrate/integrands.h"
+#include "integrate/integrate_experiment.h"
 #include "io/experiment.h"
+#include "io/file_kind.h"
+#include "io/image_files.h"
 #include "io/manifest.h"
 #include "io/points_file.h"
 #include "io/spectrum_files.h"
+#include "io/toml_fields.h"
 #include "measures/measures.h"
+#include "render/gpu_render.h"
+#include "render/sheet.h"
 #include "samplers/gpu_samplers.h"
 #include "shard/state_file.h"
 #include "spectrum/check.h"
@@ -284,10 +297,23 @@ py::dict spectrumOfPoints(const py::handle& array, long long k, const std::strin
   return d;
 }
 
-// <stem>.exr as written (float32 values, widened).
-py::dict loadExr(const std::string& path) {
-  const SpectrumStats s = readSpectrumExr(path);
-  return statsDict(s, RingBinning::centred, {});
+py::array_t<float> imageArray(const Image& img) {
+  py::array_t<float> a({py::ssize_t(img.height), py::ssize_t(img.width), py::ssize_t(3)});
+  std::memcpy(a.mutable_data(), img.rgb.data(), img.rgb.size() * sizeof(float));
+  return a;
+}
+
+// <stem>.exr as written: a render's R, G, B (float32, (H, W, 3)) or a spectrum's channels (float32, widened).
+py::object loadExr(const std::string& path) {
+  bool rgb = false;
+  try {
+    const Imf::InputFile in(path.c_str());
+    rgb = in.header().channels().findChannel("R") != nullptr;
+  } catch (const Iex::BaseExc& e) {
+    throw Error(Exit::input, "cannot read " + path + ": " + e.what());
+  }
+  if (rgb) return imageArray(readImageExr(path));
+  return statsDict(readSpectrumExr(path), RingBinning::centred, {});
 }
 
 // A shard, checkpoint or run state (docs/shards.md): the fp64 statistics of its realizations, finalized as merge
@@ -313,6 +339,7 @@ py::dict measuresOfPoints(const py::handle& array, const std::string& which, lon
   MeasureOptions options;
   options.measures = parseMeasures(which);
   options.bins = int(checked({"the bins", 1, int(gpu::kMeasureMaxBins)}, bins, "bins"));
+  options.progress = [](double) { checkSignals(0, 0); };
   validateMeasureOptions(options, set.n);
   MeasuresResult r;
   {
@@ -335,6 +362,111 @@ py::dict measuresOfPoints(const py::handle& array, const std::string& which, lon
     d["min_distance"] = vector(r.minDistance);
     d["relative_radius"] = vector(r.relativeRadius);
   }
+  return d;
+}
+
+// `stochspec integrate -s KEY --integrand I -n N -m M --instances C --seed S`: the estimates of Integrator (or of
+// its CPU twin on the device's points, `twin`), validated as the integrate loader validates a file, and the
+// summary its CSV row holds.
+py::dict integrate(const std::string& key, const std::string& integrand, long long n, long long m, long long instances,
+                   long long seed, bool twin, const std::string& device) {
+  IntegrateExperiment c;
+  c.name = "integrate";
+  c.strategies = {key};
+  c.integrands = {parseIntegrandFamily(integrand)};
+  c.ns = {int(checked(kPointsBound, n, "n"))};
+  c.m = int(checked(kVarianceRealizationsBound, m, "m"));
+  c.instances = int(checked(kInstancesBound, instances, "instances"));
+  c.seed = std::uint32_t(checked(kSeedBound, seed, "seed"));
+  validateIntegrateExperiment(c);
+  if (twin) checkPointsInMemory("the twin's points", n, instances * m);
+  const SamplerRun run = validatedRun(key, c.ns[0], c.seed);
+  std::vector<Integrand> functions;
+  for (int i = 0; i < c.instances; ++i)
+    functions.push_back(makeIntegrand(c.integrands[0], c.seed, std::uint32_t(i), c.params));
+  std::vector<double> estimates, references;
+  for (const Integrand& f : functions) references.push_back(f.reference);
+  nlohmann::json manifest;
+  {
+    py::gil_scoped_release release;
+    onDevice(device, [&](vk::Context& ctx) {
+      double gpuMs = 0;
+      if (twin) {
+        estimates = estimateOnCpu(samplePoints(ctx, run, c.instances * c.m), 0, c.m, functions);
+      } else {
+        Integrator integrator(ctx);
+        estimates = std::move(integrator.estimate(run, c.m, {functions})[0]);
+        gpuMs = integrator.gpuMs();
+      }
+      manifest = provenanceJson(
+          &ctx.info, {{"sampler", samplerJson(run)},
+                      {"config",
+                       {{"integrand", integrandName(c.integrands[0])},
+                        {"n", c.ns[0]},
+                        {"realizations_per_instance", c.m},
+                        {"instances", c.instances},
+                        {"seed", c.seed},
+                        {"zone_k", c.params.zoneK},
+                        {"estimator", twin ? "CPU twin (fp64) on the device's points" : "device (evaluate.comp)"}}},
+                      {"timings", {{"device_submissions_ms", gpuMs}}}});
+      manifest["command"] = "python: stochspec.integrate";
+      return 0;
+    });
+  }
+  const EstimateSummary e = summarizeEstimates(estimates, c.m, references);
+  py::dict summary;
+  summary["rel_error"] = e.relError;
+  summary["rel_error_se"] = e.relErrorSe;
+  summary["rel_variance"] = e.relVariance;
+  summary["rel_variance_log_se"] = e.relVarianceLogSe;
+  summary["mean_error"] = e.meanError;
+  summary["mean_error_se"] = e.meanErrorSe;
+  py::array_t<double> grid({py::ssize_t(c.instances), py::ssize_t(c.m)});
+  std::memcpy(grid.mutable_data(), estimates.data(), estimates.size() * sizeof(double));
+  py::dict d;
+  d["key"] = run.spec.key;
+  d["integrand"] = integrandName(c.integrands[0]);
+  d["n"] = c.ns[0];
+  d["seed"] = c.seed;
+  d["estimates"] = grid;
+  d["references"] = vector(references);
+  d["summary"] = summary;
+  d["manifest"] = manifest.dump();
+  return d;
+}
+
+// `stochspec render SCENE -s KEY --spp S --seed X [--domain NAME=KEY]… [--effect NAME=on|off]…`: the image the
+// CLI writes to <stem>.exr (float32, (H, W, 3)), and its check against the CPU twin on 8×8 pixels.
+py::dict render(const std::string& file, const std::string& key, long long spp, long long seed,
+                const std::map<std::string, std::string>& domains, const std::map<std::string, bool>& effects,
+                const std::string& device) {
+  const toml::table root = parseExperimentFile(file, "scene");
+  requireVerb(file, root, "render");
+  if (isSheet(root))
+    throw Error(Exit::usage, file + " is a render sheet; stochspec.render takes a scene (its [sheet] names one)");
+  const Scene scene = loadScene(file);
+  RenderRequest request;
+  request.strategy = key;
+  request.spp = int(checked(kSppBound, spp, "spp"));
+  request.seed = std::uint32_t(checked(kSeedBound, seed, "seed"));
+  request.domainStrategies = domains;
+  for (const auto& [name, on] : effects) request.forced[parseEffect(name)] = on;
+  const RenderSetup setup = makeSetup(scene, request);
+  GpuRender out;
+  TwinComparison check;
+  {
+    py::gil_scoped_release release;
+    onDevice(device, [&](vk::Context& ctx) {
+      out = renderOnGpu(ctx, setup);
+      check = compareWithTwin(setup, out.image, 8);
+      return 0;
+    });
+  }
+  py::dict d;
+  d["image"] = imageArray(out.image);
+  d["check"] = py::dict(py::arg("pixels") = check.pixels, py::arg("edge_flips") = check.flips,
+                        py::arg("mismatches") = check.mismatches, py::arg("max_abs_diff") = check.maxDiff,
+                        py::arg("passed") = check.passed());
   return d;
 }
 
@@ -383,6 +515,10 @@ PYBIND11_MODULE(_stochspec, m) {
         py::arg("rings"), py::arg("batch"), py::arg("wrap"), py::arg("device"));
   m.def("measures_of_points", &measuresOfPoints, py::arg("points"), py::arg("measures"), py::arg("bins"),
         py::arg("wrap"), py::arg("device"));
+  m.def("integrate", &integrate, py::arg("key"), py::arg("integrand"), py::arg("n"), py::arg("m"), py::arg("instances"),
+        py::arg("seed"), py::arg("twin"), py::arg("device"));
+  m.def("render", &render, py::arg("scene"), py::arg("key"), py::arg("spp"), py::arg("seed"), py::arg("domains"),
+        py::arg("effects"), py::arg("device"));
   m.def("load_exr", &loadExr, py::arg("path"));
   m.def("load_state", &loadState, py::arg("path"), py::arg("rings"));
 }

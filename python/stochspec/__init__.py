@@ -19,12 +19,15 @@ import numpy as np
 from . import _stochspec
 from ._stochspec import DeviceError
 
-__all__ = ["DeviceError", "Spectrum", "devices", "points", "spectrum", "load", "pcf", "discrepancy", "min_distance",
-           "discrepancy_kinds", "precisions", "__version__"]
+__all__ = ["DeviceError", "Spectrum", "Integration", "devices", "points", "spectrum", "integrate", "render", "load",
+           "pcf", "discrepancy", "min_distance", "discrepancy_kinds", "integrands", "effects", "precisions",
+           "__version__"]
 
 __version__ = _stochspec.version
 precisions = tuple(_stochspec.precisions)
 DEFAULT_PRECISION = "exact32-acc64"
+integrands = ("I", "II", "III", "zoneplate", "trig", "gauss")
+effects = ("antialiasing", "defocus", "soft-shadows", "motion-blur")
 
 
 @dataclass
@@ -109,10 +112,80 @@ def spectrum(points_or_key, *, n: int | None = None, m: int | None = None, k: in
     return _checked(_spectrum(d))
 
 
-def load(path: str | os.PathLike, *, rings: str = "centred") -> Spectrum:
+@dataclass
+class Integration:
+    """Secondary estimates of ``instances`` random instances of an integrand (``stochspec integrate``).
+
+    estimates[i, r] is (1/N) sum_j f_i(x_j) on realization i*m + r of the sampler; references[i] the analytic
+    integral of instance i. summary holds the CLI's CSV columns for this (key, integrand, n): rel_error,
+    rel_error_se, rel_variance, rel_variance_log_se, mean_error, mean_error_se (docs/integration.md).
+    """
+
+    key: str
+    integrand: str
+    n: int
+    seed: int
+    estimates: np.ndarray
+    references: np.ndarray
+    summary: dict
+    manifest: dict = field(default_factory=dict)
+
+    @property
+    def mean(self) -> np.ndarray:
+        """Per instance: the mean of its m estimates."""
+        return self.estimates.mean(axis=1)
+
+    @property
+    def bias(self) -> np.ndarray:
+        """Per instance: mean estimate minus the analytic integral."""
+        return self.mean - self.references
+
+    @property
+    def variance(self) -> np.ndarray:
+        """Per instance: the unbiased variance of its m estimates."""
+        return self.estimates.var(axis=1, ddof=1)
+
+
+def integrate(key: str, integrand: str = "I", n: int = 256, m: int = 50, *, instances: int = 10, seed: int = 1,
+              twin: bool = False, device: str = "") -> Integration:
+    """``stochspec integrate -s KEY --integrand I -n N -m M --instances C --seed S``: the secondary estimates of
+    sampler ``key`` on ``instances`` instances of ``integrand`` (one of ``integrands``), m realizations each,
+    validated as the CLI validates them. ``twin=True`` evaluates the same points (from the device's sampler) on
+    the CPU twin in fp64 instead."""
+    d = _stochspec.integrate(key, integrand, _int(n, "n"), _int(m, "m"), _int(instances, "instances"),
+                             _int(seed, "seed"), bool(twin), device)
+    d["manifest"] = json.loads(d["manifest"])
+    return Integration(**d)
+
+
+def render(scene: str | os.PathLike, key: str = "jitter", spp: int = 16, *, seed: int = 1,
+           domains: dict | None = None, effects: dict | None = None, device: str = "") -> np.ndarray:
+    """``stochspec render SCENE -s KEY --spp S --seed X --no-reference``: the image of a scene file
+    (experiments/scenes/*.toml) as float32 (height, width, 3), the values the CLI writes to its EXR. ``domains``
+    maps a domain (pixel, lens, light, time) to its sampler key (``--domain``), ``effects`` an effect name to
+    True or False (``--effect NAME=on|off``). A RuntimeWarning says when the image disagreed with the CPU twin
+    (the CLI then exits with 6)."""
+    scene = os.fspath(scene)
+    if not os.path.exists(scene):
+        raise FileNotFoundError(2, "No such file or directory", scene)
+    domains = {} if domains is None else dict(domains)
+    effects = {} if effects is None else dict(effects)
+    for name, on in effects.items():
+        if not isinstance(on, bool):
+            raise TypeError(f"effects[{name!r}]: expected True or False, got {on!r}")
+    d = _stochspec.render(scene, key, _int(spp, "spp"), _int(seed, "seed"), domains, effects, device)
+    check = d["check"]
+    if not check["passed"]:
+        warnings.warn(f"stochspec: the render disagreed with its CPU twin ({check['mismatches']} of "
+                      f"{check['pixels']} pixels, {check['edge_flips']} edge flips)", RuntimeWarning, stacklevel=2)
+    return d["image"]
+
+
+def load(path: str | os.PathLike, *, rings: str = "centred") -> Spectrum | np.ndarray:
     """Reads what the suite writes into a Spectrum: ``<stem>.exr`` (float32 values), ``<stem>.radial.csv`` or
     ``<stem>.json``, each with whichever of the other two lie beside it, or a shard, checkpoint or run state file
-    (``.state``: the fp64 statistics of its realizations, radial rings recomputed)."""
+    (``.state``: the fp64 statistics of its realizations, radial rings recomputed). A render's ``<stem>.exr`` (or
+    its ``.json``) gives its image as ``render`` returns it: float32, (height, width, 3)."""
     path = os.fspath(path)
     if path.endswith((".state", ".exr", ".radial.csv", ".json")) and not os.path.exists(path):
         raise FileNotFoundError(2, "No such file or directory", path)
@@ -126,7 +199,10 @@ def load(path: str | os.PathLike, *, rings: str = "centred") -> Spectrum:
         raise ValueError(f"{path}: not a stochspec output (expected .exr, .radial.csv, .json or .state)")
     s = None
     if os.path.exists(stem + ".exr"):
-        s = _spectrum(_stochspec.load_exr(stem + ".exr"))
+        exr = _stochspec.load_exr(stem + ".exr")
+        if isinstance(exr, np.ndarray):  # a render's image
+            return exr
+        s = _spectrum(exr)
         s.radial = {}
     radial, rings_line = {}, None
     if os.path.exists(stem + ".radial.csv"):

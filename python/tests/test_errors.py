@@ -131,3 +131,15 @@ def test_sigint_ends_a_run_with_keyboard_interrupt(tmp_path):
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=30)
     assert p.returncode != 0 and err.rstrip().endswith("KeyboardInterrupt"), err
+
+
+def test_ctrl_c_interrupts_the_measures_between_submissions():
+    # 1000 realizations of 2048 points, one submission each: minutes of pairs on lavapipe; "Ctrl-C" after 0.5 s.
+    pts = np.random.default_rng(3).random((1000, 2048, 2))
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        stochspec.min_distance(pts)
+    assert time.monotonic() - start < 10
+    assert stochspec.min_distance(pts[0, :16]).shape == (1,)

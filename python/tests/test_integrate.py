@@ -1,0 +1,75 @@
+"""stochspec.integrate: the summary `stochspec integrate` writes (%.17g, so exactly) for the same settings, the CPU
+twin on the device's points, and the CLI's validation with its messages."""
+
+import numpy as np
+import pytest
+
+import stochspec
+from test_errors import cli_message
+
+COLUMNS = ["rel_error", "rel_error_se", "rel_variance", "rel_variance_log_se", "mean_error", "mean_error_se"]
+
+
+def read_integrate_csv(path):
+    """Rows of integrate.csv keyed by (strategy, testcase, n), the values as float64."""
+    lines = [line for line in path.read_text().splitlines() if line and not line.startswith("#")]
+    header = lines[0].split(",")
+    rows = {}
+    for line in lines[1:]:
+        values = dict(zip(header, line.split(",")))
+        rows[values["strategy"], values["testcase"], int(values["n"])] = {c: float(values[c]) for c in COLUMNS}
+    return rows
+
+
+# Grid-based, random, Gaussian jitter, a scrambled sequence and host-side Poisson; triangles, zone plate, trig.
+@pytest.mark.parametrize("integrand,keys", [("I", ["jitter", "random", "sobol.owen"]),
+                                            ("zoneplate", ["gjitter:0.25", "poisson"]),
+                                            ("trig", ["halton", "jitter"])])
+def test_summary_equals_the_cli_and_estimates_the_twin(cli, tmp_path, integrand, keys):
+    n, m, instances, seed = 64, 6, 3, 7
+    cli("integrate", "-s", ",".join(keys), "--integrand", integrand, "-n", n, "-m", m, "--instances", instances,
+        "--seed", seed, "--out", tmp_path)
+    written = read_integrate_csv(tmp_path / "integrate.csv")
+    for key in keys:
+        r = stochspec.integrate(key, integrand, n, m, instances=instances, seed=seed)
+        assert r.estimates.shape == (instances, m) and r.estimates.dtype == np.float64
+        assert r.summary == written[key, integrand, n], key
+        twin = stochspec.integrate(key, integrand, n, m, instances=instances, seed=seed, twin=True)
+        # The sums differ only in order and in the device's cos/sin/exp (tests/test_integrate_gpu.cpp).
+        np.testing.assert_allclose(r.estimates, twin.estimates, rtol=0, atol=1e-13, err_msg=key)
+        np.testing.assert_array_equal(r.references, twin.references)
+        np.testing.assert_allclose(r.bias, r.mean - r.references, rtol=0, atol=0)
+        assert r.manifest["config"]["integrand"] == integrand and r.manifest["sampler"]["n"] == n
+
+
+def test_summary_is_of_the_estimates_instance_by_instance():
+    # Row i of estimates is instance i (realizations i*m ... i*m + m - 1): the summary's definitions
+    # (host/integrate/convergence.h) recomputed from the array.
+    r = stochspec.integrate("random", "gauss", 32, 5, instances=4, seed=3)
+    mean = r.estimates.mean(axis=1)
+    assert r.summary["rel_error"] == pytest.approx(np.mean(mean / r.references - 1), rel=1e-12)
+    assert r.summary["rel_variance"] == pytest.approx(np.mean(r.variance / mean**2), rel=1e-12)
+    assert r.summary["mean_error"] == pytest.approx(np.mean(r.estimates - r.references[:, None]), abs=1e-15)
+    assert len(set(r.references)) == 4  # independent instances
+
+
+def test_bad_values_raise_with_the_cli_message(cli):
+    with pytest.raises(ValueError) as e:
+        stochspec.integrate("jitter", "I", 15, 4)
+    assert str(e.value) == cli_message(cli, "integrate", "-s", "jitter", "-n", 15, "-m", 4)
+    with pytest.raises(ValueError) as e:
+        stochspec.integrate("jitter", "IV", 16, 4)
+    assert str(e.value) == cli_message(cli, "integrate", "-s", "jitter", "--integrand", "IV", "-n", 16)
+    with pytest.raises(ValueError) as e:
+        stochspec.integrate("nosuchsampler", "I", 16, 4)
+    assert str(e.value) == cli_message(cli, "integrate", "-s", "nosuchsampler", "-n", 16)
+    with pytest.raises(ValueError, match=r"^m must be in \[2, "):
+        stochspec.integrate("random", "I", 16, 1)  # a variance needs two
+    with pytest.raises(ValueError, match=r"^instances must be in \[1, "):
+        stochspec.integrate("random", "I", 16, 4, instances=0)
+    with pytest.raises(ValueError, match="instances × M"):
+        stochspec.integrate("random", "I", 16, 2**24, instances=2)
+    with pytest.raises(ValueError, match="seed"):
+        stochspec.integrate("random", "I", 16, 4, seed=-1)
+    with pytest.raises(TypeError):
+        stochspec.integrate("random", "I", 16.0, 4)
