@@ -181,69 +181,92 @@ def render(scene: str | os.PathLike, key: str = "jitter", spp: int = 16, *, seed
     return d["image"]
 
 
-def load(path: str | os.PathLike, *, rings: str = "centred") -> Spectrum | np.ndarray:
-    """Reads what the suite writes into a Spectrum: ``<stem>.exr`` (float32 values), ``<stem>.radial.csv`` or
-    ``<stem>.json``, each with whichever of the other two lie beside it, or a shard, checkpoint or run state file
-    (``.state``: the fp64 statistics of its realizations, radial rings recomputed). A render's ``<stem>.exr`` (or
-    its ``.json``) gives its image as ``render`` returns it: float32, (height, width, 3)."""
+def load(path: str | os.PathLike, *, rings: str = "centred") -> Spectrum | np.ndarray | dict:
+    """Reads what the suite writes.
+
+    A spectrum's ``<stem>.exr`` (float32 values), ``<stem>.radial.csv`` or ``<stem>.json``, each with whichever
+    of the other two lie beside it, or a shard, checkpoint or run state file (``.state``: the fp64 statistics of
+    its realizations, radial rings recomputed): a Spectrum. A render's ``<stem>.exr`` (or its ``.json``): its
+    image as ``render`` returns it, float32 (height, width, 3). Any other CSV the suite writes (``measure``'s
+    ``.pcf.csv``, ``.discrepancy.csv``, ``.mindist.csv``; ``integrate``'s estimates and convergence tables): a
+    dict of its columns. Any other manifest (``<stem>.measures.json``, an integration's ``<name>.json``): a dict
+    with the manifest under ``manifest`` and the columns of each CSV it lists under the output's name."""
     path = os.fspath(path)
-    if path.endswith((".state", ".exr", ".radial.csv", ".json")) and not os.path.exists(path):
+    if path.endswith((".state", ".exr", ".csv", ".json")) and not os.path.exists(path):
         raise FileNotFoundError(2, "No such file or directory", path)
     if path.endswith(".state"):
         return _spectrum(_stochspec.load_state(path, rings))
+    if path.endswith(".csv") and not path.endswith(".radial.csv"):
+        return _read_csv(path)[0]
     for suffix in (".radial.csv", ".exr", ".json"):
         if path.endswith(suffix):
             stem = path[: -len(suffix)]
             break
     else:
-        raise ValueError(f"{path}: not a stochspec output (expected .exr, .radial.csv, .json or .state)")
+        raise ValueError(f"{path}: not a stochspec output (expected .exr, .csv, .json or .state)")
+    manifest = {}
+    if os.path.exists(stem + ".json"):
+        with open(stem + ".json", encoding="utf-8") as f:
+            manifest = json.load(f)
+    config = manifest.get("config", {})
+    if path.endswith(".json") and "k" not in config and "scene" not in manifest:
+        out = {"manifest": manifest}
+        folder = os.path.dirname(path)
+        for name, output in manifest.get("outputs", {}).items():
+            if isinstance(output, str) and output.endswith(".csv"):
+                out[name] = _read_csv(os.path.join(folder, output))[0]
+        return out
     s = None
     if os.path.exists(stem + ".exr"):
         exr = _stochspec.load_exr(stem + ".exr")
         if isinstance(exr, np.ndarray):  # a render's image
             return exr
         s = _spectrum(exr)
-        s.radial = {}
-    radial, rings_line = {}, None
+    radial, comments = {}, []
     if os.path.exists(stem + ".radial.csv"):
-        radial, rings_line = _read_radial_csv(stem + ".radial.csv")
-    manifest = {}
-    if os.path.exists(stem + ".json"):
-        with open(stem + ".json", encoding="utf-8") as f:
-            manifest = json.load(f)
-    config = manifest.get("config", {})
+        radial, comments = _read_csv(stem + ".radial.csv")
     if s is None:
         origin = manifest.get("sampler", manifest.get("input", {}))
         s = Spectrum(k=config.get("k", 0), n=origin.get("n", 0), realizations=config.get("realizations", 0))
     s.radial = radial
     s.manifest = manifest
-    s.rings = config.get("rings", rings_line or "centred")
+    written = [("psa" if "(PSA's rings)" in c else "centred") for c in comments if c.startswith("# rings: ")]
+    s.rings = config.get("rings", written[0] if written else "centred")
     return s
 
 
-def _read_radial_csv(path: str) -> tuple[dict, str | None]:
-    rings = None
+# Columns of the suite's CSVs that hold integers; text columns (strategy, testcase, verdict, …) stay str.
+_INTEGER_COLUMNS = {"radius", "count", "pairs", "realization", "n", "n_min", "n_max", "instances"}
+
+
+def _read_csv(path: str) -> tuple[dict, list[str]]:
+    """A CSV as the suite writes it ('#' comment lines, a header, rows): its columns as arrays (int64 for the
+    integer columns, float64 where every value is a number, empty ones NaN, else str) and its comment lines."""
     with open(path, encoding="utf-8") as f:
         lines = [line for line in f]
-    body = []
-    for line in lines:
-        if line.startswith("#"):
-            if line.startswith("# rings: "):
-                rings = "psa" if "(PSA's rings)" in line else "centred"
-        elif line.strip():
-            body.append(line)
+    comments = [line.rstrip("\n") for line in lines if line.startswith("#")]
+    body = [line for line in lines if not line.startswith("#") and line.strip()]
     if not body:
         raise OSError(f"{path}: no header line")
     rows = list(csv.reader(body))
     header, data = rows[0], rows[1:]
+    for number, row in enumerate(data):
+        if len(row) != len(header):
+            raise OSError(f"{path}: row {number + 1} has {len(row)} fields, the header {len(header)}")
     out = {}
     for i, name in enumerate(header):
         values = [r[i] for r in data]
-        if name in ("radius", "count"):
-            out[name] = np.array([int(v) for v in values], dtype=np.int64)
-        else:
-            out[name] = np.array([float(v) for v in values], dtype=np.float64)
-    return out, rings
+        try:
+            if name in _INTEGER_COLUMNS:
+                out[name] = np.array([int(v) for v in values], dtype=np.int64)
+                continue
+        except ValueError as e:
+            raise OSError(f"{path}: column {name}: {e}") from None
+        try:
+            out[name] = np.array([float(v) if v else np.nan for v in values], dtype=np.float64)
+        except ValueError:
+            out[name] = np.array(values, dtype=str)
+    return out, comments
 
 
 discrepancy_kinds = ("l2star", "centered", "wraparound", "symmetric", "generalized")

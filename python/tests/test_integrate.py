@@ -10,15 +10,10 @@ from test_errors import cli_message
 COLUMNS = ["rel_error", "rel_error_se", "rel_variance", "rel_variance_log_se", "mean_error", "mean_error_se"]
 
 
-def read_integrate_csv(path):
-    """Rows of integrate.csv keyed by (strategy, testcase, n), the values as float64."""
-    lines = [line for line in path.read_text().splitlines() if line and not line.startswith("#")]
-    header = lines[0].split(",")
-    rows = {}
-    for line in lines[1:]:
-        values = dict(zip(header, line.split(",")))
-        rows[values["strategy"], values["testcase"], int(values["n"])] = {c: float(values[c]) for c in COLUMNS}
-    return rows
+def csv_rows(columns):
+    """integrate.csv's columns (stochspec.load) as rows keyed by (strategy, testcase, n)."""
+    return {(s, t, int(n)): {c: columns[c][i] for c in COLUMNS}
+            for i, (s, t, n) in enumerate(zip(columns["strategy"], columns["testcase"], columns["n"]))}
 
 
 # Grid-based, random, Gaussian jitter, a scrambled sequence and host-side Poisson; triangles, zone plate, trig.
@@ -29,7 +24,10 @@ def test_summary_equals_the_cli_and_estimates_the_twin(cli, tmp_path, integrand,
     n, m, instances, seed = 64, 6, 3, 7
     cli("integrate", "-s", ",".join(keys), "--integrand", integrand, "-n", n, "-m", m, "--instances", instances,
         "--seed", seed, "--out", tmp_path)
-    written = read_integrate_csv(tmp_path / "integrate.csv")
+    outputs = stochspec.load(tmp_path / "integrate.json")
+    assert outputs["manifest"]["config"]["strategies"] == keys
+    written = csv_rows(outputs["estimates_csv"])
+    assert written == csv_rows(stochspec.load(tmp_path / "integrate.csv"))
     for key in keys:
         r = stochspec.integrate(key, integrand, n, m, instances=instances, seed=seed)
         assert r.estimates.shape == (instances, m) and r.estimates.dtype == np.float64

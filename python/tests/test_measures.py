@@ -9,27 +9,23 @@ import pytest
 import stochspec
 
 
-def read_csv(path):
-    """Columns of a stochspec CSV ('#' comments, then a header) as float64 arrays."""
-    lines = [line for line in path.read_text().splitlines() if line and not line.startswith("#")]
-    header = lines[0].split(",")
-    rows = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
-    return {name: rows[:, i] for i, name in enumerate(header)}
-
-
 @pytest.mark.parametrize("key,n,m", [("jitter", 64, 3), ("random", 50, 2), ("poisson", 40, 2)])
 def test_measures_match_the_cli(cli, tmp_path, key, n, m):
     cli("measure", "-s", key, "-n", n, "-m", m, "--seed", 5, "--bins", 16, "--out", tmp_path, "--stem", "x")
     pts = stochspec.points(key, n, m, seed=5)
     r, g = stochspec.pcf(pts, bins=16)
-    written = read_csv(tmp_path / "x.pcf.csv")
+    written = stochspec.load(tmp_path / "x.pcf.csv")
     np.testing.assert_array_equal(r, written["r"])
     np.testing.assert_array_equal(g, written["g"])
-    written = read_csv(tmp_path / "x.discrepancy.csv")
+    # Counts of pairs at d < 1/2, summed over realizations: integers, at most every pair.
+    assert written["pairs"].dtype == np.int64 and 0 < written["pairs"].sum() <= m * n * (n - 1) // 2
+    written = stochspec.load(tmp_path / "x.discrepancy.csv")
+    np.testing.assert_array_equal(written["realization"], np.arange(m))
     for kind in stochspec.discrepancy_kinds:
         np.testing.assert_array_equal(stochspec.discrepancy(pts, kind), written[kind], err_msg=kind)
-    written = read_csv(tmp_path / "x.mindist.csv")
-    np.testing.assert_array_equal(stochspec.min_distance(pts), written["min_distance"])
+    written = stochspec.load(tmp_path / "x.measures.json")
+    assert written["manifest"]["config"]["n"] == n
+    np.testing.assert_array_equal(stochspec.min_distance(pts), written["mindist_csv"]["min_distance"])
 
 
 def test_closed_forms_of_small_sets():
