@@ -1,6 +1,7 @@
 // stochspec._stochspec: the suite's device pipelines for Python (docs/python.md). Everything here calls the functions
-// the CLI verbs call (`points`, `spectrum`, `analyze`), with the same validation and the same statistics; this file
-// only converts arrays and exceptions. python/stochspec/__init__.py wraps the results into Spectrum objects.
+// the CLI verbs call (`points`, `spectrum`, `analyze`, `measure`, `integrate`, `render`), with the same validation
+// and the same numbers; this file only converts arrays and exceptions. python/stochspec/__init__.py wraps the
+// results into Spectrum and Integration objects.
 #include <Iex.h>
 #include <ImfChannelList.h>
 #include <ImfHeader.h>
@@ -421,14 +422,14 @@ py::dict integrate(const std::string& key, const std::string& integrand, long lo
   summary["rel_variance_log_se"] = e.relVarianceLogSe;
   summary["mean_error"] = e.meanError;
   summary["mean_error_se"] = e.meanErrorSe;
-  py::array_t<double> grid({py::ssize_t(c.instances), py::ssize_t(c.m)});
-  std::memcpy(grid.mutable_data(), estimates.data(), estimates.size() * sizeof(double));
+  py::array_t<double> table({py::ssize_t(c.instances), py::ssize_t(c.m)});
+  std::memcpy(table.mutable_data(), estimates.data(), estimates.size() * sizeof(double));
   py::dict d;
   d["key"] = run.spec.key;
   d["integrand"] = integrandName(c.integrands[0]);
   d["n"] = c.ns[0];
   d["seed"] = c.seed;
-  d["estimates"] = grid;
+  d["estimates"] = table;
   d["references"] = vector(references);
   d["summary"] = summary;
   d["manifest"] = manifest.dump();
