@@ -2,6 +2,8 @@
 // inside a tile, a workgroup and a dispatch, and blockings that split the rows and columns differently.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "gpu_fixture.h"
 #include "measures/measures.h"
 #include "samplers/gpu_samplers.h"
@@ -44,13 +46,20 @@ TEST_F(Measures, BlockingDoesNotChangeTheResult) {
   options.bins = 512;  // the largest histogram
   const MeasuresResult whole = computeMeasures(*ctx_, points, options);
   expectSameAsTwin(points, whole, options);
-  for (auto [rows, cols] : {std::pair{100, 256}, std::pair{64, 512}, std::pair{1000, 256}}) {
-    options.blockRows = rows, options.cols = cols;
+  // The last two cut every block into several submissions (one dispatch each, or a few): the row state carries
+  // across them and the histogram is read and cleared after each, as above N ≈ 23 000 with the default 2²⁸ pairs.
+  for (auto [rows, cols, pairs] : {std::tuple{100, 256, 0}, std::tuple{64, 512, 0}, std::tuple{1000, 256, 0},
+                                   std::tuple{0, 256, 1}, std::tuple{700, 256, 300000}}) {
+    options.blockRows = rows, options.cols = cols, options.submissionPairs = pairs;
+    int submissions = 0;
     double last = 0;
-    options.progress = [&](double done) { last = done; };
+    options.progress = [&](double done) { last = done, ++submissions; };
     const MeasuresResult blocked = computeMeasures(*ctx_, points, options);
-    EXPECT_EQ(blocked.sums, whole.sums) << rows << " rows, " << cols << " columns";
+    EXPECT_EQ(blocked.sums, whole.sums) << rows << " rows, " << cols << " columns, " << pairs << " pairs";
     EXPECT_DOUBLE_EQ(last, 1.0);
+    if (pairs > 0) {
+      EXPECT_GE(submissions, 4) << rows << " rows, " << pairs << " pairs";
+    }
   }
 }
 

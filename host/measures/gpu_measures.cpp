@@ -55,6 +55,8 @@ MeasuresResult computeMeasures(vk::Context& ctx, const PointSet& points, const M
   std::uint64_t blockRows = std::min<std::uint64_t>({n, limit / (8 * kinds), kMaxBlockRows});
   if (options.blockRows > 0) blockRows = std::min<std::uint64_t>(blockRows, std::uint64_t(options.blockRows));
   const std::uint32_t cols = options.cols > 0 ? std::uint32_t(options.cols) : gpu::kMeasureCols;
+  const std::uint64_t submissionPairs = std::min<std::uint64_t>(
+      options.submissionPairs > 0 ? std::uint64_t(options.submissionPairs) : ~0ull, kPairsPerSubmission);
   const std::uint32_t bins = std::uint32_t(options.bins);
 
   vk::Program program{};
@@ -102,7 +104,7 @@ MeasuresResult computeMeasures(vk::Context& ctx, const PointSet& points, const M
       while (j0 < n) {
         std::uint64_t pairs = 0;
         std::vector<gpu::MeasurePush> batch;
-        for (; j0 < n && (batch.empty() || pairs < kPairsPerSubmission); j0 += std::min(cols, n - j0)) {
+        for (; j0 < n && (batch.empty() || pairs < submissionPairs); j0 += std::min(cols, n - j0)) {
           // Rows i < j0 + cols only: the others have no column j > i in this dispatch.
           const auto live = std::uint32_t(std::min<std::uint64_t>(rows, std::uint64_t(j0) + cols - i0));
           batch.push_back({n, i0, live, j0, cols, bins});

@@ -142,8 +142,9 @@ void validateMeasureOptions(const MeasureOptions& options, int n) {
   if (n < 1) throw Error(Exit::usage, "the measures need at least one point");
   if (n < 2 && (options.measures & (kPcfMeasure | kMinDistanceMeasure)))
     throw Error(Exit::usage, "--measures: pcf and mindist need N >= 2 (a pair of points); N = 1 has only discrepancy");
-  if (options.blockRows < 0 || options.cols < 0 || options.cols % int(gpu::kMeasureTile) != 0)
-    throw Error(Exit::internal, "measures: blockRows ≥ 0, cols a multiple of kMeasureTile");
+  if (options.blockRows < 0 || options.cols < 0 || options.cols % int(gpu::kMeasureTile) != 0 ||
+      options.submissionPairs < 0)
+    throw Error(Exit::internal, "measures: blockRows ≥ 0, cols a multiple of kMeasureTile, submissionPairs ≥ 0");
 }
 
 std::vector<std::uint64_t> pcfEdges(int bins) {

@@ -45,10 +45,12 @@ struct MeasureOptions {
   unsigned measures = kAllMeasures;
   int bins = 100;  // pair-correlation bins of width Δr = 1/(2·bins) over r ∈ [0, ½), in [1, kMeasureMaxBins]
   std::function<void(double done)> progress;  // fraction of all pairs done, after each submission
-  // Rows per block and columns per dispatch (0: as the device limits allow; tests make them small to exercise
-  // the blocking). Results do not depend on them.
+  // Rows per block, columns per dispatch and pairs per submission (0: as the device limits allow; tests make them
+  // small to exercise the blocking, and a block's row state carried across submissions). Results do not depend
+  // on them.
   int blockRows = 0;
   int cols = 0;
+  long long submissionPairs = 0;
 };
 
 // Throws Error(Exit::usage) for bad options or a point count the measures do not take (N < 2 for pcf and
