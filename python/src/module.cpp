@@ -508,6 +508,11 @@ PYBIND11_MODULE(_stochspec, m) {
   std::vector<std::string> precisions;
   for (Precision p : kPrecisions) precisions.emplace_back(precisionName(p));
   m.attr("precisions") = precisions;
+  std::vector<std::string> integrands, effects;
+  for (int f = 0; f <= int(IntegrandFamily::gauss); ++f) integrands.push_back(integrandName(IntegrandFamily(f)));
+  for (int e = 0; e < kEffects; ++e) effects.emplace_back(effectName(Effect(e)));
+  m.attr("integrands") = integrands;
+  m.attr("effects") = effects;
   m.def("devices", &devices);
   m.def("points", &points, py::arg("key"), py::arg("n"), py::arg("m"), py::arg("seed"), py::arg("device"));
   m.def("spectrum_of_sampler", &spectrumOfSampler, py::arg("key"), py::arg("n"), py::arg("m"), py::arg("k"),

@@ -26,8 +26,8 @@ __all__ = ["DeviceError", "Spectrum", "Integration", "devices", "points", "spect
 __version__ = _stochspec.version
 precisions = tuple(_stochspec.precisions)
 DEFAULT_PRECISION = "exact32-acc64"
-integrands = ("I", "II", "III", "zoneplate", "trig", "gauss")
-effects = ("antialiasing", "defocus", "soft-shadows", "motion-blur")
+integrands = tuple(_stochspec.integrands)
+effects = tuple(_stochspec.effects)
 
 
 @dataclass

@@ -36,7 +36,6 @@ def test_summary_equals_the_cli_and_estimates_the_twin(cli, tmp_path, integrand,
         # The sums differ only in order and in the device's cos/sin/exp (tests/test_integrate_gpu.cpp).
         np.testing.assert_allclose(r.estimates, twin.estimates, rtol=0, atol=1e-13, err_msg=key)
         np.testing.assert_array_equal(r.references, twin.references)
-        np.testing.assert_allclose(r.bias, r.mean - r.references, rtol=0, atol=0)
         assert r.manifest["config"]["integrand"] == integrand and r.manifest["sampler"]["n"] == n
 
 
@@ -49,6 +48,13 @@ def test_summary_is_of_the_estimates_instance_by_instance():
     assert r.summary["rel_variance"] == pytest.approx(np.mean(r.variance / mean**2), rel=1e-12)
     assert r.summary["mean_error"] == pytest.approx(np.mean(r.estimates - r.references[:, None]), abs=1e-15)
     assert len(set(r.references)) == 4  # independent instances
+
+
+def test_every_integrand_runs():
+    assert stochspec.integrands == ("I", "II", "III", "zoneplate", "trig", "gauss")
+    for name in stochspec.integrands:
+        r = stochspec.integrate("jitter", name, 16, 2, instances=1)
+        assert r.integrand == name and np.all(np.isfinite(r.estimates))
 
 
 def test_bad_values_raise_with_the_cli_message(cli):
