@@ -46,6 +46,10 @@ struct Statistic {
   const char* name;   // in the PNG's name
   const char* label;  // what the HUD says it is
 };
+// What a frame that accumulates aims at: 40 ms leaves one realization's overrun of room under the 50 ms the window
+// promises (docs/view.md).
+constexpr double kFrameSeconds = 0.040;
+
 constexpr Statistic kStatistics[] = {{"periodogram", "PERIODOGRAM N<|S|^2>"},
                                      {"amplitude", "AMPLITUDE |<S>|"},
                                      {"variance", "VARIANCE N V(S)"},
@@ -174,8 +178,8 @@ struct Viewer {
   int file = 0;
   double perRealization = 0;  // seconds, smoothed over the slices
   double rate = 0, sigma = 0.25, frameMs = 0;
-  // What a frame costs besides accumulation (readback, draw, present), smoothed: frames that only redraw the
-  // HUD, and those that read the state back or redraw the whole window.
+  // What a frame costs after accumulation (draw, present), smoothed: frames that only redraw the HUD, and those
+  // that redraw the whole window or read the state back.
   double drawSeconds = 0, heavySeconds = 0;
   std::string status;
   std::vector<ScriptLine> script;
@@ -308,23 +312,24 @@ struct Viewer {
     return dirty && !worker.busy() && (!accumulating() || Clock::now() - uploaded > std::chrono::milliseconds(250));
   }
 
-  // Adds the next slice of realizations, sized so that the frame, with its readback or drawing, stays near 40 ms.
-  // A frame that only redraws the HUD adds at least one; one that reads back or redraws everything adds none when
-  // one does not fit.
-  void accumulate() {
-    if (!accumulating()) return;
-    const double budget = 0.04 - (heavy ? heavySeconds : drawSeconds);
-    int want = perRealization > 0 ? std::min(int(budget / perRealization), acc->batch()) : 1;
-    if (!heavy) want = std::max(want, 1);
-    if (o.target > 0) want = std::min(want, o.target - acc->done());
-    if (want <= 0) return;
-    const auto start = Clock::now();
-    const int added = acc->add(want);
-    const double seconds = std::chrono::duration<double>(Clock::now() - start).count() / added;
-    rate = rate == 0 ? 1 / seconds : 0.8 * rate + 0.2 / seconds;
-    // Up at once, down slowly: on a shared machine one fast slice does not make the next one too long.
-    perRealization = std::max(seconds, 0.7 * perRealization + 0.3 * seconds);
-    dirty = true;
+  // Adds realizations one submission each while the frame's own clock leaves room for one more and for the rest of
+  // the frame (drawing and present, smoothed), so that a slow realization costs only its own overrun, not that of
+  // a whole slice sized in advance. A frame that only redraws the HUD adds at least one; one that reads back or
+  // redraws everything adds none when none fits.
+  void accumulate(Clock::time_point frameStart) {
+    const double rest = heavy ? heavySeconds : drawSeconds;
+    for (int added = 0; accumulating(); ++added) {
+      const double elapsed = std::chrono::duration<double>(Clock::now() - frameStart).count();
+      const bool fits = perRealization > 0 ? elapsed + perRealization + rest <= kFrameSeconds : added == 0;
+      if (!fits && (added > 0 || heavy)) return;
+      const auto start = Clock::now();
+      acc->add(1);
+      const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      rate = rate == 0 ? 1 / seconds : 0.8 * rate + 0.2 / seconds;
+      // Up at once, down slowly: on a shared machine one fast realization does not make the next frame too long.
+      perRealization = std::max(seconds, 0.7 * perRealization + 0.3 * seconds);
+      dirty = true;
+    }
   }
 
   // Hands what the image shows to the worker: the state read back (the device's part), or the file's statistics,
@@ -560,12 +565,11 @@ struct Viewer {
       playScript();
       const bool running = accumulating();
       prepare();
-      const auto prepared = Clock::now();
-      accumulate();
+      accumulate(now);
       const auto drawn = Clock::now();
       saved = false;
       const bool presented = frame();
-      const double seconds = std::chrono::duration<double>(Clock::now() - drawn + (prepared - now)).count();
+      const double seconds = std::chrono::duration<double>(Clock::now() - drawn).count();
       // A save's frame (the CPU check, the files) is not what the window costs per frame.
       if (!saved) {
         double& cost = heavy ? heavySeconds : drawSeconds;
