@@ -143,6 +143,7 @@ add_library(stochspec_core STATIC
   host/integrate/hypotheses.cpp
   host/integrate/predict.cpp
   host/integrate/integrate_experiment.cpp
+  host/integrate/integrate_report.cpp
   host/render/geometry.cpp
   host/render/effects.cpp
   host/render/cpu_render.cpp

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <utility>
 
 #include "gpu_fixture.h"
 #include "integrate/convergence.h"
@@ -73,6 +75,33 @@ TEST_F(IntegrateGpu, LargeNMatchesCpuTwin) {
   const PointSet points = samplePoints(*ctx_, run, 2);
   const std::vector<double> cpu = estimateOnCpu(points, 0, 2, instances(IntegrandFamily::linear, 1, 1));
   for (int r = 0; r < 2; ++r) EXPECT_NEAR(gpu[0][std::size_t(r)], cpu[std::size_t(r)], 1e-13);
+}
+
+// A range of realizations (a shard's) is bitwise that range of the whole run, across instances and batch starts,
+// and its CPU twin numbers the realizations from the range's first.
+TEST_F(IntegrateGpu, ARangeIsBitwiseThatPartOfTheWholeRun) {
+  const int m = 5, count = 3;
+  const SamplerRun run = makeRun("gjitter:0.25", 64, 7);
+  std::vector<std::vector<Integrand>> all;
+  for (IntegrandFamily f : kFamilies) all.push_back(instances(f, 4, count));
+  const auto whole = integrator_->estimate(run, m, all);
+  const PointSet points = samplePoints(*ctx_, run, m * count);
+  for (const auto& [first, size] : std::vector<std::pair<int, int>>{{0, 15}, {3, 9}, {7, 1}, {14, 1}, {4, 0}}) {
+    SCOPED_TRACE("[" + std::to_string(first) + ", +" + std::to_string(size) + ")");
+    const auto part = integrator_->estimate(run, m, all, first, size);
+    PointSet slice;
+    slice.n = points.n;
+    slice.realizations = size;
+    slice.xy.assign(points.xy.begin() + 2 * first * points.n, points.xy.begin() + 2 * (first + size) * points.n);
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      ASSERT_EQ(part[k].size(), std::size_t(size));
+      EXPECT_EQ(std::memcmp(part[k].data(), whole[k].data() + first, std::size_t(size) * sizeof(double)), 0)
+          << integrandName(all[k][0].family);
+      const std::vector<double> cpu = estimateOnCpu(slice, first, m, all[k]);
+      for (std::size_t r = 0; r < cpu.size(); ++r)
+        EXPECT_NEAR(part[k][r], cpu[r], 1e-13) << integrandName(all[k][0].family) << " r " << first + int(r);
+    }
+  }
 }
 
 // Hard case 17: unbiased strategies have mean error within ±4 standard errors of 0.

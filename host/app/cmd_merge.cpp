@@ -1,4 +1,5 @@
-// stochspec merge: shard state files → the outputs one run writes (docs/shards.md). No device is needed.
+// stochspec merge: shard state files (spectrum, run, analyze, integrate) → the outputs one run writes
+// (docs/shards.md). No device is needed.
 #include <cstdio>
 #include <map>
 
@@ -31,12 +32,21 @@ Command addMergeCommand(CLI::App& app, const GlobalOptions&) {
   return [=] {
     const std::vector<std::filesystem::path> paths(files->begin(), files->end());
     const std::vector<MergedRun> runs = mergeShards(paths);  // everything read and checked before anything is written
+    for (const MergedRun& merged : runs)
+      if (*keepState && merged.payload == kEstimates)
+        throw Error(Exit::usage, "--keep-state: " + merged.manifest["stem"].get<std::string>() +
+                                     " is an integration, whose shards' estimates are its whole state already");
     ensureWritableDir(*out);
+    std::vector<std::function<void()>> integrationPlots;
     bool passed = true;
     // Per experiment (`run` shards): what its shards say of it, and its runs' experiment.json entries by stem.
     std::map<std::string, nlohmann::json> experiments;
     std::map<std::string, std::map<std::string, nlohmann::json>> experimentRuns;
     for (const MergedRun& merged : runs) {
+      if (merged.payload == kEstimates) {
+        if (auto plot = writeMergedIntegration(merged, *out, *noPlot, *plotScript)) integrationPlots.push_back(plot);
+        continue;
+      }
       const nlohmann::json& m = merged.manifest;
       const nlohmann::json& config = m["config"];
       SpectrumOptions options;
@@ -119,6 +129,7 @@ Command addMergeCommand(CLI::App& app, const GlobalOptions&) {
       if (!*noPlot && (!plotScript->empty() || !ex["plot"]["script"].is_null())) plotted.push_back(ex);
     }
     if (!passed) return int(Exit::checkFailed);
+    for (const auto& plot : integrationPlots) plot();
     for (const nlohmann::json& ex : plotted)  // after every data file, as a run plots
       plotExperiment(plotScript->empty() ? suitePlotScript(ex["plot"]["script"]) : std::filesystem::path(*plotScript),
                      ex["plot"]["title"], ex["name"], *out);

@@ -8,7 +8,6 @@
 #include "io/experiment.h"
 #include "io/file_kind.h"
 #include "io/manifest.h"
-#include "io/suite_data.h"
 #include "io/toml_fields.h"
 #include "measures/measure_files.h"
 #include "samplers/gpu_samplers.h"
@@ -18,13 +17,12 @@ namespace stochspec {
 nlohmann::json experimentJson(const Experiment& ex) {
   nlohmann::json stems = nlohmann::json::array();
   for (const ExperimentRun& r : ex.runs) stems.push_back(r.stem);
-  // Only a suite script, by name: merging a state file someone sent must not run a script it names.
-  const std::string name = ex.plotScript.stem().string();
-  const bool suite = !ex.plotScript.empty() && ex.plotScript == suiteDataDir() / "experiments" / (name + ".py");
-  return {{"name", ex.name},
-          {"description", ex.description},
-          {"stems", stems},
-          {"plot", {{"script", suite ? nlohmann::json(name) : nlohmann::json(nullptr)}, {"title", ex.plotTitle}}}};
+  const std::string name = suitePlotScriptName(ex.plotScript);
+  return {
+      {"name", ex.name},
+      {"description", ex.description},
+      {"stems", stems},
+      {"plot", {{"script", name.empty() ? nlohmann::json(nullptr) : nlohmann::json(name)}, {"title", ex.plotTitle}}}};
 }
 
 nlohmann::json experimentRunJson(const std::string& label, const std::string& key, const std::string& stem,

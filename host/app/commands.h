@@ -14,6 +14,7 @@
 #include "io/spectrum_files.h"
 #include "measures/measures.h"
 #include "samplers/sampler_key.h"
+#include "shard/merge.h"
 #include "shard/shard.h"
 #include "spectrum/check.h"
 #include "spectrum/gpu_spectrum.h"
@@ -55,6 +56,10 @@ struct FileOptions {
 };
 int runTheoryFile(const GlobalOptions& global, const FileOptions& options);
 int runIntegrationFile(const GlobalOptions& global, const FileOptions& options);
+// `merge` of integrate shards (estimates): writes what the unsharded run writes into `outDir`; returns its plot (the
+// suite script the shards name, or `plotScript`; none with `noPlot`), to run after every data file, or {}.
+std::function<void()> writeMergedIntegration(const MergedRun& merged, const std::filesystem::path& outDir, bool noPlot,
+                                             const std::string& plotScript);
 int runSheetFile(const GlobalOptions& global, const FileOptions& options);
 // A scene rendered with the render verb's defaults (random sampling, 16 spp, a 1024 spp reference).
 int runSceneFile(const GlobalOptions& global, const FileOptions& options);

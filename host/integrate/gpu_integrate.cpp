@@ -49,15 +49,21 @@ Integrator::~Integrator() {
 }
 
 std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int m,
-                                                      const std::vector<std::vector<Integrand>>& integrands) {
+                                                      const std::vector<std::vector<Integrand>>& integrands, int first,
+                                                      int count) {
   if (integrands.empty()) return {};
   checkIntegrationSize(static_cast<long long>(integrands[0].size()), m);
   const auto instances = int(integrands[0].size());
-  const int total = instances * m;  // ≤ 2^24 after the check
+  const int all = instances * m;  // ≤ 2^24 after the check
+  if (count < 0) count = all - first;
+  if (first < 0 || first > all || count > all - first)
+    throw Error(Exit::internal, "estimate: realizations [" + std::to_string(first) + ", +" + std::to_string(count) +
+                                    ") outside [0, " + std::to_string(all) + ")");
+  const int end = first + count;
   const std::uint64_t limit = std::min<std::uint64_t>(ctx_.properties.limits.maxStorageBufferRange, 1ull << 26);
   const std::uint64_t bytes = 8 * std::uint64_t(run.n);
   const auto batch = int(std::min<std::uint64_t>(
-      {limit / bytes, ctx_.properties.limits.maxComputeWorkGroupCount[0], std::uint64_t(total)}));
+      {limit / bytes, ctx_.properties.limits.maxComputeWorkGroupCount[0], std::uint64_t(std::max(count, 1))}));
   if (batch == 0)
     throw Error(Exit::usage,
                 "N = " + std::to_string(run.n) + " needs a larger buffer than the device's storage-buffer range");
@@ -82,7 +88,8 @@ std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int
     Job& j = jobs[k];
     j.params = vk::createBuffer(ctx_, flat.size() * sizeof(double), vk::Memory::host);
     std::memcpy(j.params.mapped, flat.data(), flat.size() * sizeof(double));
-    j.sums = vk::createBuffer(ctx_, std::uint64_t(total) * sizeof(gpu::IntegrateSum), vk::Memory::host);
+    // evaluate.comp writes sums[global realization]: the buffer spans [0, end), no more than a whole run's.
+    j.sums = vk::createBuffer(ctx_, std::uint64_t(std::max(end, 1)) * sizeof(gpu::IntegrateSum), vk::Memory::host);
     j.push.n = std::uint32_t(run.n);
     j.push.perInstance = std::uint32_t(m);
     j.push.family = shaderFamily(integrands[k][0].family);
@@ -90,14 +97,14 @@ std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int
   }
 
   const auto start = std::chrono::steady_clock::now();
-  for (int done = 0; done < total; done += batch) {
-    const int count = std::min(batch, total - done);
+  for (int done = first; done < end; done += batch) {
+    const int size = std::min(batch, end - done);
     vk::submitAndWait(ctx_, [&](VkCommandBuffer cmd) {
-      recordSampler(ctx_, sampler_, cmd, run, std::uint32_t(done), count, points);
+      recordSampler(ctx_, sampler_, cmd, run, std::uint32_t(done), size, points);
       vk::computeBarrier(cmd);
       for (Job& j : jobs) {
         j.push.realization0 = std::uint32_t(done);
-        vk::dispatch(ctx_, cmd, evaluate_, {&points, &j.params, &j.sums}, &j.push, std::uint32_t(count));
+        vk::dispatch(ctx_, cmd, evaluate_, {&points, &j.params, &j.sums}, &j.push, std::uint32_t(size));
       }
       vk::computeBarrier(cmd);
     });
@@ -108,13 +115,13 @@ std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int
   for (std::size_t k = 0; k < jobs.size(); ++k) {
     const auto* sums = static_cast<const gpu::IntegrateSum*>(jobs[k].sums.mapped);
     const bool triangles = hasTriangles(integrands[k][0].family);
-    out[k].resize(std::size_t(total));
-    for (int r = 0; r < total; ++r) {
+    out[k].resize(std::size_t(count));
+    for (int r = first; r < end; ++r) {
       if (triangles && sums[r].covered != std::uint32_t(run.n))
         throw Error(Exit::checkFailed, "point location: realization " + std::to_string(r) + " covered " +
                                            std::to_string(sums[r].covered) + " of " + std::to_string(run.n) +
                                            " points once");
-      out[k][std::size_t(r)] = sums[r].sum / run.n;
+      out[k][std::size_t(r - first)] = sums[r].sum / run.n;
     }
   }
   return out;

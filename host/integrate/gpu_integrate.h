@@ -19,12 +19,15 @@ class Integrator {
   Integrator(const Integrator&) = delete;
   Integrator& operator=(const Integrator&) = delete;
 
-  // estimates[k][r]: the secondary estimate (1/N) Σ f(x_j) of integrands[k][r / m] on realization r of `run`,
-  // for r < instances·m (every integrands[k] has the same number of instances). The points are generated once
-  // per batch and shared by all integrands. Throws Error(Exit::checkFailed) if point location in triangles
-  // missed or double-counted a point, Error(Exit::usage) for sizes checkIntegrationSize rejects.
+  // estimates[k][i]: the secondary estimate (1/N) Σ f(x_j) of integrands[k][r / m] on realization r = first + i
+  // of `run`, for the `count` realizations from `first` (a shard's range, docs/shards.md) inside [0, instances·m)
+  // (every integrands[k] has the same number of instances); count < 0: to the end. A realization's estimate does
+  // not depend on the range or batch it is computed in. The points are generated once per batch and shared by all
+  // integrands. Throws Error(Exit::checkFailed) if point location in triangles missed or double-counted a point,
+  // Error(Exit::usage) for sizes checkIntegrationSize rejects.
   std::vector<std::vector<double>> estimate(const SamplerRun& run, int m,
-                                            const std::vector<std::vector<Integrand>>& integrands);
+                                            const std::vector<std::vector<Integrand>>& integrands, int first = 0,
+                                            int count = -1);
 
   double gpuMs() const { return gpuMs_; }  // wall time spent in submissions, summed
 

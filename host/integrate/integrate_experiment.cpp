@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <utility>
 
 #include "common/error.h"
 #include "common/limits.h"
+#include "integrate/hypotheses.h"
 #include "io/experiment.h"
 #include "io/toml_fields.h"
 
@@ -65,6 +67,68 @@ std::vector<Hypothesis> loadHypotheses(const toml::table& root, const TomlFields
     x.instances = h.has("instances") ? int(h.integer("instances", 1, kInstancesBound)) : 0;
     x.weighted = h.boolean("weighted", true);
     out.push_back(x);
+  }
+  return out;
+}
+
+[[noreturn]] void badField(const std::string& field, const std::string& why) {
+  throw Error(Exit::input, "config." + field + ": " + why);
+}
+
+const nlohmann::json& field(const nlohmann::json& j, const std::string& name) {
+  if (!j.is_object() || !j.contains(name)) badField(name, "missing");
+  return j[name];
+}
+
+long long integerField(const nlohmann::json& j, const std::string& name, long long lo, long long hi) {
+  const nlohmann::json& v = field(j, name);
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
+    badField(name, "not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v.get<long long>();
+}
+
+std::string textField(const nlohmann::json& j, const std::string& name) {
+  const nlohmann::json& v = field(j, name);
+  if (!v.is_string()) badField(name, "not a string");
+  return v.get<std::string>();
+}
+
+bool booleanField(const nlohmann::json& j, const std::string& name) {
+  const nlohmann::json& v = field(j, name);
+  if (!v.is_boolean()) badField(name, "not true or false");
+  return v.get<bool>();
+}
+
+const nlohmann::json& arrayField(const nlohmann::json& j, const std::string& name) {
+  const nlohmann::json& v = field(j, name);
+  if (!v.is_array()) badField(name, "not a list");
+  return v;
+}
+
+std::vector<std::string> texts(const nlohmann::json& j, const std::string& name) {
+  std::vector<std::string> out;
+  for (const nlohmann::json& v : arrayField(j, name)) {
+    if (!v.is_string()) badField(name, "not a list of strings");
+    out.push_back(v.get<std::string>());
+  }
+  return out;
+}
+
+std::vector<int> counts(const nlohmann::json& j, const std::string& name) {
+  std::vector<int> out;
+  for (const nlohmann::json& v : arrayField(j, name)) {
+    if (!v.is_number_integer() || v.get<long long>() < kPointsBound.lo || v.get<long long>() > kPointsBound.hi)
+      badField(name, "not a list of point counts");
+    out.push_back(int(v.get<long long>()));
+  }
+  return out;
+}
+
+std::vector<double> numbers(const nlohmann::json& j, const std::string& name) {
+  std::vector<double> out;
+  for (const nlohmann::json& v : arrayField(j, name)) {
+    if (!v.is_number() || !std::isfinite(v.get<double>())) badField(name, "not a list of numbers");
+    out.push_back(v.get<double>());
   }
   return out;
 }
@@ -163,6 +227,115 @@ IntegrateExperiment loadIntegrateExperiment(const std::filesystem::path& path) {
        : c.kind == "hypotheses" && f.has("hypothesis") ? "hypothesis"
                                                        : "strategies",
        [&] { validateIntegrateExperiment(c); });
+  return c;
+}
+
+std::string fig10Key(double beta, double sigma) {
+  return canonicalKey(parseSamplerKey("ugjitter:" + keyNumber(beta) + "," + keyNumber(sigma)));
+}
+
+std::string hypothesisKey(const Hypothesis& h, const std::string& strategy) {
+  return canonicalKey(parseSamplerKey(variantKey(h, strategy)));
+}
+
+std::vector<EstimateKey> estimateKeys(const IntegrateExperiment& c) {
+  std::vector<EstimateKey> keys;
+  std::set<EstimateKey> seen;
+  auto add = [&](const std::string& key, int n) {
+    if (seen.insert({key, n}).second) keys.emplace_back(key, n);
+  };
+  if (c.kind == "fig10") {
+    for (double beta : c.betas)
+      for (double sigma : c.sigmas) add(fig10Key(beta, sigma), c.ns.at(0));
+    add(c.referenceStrategy, c.ns.at(0));
+    return keys;
+  }
+  for (const std::string& s : c.strategies)
+    for (int n : c.ns) add(s, n);
+  if (c.kind == "hypotheses")
+    for (const Hypothesis& h : c.hypotheses)
+      for (const std::string& s : h.strategies.empty() ? c.strategies : h.strategies)
+        for (int n : h.ns.empty() ? c.ns : h.ns) add(hypothesisKey(h, s), n);
+  return keys;
+}
+
+nlohmann::json integrateConfigJson(const IntegrateExperiment& c) {
+  std::vector<std::string> integrands;
+  for (IntegrandFamily f : c.integrands) integrands.push_back(integrandName(f));
+  nlohmann::json hypotheses = nlohmann::json::array();
+  for (const Hypothesis& h : c.hypotheses)
+    hypotheses.push_back({{"name", h.name},
+                          {"about", h.about},
+                          {"strategies", h.strategies},
+                          {"sampler", h.sampler},
+                          {"modifier", h.modifier},
+                          {"n", h.ns},
+                          {"instances", h.instances},
+                          {"weighted", h.weighted}});
+  const std::string script = suitePlotScriptName(c.plotScript);
+  return {{"name", c.name},
+          {"kind", c.kind},
+          {"description", c.description},
+          {"strategies", c.strategies},
+          {"integrands", integrands},
+          {"n", c.ns},
+          {"realizations_per_instance", c.m},
+          {"instances", c.instances},
+          {"seed", c.seed},
+          {"zone_k", c.params.zoneK},
+          {"slopes", c.slopes},
+          {"predict", c.predict},
+          {"betas", c.betas},
+          {"sigmas", c.sigmas},
+          {"reference", c.referenceStrategy},
+          {"hypotheses", hypotheses},
+          {"plot",
+           {{"script", script.empty() ? nlohmann::json(nullptr) : nlohmann::json(script)}, {"title", c.plotTitle}}}};
+}
+
+IntegrateExperiment integrateConfigFromJson(const nlohmann::json& j) {
+  IntegrateExperiment c;
+  c.name = textField(j, "name");
+  c.kind = textField(j, "kind");
+  c.description = textField(j, "description");
+  c.strategies = texts(j, "strategies");
+  for (const std::string& name : texts(j, "integrands")) {
+    try {
+      c.integrands.push_back(parseIntegrandFamily(name));
+    } catch (const Error& e) {
+      badField("integrands", e.what());
+    }
+  }
+  c.ns = counts(j, "n");
+  c.m = int(integerField(j, "realizations_per_instance", kVarianceRealizationsBound.lo, kVarianceRealizationsBound.hi));
+  c.instances = int(integerField(j, "instances", kInstancesBound.lo, kInstancesBound.hi));
+  c.seed = std::uint32_t(integerField(j, "seed", kSeedBound.lo, kSeedBound.hi));
+  const nlohmann::json& zoneK = field(j, "zone_k");
+  if (!zoneK.is_number() || !(zoneK.get<double>() >= 0 && zoneK.get<double>() <= 10000))
+    badField("zone_k", "not a number in [0, 10000]");
+  c.params.zoneK = zoneK.get<double>();
+  c.slopes = booleanField(j, "slopes");
+  c.predict = booleanField(j, "predict");
+  c.betas = numbers(j, "betas");
+  c.sigmas = numbers(j, "sigmas");
+  c.referenceStrategy = textField(j, "reference");
+  for (const nlohmann::json& h : arrayField(j, "hypotheses")) {
+    Hypothesis x;
+    x.name = textField(h, "name");
+    x.about = textField(h, "about");
+    x.strategies = texts(h, "strategies");
+    x.sampler = textField(h, "sampler");
+    x.modifier = textField(h, "modifier");
+    x.ns = counts(h, "n");
+    x.instances = int(integerField(h, "instances", 0, kInstancesBound.hi));
+    x.weighted = booleanField(h, "weighted");
+    c.hypotheses.push_back(x);
+  }
+  c.plotTitle = textField(field(j, "plot"), "title");
+  if (const nlohmann::json& script = field(field(j, "plot"), "script"); !script.is_null() && !script.is_string())
+    badField("plot.script", "not a script's name or null");
+  if (c.kind != "convergence" && c.kind != "fig10" && c.kind != "hypotheses") badField("kind", "unknown kind");
+  validateIntegrateExperiment(c);
   return c;
 }
 

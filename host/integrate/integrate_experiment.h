@@ -5,7 +5,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "integrate/hypotheses.h"
@@ -47,5 +49,25 @@ bool isHypothesesFile(const std::filesystem::path& file);
 // Parses and validates an experiment file: Error(Exit::input) for unreadable or malformed TOML, Error(Exit::usage)
 // for bad values.
 IntegrateExperiment loadIntegrateExperiment(const std::filesystem::path& file);
+
+using EstimateKey = std::pair<std::string, int>;  // (canonical sampler key, N)
+
+// The canonical key of Figure 10's ugjitter:β,σ, and of hypothesis `h`'s variant of a Figure 6 strategy.
+std::string fig10Key(double beta, double sigma);
+std::string hypothesisKey(const Hypothesis& h, const std::string& strategy);
+
+// Every (key, N) a run of `c` may estimate, each once, in the order a run asks for them. For kind "hypotheses"
+// that is every hypothesis's variant of every strategy: which of them the report uses depends on the baseline's
+// slopes, so a shard computes them all.
+std::vector<EstimateKey> estimateKeys(const IntegrateExperiment& c);
+
+// Everything a run's reports depend on, for manifests and for the shards that merge must match: the experiment's
+// name, kind, description, strategies, integrands, N, M, instances, seed, zone_k, slopes, predict, fig10's grid and
+// reference, the hypotheses, and the plot (`script`: a suite script's name or null; `title`).
+nlohmann::json integrateConfigJson(const IntegrateExperiment& c);
+// The inverse (the plot script left empty: the caller resolves `plot.script` by name when it plots), validated as
+// an experiment file is. Throws Error(Exit::input) for a field that is missing or of the wrong type, and
+// validateIntegrateExperiment's errors.
+IntegrateExperiment integrateConfigFromJson(const nlohmann::json& config);
 
 }  // namespace stochspec

@@ -53,6 +53,11 @@ std::filesystem::path suitePlotScript(const std::string& name) {
   return suiteDataDir() / "experiments" / (name + ".py");
 }
 
+std::string suitePlotScriptName(const std::filesystem::path& script) {
+  const std::string name = script.stem().string();
+  return !script.empty() && script == suiteDataDir() / "experiments" / (name + ".py") ? name : "";
+}
+
 PlotChoice loadPlot(const TomlFields& root, const std::string& fallbackTitle) {
   PlotChoice plot{{}, fallbackTitle};
   const toml::table* table = root.table("plot");

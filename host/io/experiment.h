@@ -58,6 +58,9 @@ struct PlotChoice {
 PlotChoice loadPlot(const TomlFields& root, const std::string& fallbackTitle);
 // experiments/NAME.py of this build's source tree; Error(Exit::usage) listing the names for any other name.
 std::filesystem::path suitePlotScript(const std::string& name);
+// The name of `script` when it is one of the suite's (what a state file may carry: merging a file someone sent must
+// not run a script it names), else "".
+std::string suitePlotScriptName(const std::filesystem::path& script);
 
 // Parses and validates everything (keys, counts, grid size) so that no GPU work starts on a bad file.
 // Throws Error(Exit::input, file, line, …) for syntax errors and Error(Exit::usage, file, line, …) for bad values.

@@ -1,8 +1,12 @@
 #include "shard/merge.h"
 
+#include <algorithm>
+#include <climits>
 #include <map>
 
 #include "common/error.h"
+#include "common/limits.h"
+#include "integrate/integrate_experiment.h"
 #include "shard/shard.h"
 #include "shard/state_file.h"
 
@@ -14,6 +18,8 @@ struct Loaded {
   std::string file;
   StateFile state;
   int index = 0, count = 0, first = 0, realizations = 0;
+  int total = 0;             // realizations of the whole run: M, or an integration's instances × M
+  std::size_t segments = 0;  // kEstimates: blocks × integrands, each `realizations` values
 };
 
 [[noreturn]] void refuse(const std::string& file, const std::string& why) {
@@ -33,23 +39,65 @@ std::string difference(const nlohmann::json& a, const nlohmann::json& b) {
 Loaded load(const std::filesystem::path& path) {
   Loaded l;
   l.file = path.string();
+  // A manifest's integer as an int; a fraction or a number beyond int is refused, not converted.
+  auto integer = [&](const nlohmann::json& v) {
+    if (!v.is_number_integer() || v.get<long long>() < INT_MIN || v.get<long long>() > INT_MAX)
+      refuse(l.file, "manifest field " + v.dump() + " is not an integer");
+    return int(v.get<long long>());
+  };
   l.state = readStateFile(path, false);  // the state itself is read, and its checksum checked, as it merges
   const nlohmann::json& m = l.state.manifest;
+  const bool estimates = l.state.payload == kEstimates;
   try {
     if (m.at("kind") != "shard") refuse(l.file, "not a shard (a " + m.at("kind").dump() + " state file)");
     const nlohmann::json& s = m.at("shard");
-    l.index = s.at("index"), l.count = s.at("count"), l.first = s.at("first"), l.realizations = s.at("realizations");
-    (void)m.at("config").at("realizations").get<int>(), (void)m.at("config").at("k").get<int>();
+    l.index = integer(s.at("index")), l.count = integer(s.at("count")), l.first = integer(s.at("first"));
+    l.realizations = integer(s.at("realizations"));
+    const nlohmann::json& config = m.at("config");
+    if (estimates) {
+      const nlohmann::json &instances = config.at("instances"), &perInstance = config.at("realizations_per_instance");
+      const auto in = [](const nlohmann::json& v) {
+        return v.is_number_integer() && v.get<long long>() >= 1 && v.get<long long>() <= kMaxIntegrationRealizations;
+      };
+      if (!in(instances) || !in(perInstance) ||
+          instances.get<long long>() * perInstance.get<long long>() > kMaxIntegrationRealizations)
+        refuse(l.file, "instances × M out of range");
+      l.total = int(instances.get<long long>() * perInstance.get<long long>());
+      l.segments = m.at("estimates").size() * config.at("integrands").size();
+    } else {
+      l.total = integer(config.at("realizations"));
+      (void)integer(config.at("k"));
+    }
     (void)m.at("stem").get<std::string>(), (void)m.at("tool").at("commit").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     refuse(l.file, std::string("manifest lacks a field merge needs: ") + e.what());
   }
-  if (l.state.state.count != l.realizations)
-    refuse(l.file, "holds " + std::to_string(l.state.state.count) + " realizations, its manifest says " +
-                       std::to_string(l.realizations));
-  if (l.state.state.k != m["config"]["k"].get<int>()) refuse(l.file, "state grid does not match its manifest's K");
+  if (l.realizations < 0) refuse(l.file, "negative realization count");
+  if (estimates) {
+    if (l.state.values != std::uint64_t(l.segments) * std::uint64_t(l.realizations))
+      refuse(l.file, "holds " + std::to_string(l.state.values) + " estimates, its manifest says " +
+                         std::to_string(l.segments) + " series of " + std::to_string(l.realizations));
+  } else {
+    if (l.state.state.count != l.realizations)
+      refuse(l.file, "holds " + std::to_string(l.state.state.count) + " realizations, its manifest says " +
+                         std::to_string(l.realizations));
+    if (l.state.state.k != m["config"]["k"].get<int>()) refuse(l.file, "state grid does not match its manifest's K");
+  }
   l.path = path;
   return l;
+}
+
+// An integration's shard: its configuration valid, and its estimates the (sampler, N) the run reports from.
+void checkIntegration(const Loaded& l) {
+  const nlohmann::json& m = l.state.manifest;
+  try {
+    const IntegrateExperiment c = integrateConfigFromJson(m["config"]);
+    nlohmann::json want = nlohmann::json::array();
+    for (const auto& [key, n] : estimateKeys(c)) want.push_back({{"sampler", key}, {"n", n}});
+    if (m["estimates"] != want) refuse(l.file, "its estimates are not the (sampler, N) its configuration needs");
+  } catch (const Error& e) {
+    refuse(l.file, std::string("not a valid integration: ") + e.what());
+  }
 }
 
 }  // namespace
@@ -64,8 +112,13 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
   for (auto& [stem, shards] : runs) {
     const Loaded& a = shards.front();
     for (const Loaded& b : shards) {
+      if (b.state.payload != a.state.payload)
+        refuse(b.file, "holds " + b.state.payload + ", " + a.file + " " + a.state.payload + ": not one run");
       const std::string diff = difference(a.state.manifest["config"], b.state.manifest["config"]);
       if (!diff.empty()) refuse(b.file, "configuration differs from " + a.file + ": " + diff);
+      if (a.state.manifest.value("estimates", nlohmann::json()) !=
+          b.state.manifest.value("estimates", nlohmann::json()))
+        refuse(b.file, "holds the estimates of other (sampler, N) than " + a.file);
       const auto ca = a.state.manifest["tool"]["commit"], cb = b.state.manifest["tool"]["commit"];
       if (ca != cb) refuse(b.file, "built from commit " + cb.dump() + ", " + a.file + " from " + ca.dump());
       if (a.state.manifest.value("experiment", nlohmann::json()) !=
@@ -76,6 +129,7 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
                            " (shard " + std::to_string(a.index) + "/" + std::to_string(a.count) +
                            "): shards of different splits");
     }
+    if (a.state.payload == kEstimates) checkIntegration(a);
     std::vector<const Loaded*> byIndex(std::size_t(a.count), nullptr);
     for (const Loaded& b : shards) {
       if (b.index < 0 || b.index >= b.count) refuse(b.file, "shard index out of range");
@@ -89,14 +143,14 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
       if (!byIndex[std::size_t(i)]) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
     if (!missing.empty())
       refuse(a.file, "run '" + stem + "' is missing shard(s) " + missing + " of " + std::to_string(a.count));
-    const int m = a.state.manifest["config"]["realizations"];
+    const int m = a.total;
     for (int i = 0; i < a.count; ++i) {
       const Loaded& b = *byIndex[std::size_t(i)];
       const RealizationRange r = partRange(m, i, a.count);
       if (b.first != r.first || b.realizations != r.count)
         refuse(b.file, "holds realizations [" + std::to_string(b.first) + ", " +
                            std::to_string(b.first + b.realizations) + "), shard " + std::to_string(i) + "/" +
-                           std::to_string(a.count) + " of M = " + std::to_string(m) + " is [" +
+                           std::to_string(a.count) + " of " + std::to_string(m) + " realizations is [" +
                            std::to_string(r.first) + ", " + std::to_string(r.first + r.count) + ")");
     }
   }
@@ -105,16 +159,33 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
     std::vector<const Loaded*> byIndex(shards.size());
     for (const Loaded& b : shards) byIndex[std::size_t(b.index)] = &b;
     MergedRun run;
-    run.manifest = byIndex.front()->state.manifest;
-    run.state.k = byIndex.front()->state.state.k;
-    run.state.values.assign(4 * Accumulator::elements(run.state.k), 0.0);
+    const Loaded& a = *byIndex.front();
+    run.manifest = a.state.manifest;
+    run.payload = a.state.payload;
+    const bool estimates = run.payload == kEstimates;
+    if (estimates) {
+      run.estimates.assign(a.segments * std::size_t(a.total), 0.0);
+    } else {
+      run.state.k = a.state.state.k;
+      run.state.values.assign(4 * Accumulator::elements(run.state.k), 0.0);
+    }
     for (const Loaded* b : byIndex) {
       // One shard's state in memory at a time; a corrupt one still stops the merge before any output.
       const StateFile full = readStateFile(b->path);
       if (full.manifest != b->state.manifest) refuse(b->file, "changed while it was being merged");
-      mergeInto(run.state, full.state);
+      if (!estimates) {
+        mergeInto(run.state, full.state);
+      } else {
+        // Series s of the shard is realizations [first, first + count) of series s of the run.
+        const auto count = std::ptrdiff_t(b->realizations);
+        for (std::size_t series = 0; series < a.segments; ++series)
+          std::copy(full.estimates.begin() + std::ptrdiff_t(series) * count,
+                    full.estimates.begin() + std::ptrdiff_t(series + 1) * count,
+                    run.estimates.begin() + std::ptrdiff_t(series * std::size_t(a.total)) + b->first);
+      }
       const nlohmann::json& m = b->state.manifest;
-      const bool passed = m.contains("check") && m["check"].value("passed", false);
+      // An integration shard has no check of its own to report: point location that fails stops the shard.
+      const bool passed = estimates || (m.contains("check") && m["check"].value("passed", false));
       run.shardsPassed = run.shardsPassed && passed;
       run.shards.push_back({{"file", b->file},
                             {"index", b->index},

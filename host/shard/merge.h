@@ -1,6 +1,6 @@
 // Merging shard state files: every manifest is read and checked before anything merges, then each run's shards are
-// folded in shard order with Chan's update (spectrum/accumulator.h), so the answer never depends on the order the
-// files were named in.
+// folded in shard order, so the answer never depends on the order the files were named in: a spectrum's Welford
+// grids with Chan's update (spectrum/accumulator.h), integrate's estimates concatenated.
 #pragma once
 
 #include <filesystem>
@@ -14,14 +14,19 @@ namespace stochspec {
 
 struct MergedRun {
   nlohmann::json manifest;  // shard 0's (stem, label, config, sampler, ...)
-  Accumulator state;
+  std::string payload;      // the shards' (state_file.h): kWelfordGrid or kEstimates
+  Accumulator state;        // kWelfordGrid
+  // kEstimates: per block of manifest["estimates"], per integrand, every realization of the run in order
+  std::vector<double> estimates;
   nlohmann::json shards = nlohmann::json::array();  // per shard: file, index, first, realizations, device, check
   bool shardsPassed = true;                         // every shard's own check passed
 };
 
 // One MergedRun per stem, ordered by stem. Throws Error(Exit::input) naming the file(s) for what does not belong
-// together: different configuration (seed, sampler, N, K, M, precision) or commit, a different split, a missing,
-// duplicated or overlapping shard, a count that does not match its range; readStateFile's errors for the rest.
+// together: different payloads, configuration (seed, sampler, N, K, M, precision; an integration's whole
+// experiment) or commit, a different split, a missing, duplicated or overlapping shard, a count that does not match
+// its range, an integration configuration that is not valid or whose estimates are not the ones it needs;
+// readStateFile's errors for the rest.
 std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& files);
 
 }  // namespace stochspec

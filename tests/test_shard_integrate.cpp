@@ -1,0 +1,197 @@
+// `integrate --shard` and `merge`, end to end through the binary on lavapipe (docs/shards.md): a shard holds the
+// secondary estimates of its realizations, merge concatenates them, so merged shards write bitwise the CSV of the
+// `--split n` run and of the plain run (no rounding at all: the same estimates); merge refuses what does not belong
+// together and writes nothing.
+#include <algorithm>
+#include <functional>
+
+#include "cli_harness.h"
+#include "shard/state_file.h"
+
+namespace stochspec {
+namespace {
+
+// instances × M = 3 × 5 = 15 realizations per (sampler, N): uneven for n = 2 and 7, and shard ranges that cross
+// instances.
+const std::string kRun = "integrate -s jitter,gjitter:0.25 --integrand II -n 4 9 16 -m 5 --instances 3 --seed 2";
+
+// A file's lines without its provenance (comment lines of a CSV; the device and command lines of the Markdown).
+std::string data(const fs::path& file) {
+  std::istringstream in(readAll(file));
+  std::string line, kept;
+  while (std::getline(in, line))
+    if (line.rfind('#', 0) != 0 || file.extension() == ".md")
+      if (line.rfind("Device: ", 0) != 0 && line.rfind("Produced by ", 0) != 0) kept += line + "\n";
+  return kept;
+}
+
+class IntegrateShard : public CliTest {
+ protected:
+  // Shards i/n of `args` written into `dir`, in shard order.
+  std::vector<fs::path> shards(const std::string& args, int n, const fs::path& dir,
+                               const std::string& stem = "integrate") const {
+    std::vector<fs::path> files;
+    for (int i = 0; i < n; ++i) {
+      const Outcome r = run(args + " --shard " + std::to_string(i) + "/" + std::to_string(n) + " --out " + quoted(dir));
+      EXPECT_EQ(r.code, 0) << r.err;
+      files.push_back(dir / (stem + ".shard-" + std::to_string(i) + "-of-" + std::to_string(n) + ".state"));
+      EXPECT_TRUE(fs::exists(files.back())) << r.err;
+    }
+    return files;
+  }
+
+  static std::string joined(const std::vector<fs::path>& files) {
+    std::string s;
+    for (const auto& f : files) s += " " + quoted(f);
+    return s;
+  }
+
+  void runInto(const std::string& args, const fs::path& dir) const {
+    const Outcome r = run(args + " --out " + quoted(dir));
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+
+  // Every file of `names` in `dir` has the data of the same file in `reference`.
+  static void expectSameData(const fs::path& dir, const fs::path& reference, const std::vector<std::string>& names) {
+    for (const std::string& name : names) {
+      SCOPED_TRACE(name);
+      ASSERT_TRUE(fs::exists(dir / name));
+      EXPECT_EQ(data(dir / name), data(reference / name));
+      EXPECT_GT(data(dir / name).size(), 100u);
+    }
+  }
+};
+
+TEST_F(IntegrateShard, MergedShardsAreBitwiseTheSplitRunAndThePlainRun) {
+  runInto(kRun, dir_ / "plain");
+  const std::vector<std::string> outputs = {"integrate.csv", "convergence.csv", "convergence.md"};
+  for (int n : {1, 2, 3, 7}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const std::string tag = std::to_string(n);
+    std::vector<fs::path> files = shards(kRun, n, dir_ / ("shards" + tag));
+    // A shard is a version 2 state file of its estimates: 6 (sampler, N) × 1 integrand × its realizations.
+    const StateFile last = readStateFile(files.back());
+    EXPECT_EQ(last.payload, kEstimates);
+    EXPECT_EQ(last.manifest["shard"]["realizations"].get<int>(), 15 - 15 * (n - 1) / n);
+    EXPECT_EQ(last.estimates.size(), 6u * last.manifest["shard"]["realizations"].get<std::size_t>());
+    runInto(kRun + " --split " + tag, dir_ / ("split" + tag));
+    std::reverse(files.begin(), files.end());  // the order they are named in does not matter
+    const Outcome r = run("merge" + joined(files) + outArg(tag));
+    ASSERT_EQ(r.code, 0) << r.err;
+    expectSameData(out_ / tag, dir_ / ("split" + tag), outputs);
+    expectSameData(out_ / tag, dir_ / "plain", outputs);
+    const auto manifest = nlohmann::json::parse(readAll(out_ / tag / "integrate.json"));
+    EXPECT_EQ(manifest["shards"].size(), std::size_t(n));
+    EXPECT_EQ(manifest["layout"]["parts"].get<int>(), n);
+    EXPECT_FALSE(manifest.contains("device"));
+  }
+}
+
+// The hypotheses (Figure 6's disagreements): which variants the report fits depends on the baseline's slopes, so
+// every shard estimates all of them; the merge reports as the run.
+TEST_F(IntegrateShard, AHypothesesExperimentShardsAndMerges) {
+  const fs::path toml = write("small.toml", R"(name = "small"
+kind = "hypotheses"
+strategies = ["jitter", "gjitter:0.25"]
+integrands = ["II"]
+n = [4, 16, 64]
+realizations = 4
+instances = 2
+seed = 3
+hypothesis = [
+  {name = "fewer-instances", instances = 1, weighted = false},
+  {name = "sigma-per-n", strategies = ["gjitter:0.25"], modifier = "n"},
+]
+)");
+  const std::string args = "integrate " + quoted(toml.string());
+  runInto(args, dir_ / "plain");
+  const std::vector<fs::path> files = shards(args, 3, dir_ / "shards", "small");
+  EXPECT_EQ(readStateFile(files[0]).manifest["estimates"].size(), 9u);  // 2 strategies × 3 N, and the variant's 3
+  const Outcome r = run("merge" + joined(files) + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  expectSameData(out_, dir_ / "plain", {"hypotheses.csv", "hypotheses.md", "convergence.csv", "convergence.md"});
+}
+
+// Figure 10's sweep: the CSV and the EXR (no provenance in it) byte for byte.
+TEST_F(IntegrateShard, AFig10SweepShardsAndMerges) {
+  const fs::path toml = write("sweep.toml", R"(name = "sweep"
+kind = "fig10"
+n = [16]
+realizations = 3
+instances = 2
+betas = [0.0, 0.5]
+sigmas = [0.0, 0.25]
+)");
+  const std::string args = "integrate " + quoted(toml.string());
+  runInto(args, dir_ / "plain");
+  const Outcome r = run("merge" + joined(shards(args, 2, dir_ / "shards", "sweep")) + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  expectSameData(out_, dir_ / "plain", {"sweep.csv"});
+  EXPECT_EQ(readAll(out_ / "sweep.exr"), readAll(dir_ / "plain" / "sweep.exr"));
+}
+
+// Rewrites a shard's manifest (with a valid checksum): what a shard of another run would say.
+void editManifest(const fs::path& file, const std::function<void(nlohmann::json&)>& edit, const fs::path& to) {
+  StateFile f = readStateFile(file);
+  edit(f.manifest);
+  writeStateFile(to, f, true);
+}
+
+TEST_F(IntegrateShard, MergeRefusesWhatDoesNotBelongTogether) {
+  const std::vector<fs::path> two = shards(kRun, 2, dir_ / "two");
+  const std::vector<fs::path> three = shards(kRun, 3, dir_ / "three");
+  const fs::path seed = shards(kRun + " --seed 3", 2, dir_ / "seed")[1];
+  expectFailure("merge" + joined({two[0], seed}) + outArg(), 3, "seed (2 vs 3)");
+  const fs::path m = shards(kRun + " -m 6", 2, dir_ / "m")[1];
+  expectFailure("merge" + joined({two[0], m}) + outArg(), 3, "configuration differs");
+  const fs::path commit = dir_ / "commit.state", blocks = dir_ / "blocks.state", kind = dir_ / "kind.state";
+  editManifest(
+      two[1], [](nlohmann::json& j) { j["tool"]["commit"] = "0123456"; }, commit);
+  expectFailure("merge" + joined({two[0], commit}) + outArg(), 3, "commit");
+  // The blocks a shard says it holds must be the ones its configuration needs, in order.
+  auto swapBlocks = [](nlohmann::json& j) { std::swap(j["estimates"][0], j["estimates"][1]); };
+  const fs::path swapped0 = dir_ / "swapped0.state", swapped1 = dir_ / "swapped1.state";
+  editManifest(two[1], swapBlocks, blocks);
+  expectFailure("merge" + joined({two[0], blocks}) + outArg(), 3, "estimates of other (sampler, N)");
+  editManifest(two[0], swapBlocks, swapped0);
+  editManifest(two[1], swapBlocks, swapped1);
+  expectFailure("merge" + joined({swapped0, swapped1}) + outArg(), 3, "configuration needs");
+  editManifest(
+      two[1], [](nlohmann::json& j) { j["config"]["kind"] = "fig11"; }, kind);
+  expectFailure("merge" + joined({kind}) + outArg(), 3, "config.kind");
+  // A spectrum shard under the same stem is not part of the run.
+  const Outcome spectrum = run("spectrum -s jitter -n 16 -m 4 -r 16 --shard 1/2 --out " + quoted(dir_ / "spectrum"));
+  ASSERT_EQ(spectrum.code, 0) << spectrum.err;
+  const fs::path forged = dir_ / "forged.state";
+  editManifest(
+      dir_ / "spectrum" / "jitter.shard-1-of-2.state", [](nlohmann::json& j) { j["stem"] = "integrate"; }, forged);
+  expectFailure("merge" + joined({two[0], forged}) + outArg(), 3, "not one run");
+  expectFailure("merge" + joined({two[0]}) + outArg(), 3, "missing shard(s) 1 of 2");
+  fs::copy_file(two[0], dir_ / "copy.state");
+  expectFailure("merge" + joined({two[0], two[1], dir_ / "copy.state"}) + outArg(), 3, "duplicates shard 0/2");
+  expectFailure("merge" + joined({two[0], three[1], three[2]}) + outArg(), 3, "overlaps");
+  const std::string bytes = readAll(two[1]);
+  const fs::path truncated = write("truncated.state", bytes.substr(0, bytes.size() - 9));
+  expectFailure("merge" + joined({two[0], truncated}) + outArg(), 3, "truncated");
+  std::string flipped = bytes;
+  flipped[bytes.size() - 20] ^= 1;  // inside the estimates
+  expectFailure("merge" + joined({two[0], write("corrupt.state", flipped)}) + outArg(), 3, "checksum mismatch");
+  std::string otherKind = bytes;
+  otherKind[20] = 'E';  // the payload kind, "estimates" → "Estimates"
+  expectFailure("merge" + joined({two[0], write("kind2.state", otherKind)}) + outArg(), 3, "unknown payload kind");
+  expectFailure("merge" + joined(two) + " --keep-state" + outArg(), 2, "--keep-state");
+  // And the pieces that do belong together still merge.
+  const Outcome ok = run("merge" + joined(two) + outArg());
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
+TEST_F(IntegrateShard, ShardOptionsAreValidatedBeforeAnyWork) {
+  expectFailure(kRun + " --shard 2/2" + outArg(), 2, "0 ≤ i < n");
+  expectFailure(kRun + " --shard 0/16" + outArg(), 2, "would leave some empty");
+  expectFailure(kRun + " --split 16" + outArg(), 2, "would leave some empty");
+  expectFailure("integrate -s jitter --integrand trig -n 16 -m 4 --instances 1 --predict --shard 0/2" + outArg(), 2,
+                "not sharded yet");
+}
+
+}  // namespace
+}  // namespace stochspec
