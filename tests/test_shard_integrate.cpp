@@ -13,7 +13,11 @@ namespace {
 
 // instances × M = 3 × 5 = 15 realizations per (sampler, N): uneven for n = 2 and 7, and shard ranges that cross
 // instances.
-const std::string kRun = "integrate -s jitter,gjitter:0.25 --integrand II -n 4 9 16 -m 5 --instances 3 --seed 2";
+std::string adHoc(int seed = 2, int m = 5) {
+  return "integrate -s jitter,gjitter:0.25 --integrand II -n 4 9 16 -m " + std::to_string(m) +
+         " --instances 3 --seed " + std::to_string(seed);
+}
+const std::string kRun = adHoc();
 
 // A file's lines without its provenance (comment lines of a CSV; the device and command lines of the Markdown).
 std::string data(const fs::path& file) {
@@ -140,9 +144,9 @@ void editManifest(const fs::path& file, const std::function<void(nlohmann::json&
 TEST_F(IntegrateShard, MergeRefusesWhatDoesNotBelongTogether) {
   const std::vector<fs::path> two = shards(kRun, 2, dir_ / "two");
   const std::vector<fs::path> three = shards(kRun, 3, dir_ / "three");
-  const fs::path seed = shards(kRun + " --seed 3", 2, dir_ / "seed")[1];
+  const fs::path seed = shards(adHoc(3), 2, dir_ / "seed")[1];
   expectFailure("merge" + joined({two[0], seed}) + outArg(), 3, "seed (2 vs 3)");
-  const fs::path m = shards(kRun + " -m 6", 2, dir_ / "m")[1];
+  const fs::path m = shards(adHoc(2, 6), 2, dir_ / "m")[1];
   expectFailure("merge" + joined({two[0], m}) + outArg(), 3, "configuration differs");
   const fs::path commit = dir_ / "commit.state", blocks = dir_ / "blocks.state", kind = dir_ / "kind.state";
   editManifest(
