@@ -25,6 +25,10 @@ add_library(stochspec_parsers STATIC
   ${src}/render/geometry.cpp
   ${src}/render/scene.cpp
   ${src}/render/sheet.cpp
+  ${src}/spectrum/accumulator.cpp
+  ${src}/shard/shard.cpp
+  ${src}/shard/state_file.cpp
+  ${src}/shard/merge.cpp
 )
 get_target_property(toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(stochspec_parsers PUBLIC ${src} ${CMAKE_SOURCE_DIR}/shaders/common ${toml_include})
@@ -35,11 +39,11 @@ target_compile_definitions(stochspec_parsers PUBLIC TOML_HEADER_ONLY=1 "TOML_ASS
 target_compile_options(stochspec_parsers PUBLIC -fsanitize=fuzzer-no-link,address,undefined
                        -fno-sanitize-recover=all -fno-omit-frame-pointer
                        -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/ubsan_ignore.txt)
-target_link_libraries(stochspec_parsers PUBLIC glm::glm)
+target_link_libraries(stochspec_parsers PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(stochspec_parsers PRIVATE STOCHSPEC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 stochspec_warnings(stochspec_parsers)
 
-set(targets experiment theory integrate scene sheet points sampler_key)
+set(targets experiment theory integrate scene sheet points sampler_key state)
 foreach(name ${targets})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE stochspec_parsers)

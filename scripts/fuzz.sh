@@ -15,7 +15,7 @@ cmake --build build-fuzz --target fuzzers
 
 seconds=${FUZZ_SECONDS:-30}
 jobs=${FUZZ_JOBS:-$(nproc)}
-read -r -a targets <<<"${FUZZ_TARGETS:-experiment theory integrate scene sheet points sampler_key}"
+read -r -a targets <<<"${FUZZ_TARGETS:-experiment theory integrate scene sheet points sampler_key state}"
 logs=build-fuzz/logs
 rm -rf "$logs" build-fuzz/artifacts && mkdir -p "$logs" build-fuzz/artifacts
 

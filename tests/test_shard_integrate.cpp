@@ -107,9 +107,9 @@ hypothesis = [
   {name = "sigma-per-n", strategies = ["gjitter:0.25"], modifier = "n"},
 ]
 )");
-  const std::string args = "integrate " + quoted(toml.string());
-  runInto(args, dir_ / "plain");
-  const std::vector<fs::path> files = shards(args, 3, dir_ / "shards", "small");
+  runInto("integrate " + quoted(toml.string()), dir_ / "plain");
+  // `run FILE --shard` hands the file to integrate with the same sharding.
+  const std::vector<fs::path> files = shards("run " + quoted(toml.string()), 3, dir_ / "shards", "small");
   EXPECT_EQ(readStateFile(files[0]).manifest["estimates"].size(), 9u);  // 2 strategies × 3 N, and the variant's 3
   const Outcome r = run("merge" + joined(files) + outArg());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -195,6 +195,10 @@ TEST_F(IntegrateShard, ShardOptionsAreValidatedBeforeAnyWork) {
   expectFailure(kRun + " --split 16" + outArg(), 2, "would leave some empty");
   expectFailure("integrate -s jitter --integrand trig -n 16 -m 4 --instances 1 --predict --shard 0/2" + outArg(), 2,
                 "not sharded yet");
+  const fs::path toml = write("e.toml", "strategies = [\"jitter\"]\nintegrands = [\"I\"]\nn = [4]\n");
+  expectFailure("run " + quoted(toml.string()) + " --shard 0/2 --resume" + outArg(), 2,
+                "integration files take --shard and --split");
+  expectFailure("render scene.toml --shard 0/2" + outArg(), 2, "render is not sharded yet");
 }
 
 }  // namespace

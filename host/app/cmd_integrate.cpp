@@ -99,6 +99,13 @@ struct Sharding {
   int split = 1;
 };
 
+Sharding parseSharding(const std::string& shard, long long split) {
+  Sharding s;
+  if (!shard.empty()) s.shard = parseShard(shard, "--shard");
+  s.split = int(split);
+  return s;
+}
+
 // The estimates of `range`, in `parts` parts concatenated: a realization's estimate never depends on its part.
 EstimateSet estimateParts(Integrator& integrator, const SamplerRun& run, const Config& c,
                           const std::vector<std::vector<Integrand>>& integrands, RealizationRange range, int parts) {
@@ -229,8 +236,8 @@ Config loadFile(const FileOptions& options) {
 
 }  // namespace
 
-int runIntegrationFile(const GlobalOptions& global, const FileOptions& options) {
-  return runIntegration(global, loadFile(options), fileOutDir(options));
+int runIntegrationFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard) {
+  return runIntegration(global, loadFile(options), fileOutDir(options), parseSharding(shard.shard, shard.split));
 }
 
 std::function<void()> writeMergedIntegration(const MergedRun& merged, const std::filesystem::path& outDir, bool noPlot,
@@ -315,9 +322,6 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
   addOutOption(cmd, std::shared_ptr<std::string>(options, &options->out),
                "Output folder (default " + outputRoot() + "/integration, or " + outputRoot() + "/integrate)");
   return [=, &global] {
-    Sharding sharding;
-    if (!shard->empty()) sharding.shard = parseShard(*shard, "--shard");
-    sharding.split = int(*split);
     if (!options->file.empty()) {
       requireVerb(options->file, parseExperimentFile(options->file), "integrate");
       for (const CLI::Option* o : adHoc)
@@ -325,7 +329,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
           throw Error(Exit::usage, o->get_name() + " does not apply to an experiment file (" + options->file +
                                        " sets its own strategies, N, M, instances and seed): edit the file, or "
                                        "leave the file out for an ad-hoc run");
-      return runIntegration(global, loadFile(*options), fileOutDir(*options), sharding);
+      return runIntegration(global, loadFile(*options), fileOutDir(*options), parseSharding(*shard, *split));
     }
     if (keys->empty()) throw Error(Exit::usage, "integrate needs an experiment file or -s KEYS");
     if (!options->plotScript.empty()) throw Error(Exit::usage, "--plot-script needs an experiment file");
@@ -343,7 +347,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
     return runIntegration(
         global, c,
         options->out.empty() ? std::filesystem::path(outputRoot()) / "integrate" : std::filesystem::path(options->out),
-        sharding);
+        parseSharding(*shard, *split));
   };
 }
 

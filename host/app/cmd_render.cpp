@@ -386,7 +386,13 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
   addOutOption(cmd, std::shared_ptr<std::string>(options, &options->out),
                "Output folder (default " + outputRoot() + "/render)");
   addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
+  // Taken so that it says where render's sharding stands, instead of being an unknown option.
+  auto shard = std::make_shared<std::string>();
+  const CLI::Option* shardOption =
+      cmd->add_option("--shard", *shard, "Not yet: render is not sharded (docs/shards.md)");
   return [=, &global] {
+    if (shardOption->count() > 0)
+      throw Error(Exit::usage, "--shard: render is not sharded yet (docs/shards.md, \"Not done\"); render it whole");
     const toml::table root = parseExperimentFile(options->file, "scene");
     requireVerb(options->file, root, "render");
     if (!isSheet(root)) return renderScene(global, *options, *settings);

@@ -121,18 +121,24 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   const std::vector<CLI::Option*> shardFlags = addShardOptions(cmd, shard);
   return [=, &global] {
     const FileKind kind = classifyFile(options->file, parseExperimentFile(options->file));
+    // An integration file shards its estimates (--shard, --split); it has no checkpoint or state to keep.
+    const auto integrationTakes = [&](const CLI::Option* o) {
+      return kind == FileKind::integration && (o->get_name() == "--shard" || o->get_name() == "--split");
+    };
     if (kind != FileKind::spectrumList)
       for (const CLI::Option* o : shardFlags)
-        if (o->count() > 0)
-          throw Error(Exit::usage, o->get_name() + " applies to spectrum lists only; " + options->file + " is " +
-                                       fileKindName(kind));
+        if (o->count() > 0 && !integrationTakes(o))
+          throw Error(Exit::usage,
+                      o->get_name() + " applies to spectrum lists" +
+                          (kind == FileKind::integration ? " (integration files take --shard and --split)" : " only") +
+                          "; " + options->file + " is " + fileKindName(kind));
     switch (kind) {
       case FileKind::spectrumList:
         return runSpectrumListFile(global, *options, *shard);
       case FileKind::theory:
         return runTheoryFile(global, *options);
       case FileKind::integration:
-        return runIntegrationFile(global, *options);
+        return runIntegrationFile(global, *options, *shard);
       case FileKind::sheet:
         return runSheetFile(global, *options);
       case FileKind::scene:

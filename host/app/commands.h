@@ -55,11 +55,6 @@ struct FileOptions {
   bool noPlot = false;
 };
 int runTheoryFile(const GlobalOptions& global, const FileOptions& options);
-int runIntegrationFile(const GlobalOptions& global, const FileOptions& options);
-// `merge` of integrate shards (estimates): writes what the unsharded run writes into `outDir`; returns its plot (the
-// suite script the shards name, or `plotScript`; none with `noPlot`), to run after every data file, or {}.
-std::function<void()> writeMergedIntegration(const MergedRun& merged, const std::filesystem::path& outDir, bool noPlot,
-                                             const std::string& plotScript);
 int runSheetFile(const GlobalOptions& global, const FileOptions& options);
 // A scene rendered with the render verb's defaults (random sampling, 16 spp, a 1024 spp reference).
 int runSceneFile(const GlobalOptions& global, const FileOptions& options);
@@ -112,6 +107,13 @@ struct ShardOptions {
 // Returns the options it added, so that a verb can refuse them where they do not apply.
 std::vector<CLI::Option*> addShardOptions(CLI::App* cmd, const std::shared_ptr<ShardOptions>& options);
 void applyShardOptions(const ShardOptions& options, const GlobalOptions& global, SpectrumJob& job);
+
+// An integration experiment, whole or (--shard, --split of `shard`; its other fields do not apply) one shard of it.
+int runIntegrationFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
+// `merge` of integrate shards (estimates): writes what the unsharded run writes into `outDir`; returns its plot (the
+// suite script the shards name, or `plotScript`; none with `noPlot`), to run after every data file, or {}.
+std::function<void()> writeMergedIntegration(const MergedRun& merged, const std::filesystem::path& outDir, bool noPlot,
+                                             const std::string& plotScript);
 
 // A spectrum list (experiments/fig2.toml), whole or one shard of it.
 int runSpectrumListFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
