@@ -62,7 +62,10 @@ TEST_F(Newcomer, AFileForAnotherVerbSaysWhatToRunInstead) {
   expectFailure("render " + quoted(fig7) + " --explain", 2, "--explain does not apply to a render sheet");
   expectFailure("render " + quoted(fig7) + " --spp 4" + outArg(), 2, "--spp does not apply to a render sheet");
   expectFailure("integrate " + quoted(fig6) + " -n 16" + outArg(), 2, "--points does not apply to an experiment file");
-  expectFailure("run " + quoted(fig6) + " --shard 0/2" + outArg(), 2, "--shard applies to spectrum lists only");
+  const fs::path fig4 = fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig4.toml";
+  expectFailure("run " + quoted(fig4) + " --shard 0/2" + outArg(), 2, "--shard applies to spectrum lists only");
+  expectFailure("run " + quoted(fig6) + " --shard 0/2 --keep-state" + outArg(), 2,
+                "--keep-state applies to spectrum lists (integration files take --shard and --split)");
   const fs::path odd = write("odd.toml", "name = \"odd\"\n");
   expectFailure("run " + quoted(odd) + outArg(), 2, "odd.toml:1: cannot tell what this file describes");
   EXPECT_EQ(outputFiles(), 0u);
