@@ -3,6 +3,7 @@
 // `--split n` run and of the plain run (no rounding at all: the same estimates); merge refuses what does not belong
 // together and writes nothing.
 #include <algorithm>
+#include <cstring>
 #include <functional>
 
 #include "cli_harness.h"
@@ -132,6 +133,53 @@ sigmas = [0.0, 0.25]
   ASSERT_EQ(r.code, 0) << r.err;
   expectSameData(out_, dir_ / "plain", {"sweep.csv"});
   EXPECT_EQ(readAll(out_ / "sweep.exr"), readAll(dir_ / "plain" / "sweep.exr"));
+}
+
+// Version 2 byte for byte as docs/shards.md lays it out, and read back; version 1 keeps its own layout.
+TEST_F(IntegrateShard, StateFileVersion2HasTheDocumentedLayout) {
+  StateFile file;
+  file.payload = kEstimates;
+  file.manifest = {{"kind", "shard"}};
+  file.estimates = {0.25, -1.5, 3e-300};
+  writeStateFile(dir_ / "v2.state", file, true);
+  const std::string bytes = readAll(dir_ / "v2.state");
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  auto u64 = [&](std::size_t at) {
+    std::uint64_t v;
+    std::memcpy(&v, bytes.data() + at, 8);
+    return v;
+  };
+  const std::string manifest = file.manifest.dump();
+  ASSERT_EQ(bytes.size(), 56 + manifest.size() + 24 + 4);
+  EXPECT_EQ(bytes.substr(0, 16), "STOCHSPEC-STATE\n");
+  EXPECT_EQ(u32(16), 2u);
+  EXPECT_EQ(bytes.substr(20, 16), std::string("estimates\0\0\0\0\0\0\0", 16));
+  EXPECT_EQ(u32(36), 0u);
+  EXPECT_EQ(u64(40), manifest.size());
+  EXPECT_EQ(u64(48), 24u);
+  EXPECT_EQ(bytes.substr(56, manifest.size()), manifest);
+  EXPECT_EQ(std::memcmp(bytes.data() + 56 + manifest.size(), file.estimates.data(), 24), 0);
+  EXPECT_EQ(u32(bytes.size() - 4), crc32Of(0, bytes.data(), bytes.size() - 4));
+  const StateFile back = readStateFile(dir_ / "v2.state");
+  EXPECT_EQ(back.payload, kEstimates);
+  EXPECT_EQ(back.values, 3u);
+  EXPECT_EQ(back.estimates, file.estimates);
+  EXPECT_EQ(back.manifest, file.manifest);
+  // Version 1 (a spectrum's Welford grid): K at 20 and the count at 24, as before.
+  StateFile grid{file.manifest, {2, 5, std::vector<double>(4 * Accumulator::elements(2), 0.5)}};
+  writeStateFile(dir_ / "v1.state", grid, true);
+  const std::string v1 = readAll(dir_ / "v1.state");
+  std::uint32_t version = 0, k = 0;
+  std::memcpy(&version, v1.data() + 16, 4);
+  std::memcpy(&k, v1.data() + 20, 4);
+  EXPECT_EQ(version, 1u);
+  EXPECT_EQ(k, 2u);
+  EXPECT_EQ(v1.size(), 40 + manifest.size() + 32 * Accumulator::elements(2) + 4);
+  EXPECT_EQ(readStateFile(dir_ / "v1.state").payload, kWelfordGrid);
 }
 
 // Rewrites a shard's manifest (with a valid checksum): what a shard of another run would say.

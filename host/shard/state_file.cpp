@@ -17,8 +17,24 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "state files are little-endian, as this host");
 constexpr std::size_t kMagicBytes = sizeof(kStateMagic) - 1;
-// magic, version, K, count (u64), manifest bytes (u64)
+// Version 1: magic, version, K, count (u64), manifest bytes (u64)
 constexpr std::size_t kHeaderBytes = kMagicBytes + 4 + 4 + 8 + 8;
+// Version 2: magic, version, payload kind (16 bytes, NUL-padded), reserved u32, manifest bytes (u64), payload bytes
+constexpr std::size_t kKindBytes = 16;
+constexpr std::size_t kTypedHeaderBytes = kMagicBytes + 4 + kKindBytes + 4 + 8 + 8;
+
+void writeBytes(const std::filesystem::path& path, const std::string& bytes, bool now) {
+  AtomicFile out(path);
+  std::FILE* f = std::fopen(out.tempPath().c_str(), "wb");
+  if (!f) throw Error(Exit::output, "cannot write " + path.string() + ": " + std::strerror(errno));
+  const bool wrote = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  if (std::fclose(f) != 0 || !wrote)
+    throw Error(Exit::output, "cannot write " + path.string() + ": " + std::strerror(errno));
+  if (now)
+    out.commitNow();
+  else
+    out.commit();
+}
 
 template <typename T>
 void put(std::string& out, T v) {
@@ -46,27 +62,6 @@ std::uint32_t crc32Of(std::uint32_t start, const void* bytes, std::size_t size) 
   }
   return std::uint32_t(crc);
 }
-
-namespace {
-
-// Version 2: magic, version, payload kind (16 bytes, NUL-padded), reserved u32, manifest bytes (u64), payload bytes
-constexpr std::size_t kKindBytes = 16;
-constexpr std::size_t kTypedHeaderBytes = kMagicBytes + 4 + kKindBytes + 4 + 8 + 8;
-
-void writeBytes(const std::filesystem::path& path, const std::string& bytes, bool now) {
-  AtomicFile out(path);
-  std::FILE* f = std::fopen(out.tempPath().c_str(), "wb");
-  if (!f) throw Error(Exit::output, "cannot write " + path.string() + ": " + std::strerror(errno));
-  const bool wrote = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  if (std::fclose(f) != 0 || !wrote)
-    throw Error(Exit::output, "cannot write " + path.string() + ": " + std::strerror(errno));
-  if (now)
-    out.commitNow();
-  else
-    out.commit();
-}
-
-}  // namespace
 
 void writeStateFile(const std::filesystem::path& path, const StateFile& file, bool now) {
   const std::string manifest = file.manifest.dump();

@@ -4,8 +4,11 @@
 // names its payload's kind in the header (`estimates`: integrate's secondary estimates).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "spectrum/accumulator.h"
 
