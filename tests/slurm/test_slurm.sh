@@ -2,8 +2,9 @@
 # The job-array recipe (scripts/slurm/) against a real Slurm on this machine: munged, slurmctld and slurmd started
 # here as root with a minimal slurm.conf (one node, CPUs=2, proctrack/linuxproc, task/none) and everything in a
 # temporary folder; an array of 3 shards and the afterok merge submitted with --wait; the merged state must equal
-# a local run with the same layout (--split 3) byte for byte. Only the daemons started here are stopped, by their
-# pid files. If they cannot start, the test fails with their logs.
+# a local run with the same layout (--split 3) byte for byte, and so must an integrate array's merged CSV data.
+# Only the daemons started here are stopped, by their pid files. If they cannot start, the test fails with their
+# logs.
 #   tests/slurm/test_slurm.sh STOCHSPEC_BINARY SOURCE_DIR
 set -euo pipefail
 stochspec=$1 src=$2
@@ -13,7 +14,7 @@ node=$(hostname -s)
 base=$((20000 + ($$ % 20000)))
 
 logs() {
-  for f in "$tmp"/*.log "$tmp"/shards/slurm-*.out "$tmp"/merged/slurm-*.out; do
+  for f in "$tmp"/*.log "$tmp"/{shards,merged,ishards,imerged}/slurm-*.out; do
     [ -f "$f" ] && { echo "---- $f"; tail -n 40 "$f"; }
   done
 }
@@ -100,4 +101,13 @@ def state(path):
 a, b = state(sys.argv[1]), state(sys.argv[2])
 sys.exit(0 if a == b else 1)
 PY
-echo "test_slurm: 3 shards on Slurm $(sinfo -V | cut -d' ' -f2), merged with afterok: bitwise the local --split 3 run"
+# integrate shards (no --resume: the task leaves it out for them): the merged CSV's data is the local run's.
+integrate=(integrate -s jitter --integrand I -n 4 9 16 -m 4 --instances 2)
+mkdir -p "$tmp/ishards" "$tmp/imerged"
+"$src/scripts/slurm/submit.sh" 3 "$tmp/ishards" "$tmp/imerged" --wait -- "${integrate[@]}" \
+  > "$tmp/isubmit.out" 2> "$tmp/isubmit.log" || fail "the integrate array or its merge failed: $(cat "$tmp/isubmit.log")"
+"$stochspec" "${integrate[@]}" --split 3 --out "$tmp/ilocal" 2>> "$tmp/local.log" || fail "the local integrate failed"
+cmp <(grep -v '^#' "$tmp/imerged/integrate.csv") <(grep -v '^#' "$tmp/ilocal/integrate.csv") ||
+  fail "Slurm's merged integrate.csv differs from the local run's"
+echo "test_slurm: 3 shards on Slurm $(sinfo -V | cut -d' ' -f2), merged with afterok: bitwise the local --split 3 run" \
+  "(spectrum state, integrate CSV)"
