@@ -11,15 +11,11 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <set>
 #include <sstream>
 
-#include "common/error.h"
-#include "common/limits.h"
 #include "integrate/convergence.h"
 #include "integrate/hypotheses.h"
 #include "io/atomic_file.h"
-#include "io/experiment.h"
 #include "io/manifest.h"
 
 namespace stochspec {
