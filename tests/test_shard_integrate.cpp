@@ -225,6 +225,7 @@ TEST_F(IntegrateShard, MergeRefusesWhatDoesNotBelongTogether) {
   const std::string bytes = readAll(two[1]);
   const fs::path truncated = write("truncated.state", bytes.substr(0, bytes.size() - 9));
   expectFailure("merge" + joined({two[0], truncated}) + outArg(), 3, "truncated");
+  expectFailure("merge" + joined({two[0], write("long.state", bytes + "x")}) + outArg(), 3, "too long");
   std::string flipped = bytes;
   flipped[bytes.size() - 20] ^= 1;  // inside the estimates
   expectFailure("merge" + joined({two[0], write("corrupt.state", flipped)}) + outArg(), 3, "checksum mismatch");
