@@ -117,7 +117,7 @@ hypothesis = [
   expectSameData(out_, dir_ / "plain", {"hypotheses.csv", "hypotheses.md", "convergence.csv", "convergence.md"});
 }
 
-// Figure 10's sweep: the CSV and the EXR (no provenance in it) byte for byte.
+// Figure 10's sweep: the CSV and the EXR (no provenance in it) byte for byte, and its plot.
 TEST_F(IntegrateShard, AFig10SweepShardsAndMerges) {
   const fs::path toml = write("sweep.toml", R"(name = "sweep"
 kind = "fig10"
@@ -126,13 +126,24 @@ realizations = 3
 instances = 2
 betas = [0.0, 0.5]
 sigmas = [0.0, 0.25]
+
+[plot]
+script = "plot_integrate"
+title = "sweep"
 )");
   const std::string args = "integrate " + quoted(toml.string());
-  runInto(args, dir_ / "plain");
-  const Outcome r = run("merge" + joined(shards(args, 2, dir_ / "shards", "sweep")) + outArg());
+  runInto(args + " --no-plot", dir_ / "plain");
+  const std::vector<fs::path> files = shards(args, 2, dir_ / "shards", "sweep");
+  const Outcome r = run("merge" + joined(files) + outArg());
   ASSERT_EQ(r.code, 0) << r.err;
   expectSameData(out_, dir_ / "plain", {"sweep.csv"});
   EXPECT_EQ(readAll(out_ / "sweep.exr"), readAll(dir_ / "plain" / "sweep.exr"));
+  // The shards name the suite's plot script, so the merge plots as the run would; --no-plot skips it.
+  EXPECT_TRUE(fs::exists(out_ / "sweep.png")) << r.err;
+  const Outcome quiet = run("merge" + joined(files) + " --no-plot" + outArg("quiet"));
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_FALSE(fs::exists(out_ / "quiet" / "sweep.png"));
+  EXPECT_TRUE(fs::exists(out_ / "quiet" / "sweep.exr"));
 }
 
 // Version 2 byte for byte as docs/shards.md lays it out, and read back; version 1 keeps its own layout.

@@ -269,10 +269,11 @@ std::function<void()> writeMergedIntegration(const MergedRun& merged, const std:
   }
   std::string device;
   for (const std::string& d : devices) device += (device.empty() ? "" : "; ") + d;
-  nlohmann::json outputs = writeIntegrationReports(c, source, device, outDir);
+  // The script first: a name that is not one of the suite's stops the merge before it writes anything.
   const nlohmann::json script = merged.manifest["config"]["plot"]["script"];
   if (!noPlot && (!plotScript.empty() || !script.is_null()))
     c.plotScript = plotScript.empty() ? suitePlotScript(script) : std::filesystem::path(plotScript);
+  nlohmann::json outputs = writeIntegrationReports(c, source, device, outDir);
   if (!c.plotScript.empty()) outputs["png"] = c.name + ".png";
   writeJsonFile(
       outDir / (c.name + ".json"),
