@@ -72,6 +72,8 @@ Loaded load(const std::filesystem::path& path) {
   } catch (const nlohmann::json::exception& e) {
     refuse(l.file, std::string("manifest lacks a field merge needs: ") + e.what());
   }
+  if (l.count < 1 || l.count > kShardsBound.hi || l.index < 0 || l.index >= l.count)
+    refuse(l.file, "shard " + std::to_string(l.index) + "/" + std::to_string(l.count) + " is out of range");
   if (l.realizations < 0) refuse(l.file, "negative realization count");
   if (estimates) {
     if (l.state.values != std::uint64_t(l.segments) * std::uint64_t(l.realizations))
@@ -132,7 +134,6 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
     if (a.state.payload == kEstimates) checkIntegration(a);
     std::vector<const Loaded*> byIndex(std::size_t(a.count), nullptr);
     for (const Loaded& b : shards) {
-      if (b.index < 0 || b.index >= b.count) refuse(b.file, "shard index out of range");
       if (byIndex[std::size_t(b.index)])
         refuse(b.file, "duplicates shard " + std::to_string(b.index) + "/" + std::to_string(b.count) + " of " +
                            byIndex[std::size_t(b.index)]->file);
