@@ -8,7 +8,6 @@
 #include "io/experiment.h"
 #include "io/file_kind.h"
 #include "io/manifest.h"
-#include "io/suite_data.h"
 #include "io/toml_fields.h"
 #include "measures/measure_files.h"
 #include "samplers/gpu_samplers.h"
@@ -18,13 +17,12 @@ namespace stochspec {
 nlohmann::json experimentJson(const Experiment& ex) {
   nlohmann::json stems = nlohmann::json::array();
   for (const ExperimentRun& r : ex.runs) stems.push_back(r.stem);
-  // Only a suite script, by name: merging a state file someone sent must not run a script it names.
-  const std::string name = ex.plotScript.stem().string();
-  const bool suite = !ex.plotScript.empty() && ex.plotScript == suiteDataDir() / "experiments" / (name + ".py");
-  return {{"name", ex.name},
-          {"description", ex.description},
-          {"stems", stems},
-          {"plot", {{"script", suite ? nlohmann::json(name) : nlohmann::json(nullptr)}, {"title", ex.plotTitle}}}};
+  const std::string name = suitePlotScriptName(ex.plotScript);
+  return {
+      {"name", ex.name},
+      {"description", ex.description},
+      {"stems", stems},
+      {"plot", {{"script", name.empty() ? nlohmann::json(nullptr) : nlohmann::json(name)}, {"title", ex.plotTitle}}}};
 }
 
 nlohmann::json experimentRunJson(const std::string& label, const std::string& key, const std::string& stem,
@@ -127,15 +125,22 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   const std::vector<CLI::Option*> methodFlags = addMethodOptions(cmd, method);
   return [=, &global] {
     const FileKind kind = classifyFile(options->file, parseExperimentFile(options->file));
-    const auto refuse = [&](const std::vector<CLI::Option*>& flags, const char* kinds) {
-      for (const CLI::Option* o : flags)
-        if (o->count() > 0)
-          throw Error(Exit::usage,
-                      o->get_name() + " applies to " + kinds + " only; " + options->file + " is " + fileKindName(kind));
+    // An integration file shards its estimates (--shard, --split); it has no checkpoint or state to keep.
+    const auto integrationTakes = [&](const CLI::Option* o) {
+      return kind == FileKind::integration && (o->get_name() == "--shard" || o->get_name() == "--split");
     };
-    if (kind != FileKind::spectrumList) refuse(shardFlags, "spectrum lists");
+    if (kind != FileKind::spectrumList)
+      for (const CLI::Option* o : shardFlags)
+        if (o->count() > 0 && !integrationTakes(o))
+          throw Error(Exit::usage,
+                      o->get_name() + " applies to spectrum lists" +
+                          (kind == FileKind::integration ? " (integration files take --shard and --split)" : " only") +
+                          "; " + options->file + " is " + fileKindName(kind));
     if (kind != FileKind::spectrumList && kind != FileKind::theory)
-      refuse(methodFlags, "spectrum lists and theory files");
+      for (const CLI::Option* o : methodFlags)
+        if (o->count() > 0)
+          throw Error(Exit::usage, o->get_name() + " applies to spectrum lists and theory files only; " +
+                                       options->file + " is " + fileKindName(kind));
     bool methodGiven = false;
     for (const CLI::Option* o : methodFlags) methodGiven = methodGiven || o->count() > 0;
     switch (kind) {
@@ -144,7 +149,7 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
       case FileKind::theory:
         return runTheoryFile(global, *options, *method, methodGiven);
       case FileKind::integration:
-        return runIntegrationFile(global, *options);
+        return runIntegrationFile(global, *options, *shard);
       case FileKind::sheet:
         return runSheetFile(global, *options);
       case FileKind::scene:
