@@ -322,6 +322,9 @@ py::object loadExr(const std::string& path) {
 py::dict loadState(const std::string& path, const std::string& rings) {
   const RingBinning binning = parseRingBinning(rings);
   const StateFile f = readStateFile(path);
+  if (f.payload != kWelfordGrid)
+    throw Error(Exit::input, path + ": an integrate shard (its " + f.payload +
+                                 " are merged by `stochspec merge`), not a spectrum's state");
   const auto n = f.manifest.value("config", nlohmann::json::object()).value("n", 0);
   if (n < 1) throw Error(Exit::input, path + ": the state's manifest names no N (config.n)");
   py::dict d = statsDict(finalizeAccumulator(f.state, n), binning, {});

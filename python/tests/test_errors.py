@@ -143,3 +143,11 @@ def test_ctrl_c_interrupts_the_measures_between_submissions():
         stochspec.min_distance(pts)
     assert time.monotonic() - start < 10
     assert stochspec.min_distance(pts[0, :16]).shape == (1,)
+
+
+def test_an_integrate_shard_is_not_a_spectrum_state(tmp_path, cli):
+    cli("integrate", "-s", "random", "--integrand", "I", "-n", 16, "-m", 4, "--instances", 2, "--shard", "0/2",
+        "--no-plot", "--out", tmp_path)
+    shard = next(tmp_path.glob("*.state"))
+    with pytest.raises(OSError, match="integrate shard"):
+        stochspec.load(shard)
