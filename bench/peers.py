@@ -33,9 +33,10 @@ def workloads(quick):
     return [("W1", 256, 20), ("W2", 1024, 100), ("W3", 4096, 20), ("W4", 65536, 4)]
 
 
-# FINUFFT's tolerances: our NUFFT rows' (fp32: complex64, fp64: complex128) and those that match the direct modes.
-FINUFFT_RUNS = [(1e-2, np.complex64), (1e-4, np.complex64), (1e-6, np.complex64), (1e-6, np.complex128),
-                (1e-9, np.complex128), (1e-12, np.complex128), (1e-13, np.complex128)]
+# FINUFFT's tolerances: our NUFFT rows' (fp32: complex64, fp64: complex128; FINUFFT refuses 1e-6 in single
+# precision, so our fp32 row at 1e-6 meets complex128) and those that match the direct modes.
+FINUFFT_RUNS = [(1e-2, np.complex64), (1e-4, np.complex64), (1e-6, np.complex128), (1e-9, np.complex128),
+                (1e-12, np.complex128), (1e-13, np.complex128)]
 
 
 def fft_floor_ms(dtype, repetitions=5):
@@ -108,19 +109,19 @@ def main():
     for r in ours:
         if r.get("method") != "nufft":
             continue
-        dtype = "complex128" if r["mode"].startswith("nufft64") else "complex64"
-        peer = next((p for p in rows if p["workload"] == r["workload"] and p["eps"] == r["tolerance"]
-                     and p["dtype"] == dtype), None)
+        same_eps = [p for p in rows if p["workload"] == r["workload"] and p["eps"] == r["tolerance"]]
+        wanted = "complex128" if r["mode"].startswith("nufft64") else "complex64"
+        peer = next((p for p in same_eps if p["dtype"] == wanted), same_eps[0] if same_eps else None)
         if peer is None:
             continue
         stages = r.get("stage_ms", {})
         spent = sum(stages.get(s, 0.0) for s in ("spread", "convert", "fft", "deconvolve", "accumulate")) or 1.0
         versus.append({"workload": r["workload"], "mode": r["mode"], "eps": r["tolerance"],
                        "ours_ms": r["time_per_realization_ms"], "ours_max_error": r["max_error"],
-                       "finufft_ms": peer["time_per_realization_ms"], "finufft_max_error": peer["max_error"],
+                       "finufft": peer["dtype"], "finufft_ms": peer["time_per_realization_ms"], "finufft_max_error": peer["max_error"],
                        "ours_over_finufft": r["time_per_realization_ms"] / peer["time_per_realization_ms"],
                        "spread_share": stages.get("spread", 0.0) / spent, "fft_share": stages.get("fft", 0.0) / spent,
-                       "fft_floor_ms": floors[np.complex128 if dtype == "complex128" else np.complex64]})
+                       "fft_floor_ms": floors[np.complex128 if peer["dtype"] == "complex128" else np.complex64]})
     out_dir = os.path.dirname(os.path.abspath(bench_path))
     result = {"context": {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "host": platform.processor()
                           or platform.machine(), "cpus": os.cpu_count(), "numpy": np.__version__,
@@ -146,11 +147,11 @@ def main():
                f"FFT-only floor here: numpy's FFT of the {2 * K}x{2 * K} fine grid, "
                f"{floors[np.complex64]:.1f} ms (complex64) and {floors[np.complex128]:.1f} ms (complex128). "
                "Our stage shares are of the device time (spreading, the rest mostly the FFT and the deconvolution).", "",
-               "| workload | ours | ms | max error | FINUFFT ms | FINUFFT max error | ours / FINUFFT | spreading | FFT |",
-               "|---|---|---|---|---|---|---|---|---|"]
+               "| workload | ours | ms | max error | FINUFFT | ms | max error | ours / FINUFFT | spreading | FFT |",
+               "|---|---|---|---|---|---|---|---|---|---|"]
         for v in versus:
             md.append(f"| {v['workload']} | {v['mode']} | {v['ours_ms']:.2f} | {v['ours_max_error']:.1e} | "
-                      f"{v['finufft_ms']:.2f} | {v['finufft_max_error']:.1e} | {v['ours_over_finufft']:.2f} | "
+                      f"{v['finufft']} | {v['finufft_ms']:.2f} | {v['finufft_max_error']:.1e} | {v['ours_over_finufft']:.2f} | "
                       f"{100 * v['spread_share']:.0f} % | {100 * v['fft_share']:.0f} % |")
     open(os.path.join(out_dir, "peers.md"), "w").write("\n".join(md) + "\n")
 

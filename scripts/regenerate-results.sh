@@ -32,7 +32,7 @@ render() {
   for f in fig7 fig8 fig9; do $s render experiments/$f.toml --out results/render; done
 }
 bench() {
-  # Not in the default groups (it is timing, not a result of the paper's): results/bench/<device>/, then the peers.
+  # Not in the default groups (it is timing, not a result of the paper's): results/bench/<device>-on-<host CPU>/ for lavapipe, then the peers.
   STOCHSPEC_OUT=results $s bench
   bash bench/run_peers.sh
 }

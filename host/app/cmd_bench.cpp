@@ -18,7 +18,8 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
   auto json = std::make_shared<std::string>();
   auto reps = std::make_shared<int>(3);
   cmd->add_flag("--quick", *quick, "Reduced workloads (under a minute on lavapipe)");
-  addOutOption(cmd, out, "Output folder (default " + outputRoot() + "/bench/<device>)");
+  addOutOption(cmd, out,
+               "Output folder (default " + outputRoot() + "/bench/<device>, -on-<host CPU> for a CPU device)");
   cmd->add_option("--json", *json, "Also write the JSON to FILE")->check(nonEmptyPath("the JSON file"));
   auto method = std::make_shared<std::string>("both");
   auto tolerances = std::make_shared<std::vector<double>>();
@@ -39,9 +40,12 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
     if (*method == "nufft" && *quick && tolerances->empty())
       throw Error(Exit::usage, "--quick has no NUFFT rows unless --tolerance names them (e.g. --tolerance 1e-6)");
     return withContext(global, [&](vk::Context& ctx) {
+      // A CPU device's speed is its host CPU's (lavapipe on a Xeon and on an EPYC are different benches).
+      const std::string folder =
+          deviceSlug(ctx.info.name) +
+          (ctx.info.type == "cpu" ? "-on-" + deviceSlug(hostJson()["cpu"].get<std::string>()) : std::string());
       const std::filesystem::path dir =
-          out->empty() ? (std::filesystem::path(outputRoot()) / "bench") / deviceSlug(ctx.info.name)
-                       : std::filesystem::path(*out);
+          out->empty() ? (std::filesystem::path(outputRoot()) / "bench") / folder : std::filesystem::path(*out);
       ensureWritableDir(dir);
       if (!json->empty())
         ensureWritableDir(

@@ -50,7 +50,8 @@ Integrator::~Integrator() {
 
 std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int m,
                                                       const std::vector<std::vector<Integrand>>& integrands, int first,
-                                                      int count) {
+                                                      int count,
+                                                      const std::function<void(int done, int total)>& progress) {
   if (integrands.empty()) return {};
   checkIntegrationSize(static_cast<long long>(integrands[0].size()), m);
   const auto instances = int(integrands[0].size());
@@ -62,8 +63,10 @@ std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int
   const int end = first + count;
   const std::uint64_t limit = std::min<std::uint64_t>(ctx_.properties.limits.maxStorageBufferRange, 1ull << 26);
   const std::uint64_t bytes = 8 * std::uint64_t(run.n);
-  const auto batch = int(std::min<std::uint64_t>(
-      {limit / bytes, ctx_.properties.limits.maxComputeWorkGroupCount[0], std::uint64_t(std::max(count, 1))}));
+  // At most 2^20 points a submission, so that `progress` (and Ctrl-C with it) comes every fraction of a second.
+  const auto batch =
+      int(std::min<std::uint64_t>({limit / bytes, ctx_.properties.limits.maxComputeWorkGroupCount[0],
+                                   std::max<std::uint64_t>(1, (1u << 20) / run.n), std::uint64_t(std::max(count, 1))}));
   if (batch == 0)
     throw Error(Exit::usage,
                 "N = " + std::to_string(run.n) + " needs a larger buffer than the device's storage-buffer range");
@@ -108,6 +111,7 @@ std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int
       }
       vk::computeBarrier(cmd);
     });
+    if (progress) progress(done + size - first, end - first);
   }
   gpuMs_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 

@@ -3,6 +3,7 @@
 // [i·m, (i + 1)·m) of the sampler, so instances see independent point sets.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "integrate/integrands.h"
@@ -24,10 +25,12 @@ class Integrator {
   // (every integrands[k] has the same number of instances); count < 0: to the end. A realization's estimate does
   // not depend on the range or batch it is computed in. The points are generated once per batch and shared by all
   // integrands. Throws Error(Exit::checkFailed) if point location in triangles missed or double-counted a point,
-  // Error(Exit::usage) for sizes checkIntegrationSize rejects.
+  // Error(Exit::usage) for sizes checkIntegrationSize rejects. `progress` (if any) is called after each submission
+  // with the realizations done and the range's count; an exception it throws ends the estimate (Ctrl-C in Python).
   std::vector<std::vector<double>> estimate(const SamplerRun& run, int m,
                                             const std::vector<std::vector<Integrand>>& integrands, int first = 0,
-                                            int count = -1);
+                                            int count = -1,
+                                            const std::function<void(int done, int total)>& progress = {});
 
   double gpuMs() const { return gpuMs_; }  // wall time spent in submissions, summed
 

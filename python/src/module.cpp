@@ -399,7 +399,7 @@ py::dict integrate(const std::string& key, const std::string& integrand, long lo
         estimates = estimateOnCpu(samplePoints(ctx, run, c.instances * c.m), 0, c.m, functions);
       } else {
         Integrator integrator(ctx);
-        estimates = std::move(integrator.estimate(run, c.m, {functions})[0]);
+        estimates = std::move(integrator.estimate(run, c.m, {functions}, 0, -1, checkSignals)[0]);
         gpuMs = integrator.gpuMs();
       }
       manifest = provenanceJson(

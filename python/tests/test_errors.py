@@ -151,3 +151,14 @@ def test_an_integrate_shard_is_not_a_spectrum_state(tmp_path, cli):
     shard = next(tmp_path.glob("*.state"))
     with pytest.raises(OSError, match="integrate shard"):
         stochspec.load(shard)
+
+
+def test_ctrl_c_interrupts_an_integration_between_submissions():
+    # 10^5 realizations of 16 384 points (2^20 points a submission): far too long; "Ctrl-C" after 0.5 s.
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        stochspec.integrate("random", "I", n=16384, m=100000, instances=1)
+    assert time.monotonic() - start < 10
+    assert stochspec.integrate("random", "I", n=16, m=4, instances=1).estimates.shape == (1, 4)
