@@ -284,7 +284,9 @@ CostModel fitCostModel(const nlohmann::json& rows, const std::string& device) {
   std::string fitted, builtIn;
   const auto add = [](std::string& list, const std::string& name) { list += (list.empty() ? "" : ", ") + name; };
   for (const auto& [mode, ns] : model.directNs) add(directN.count(mode) ? fitted : builtIn, mode);
-  for (const auto& [fp64, costs] : perRow) {
+  for (const auto& entry : perRow) {
+    const bool fp64 = entry.first;
+    const std::vector<NufftCost>& costs = entry.second;  // a named variable: clang 14 cannot capture a binding
     const auto middle = [&costs](double NufftCost::*stage) {
       std::vector<double> v;
       for (const NufftCost& c : costs) v.push_back(c.*stage);
