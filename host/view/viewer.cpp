@@ -176,7 +176,7 @@ struct Viewer {
   bool heavy = false;                         // this frame read the state back or redraws the whole window
   std::uint32_t textCells = 0, hudCells = 0;  // cells that hold a character: all of them, those in the HUD band
   int file = 0;
-  double perRealization = 0;  // seconds, smoothed over the slices
+  double perRealization = 0;  // seconds, smoothed over the realizations added
   double rate = 0, sigma = 0.25, frameMs = 0;
   // What a frame costs after accumulation (draw, present), smoothed: frames that only redraw the HUD, and those
   // that redraw the whole window or read the state back.
@@ -507,7 +507,7 @@ struct Viewer {
       vk::dispatch(ctx, cmd, textPass, buffers, &push, cells);
   }
 
-  // The frame's work besides accumulation, decided first so that the slice leaves room for it: a finished image to
+  // The frame's work besides accumulation, decided first so that accumulating leaves room for it: a finished image to
   // show (the whole window is redrawn), or else a readback to hand to the worker.
   void prepare() {
     heavy = false;
