@@ -63,7 +63,7 @@ void runPrediction(vk::Context& ctx, const Config& c, const std::filesystem::pat
   const Integrand f = makeIntegrand(IntegrandFamily::trig, c.seed, 0, c.params);
   const auto terms = trigSpectrum(f);
   std::ostringstream csv, md;
-  csv << integrationCsvHeader(deviceLine(ctx.info.name, ctx.info.driver, ctx.info.driverInfo), c)
+  csv << integrationCsvHeader(deviceLine(ctx.info), c)
       << "# error = F - I = sum over w of fhat(-w) S(w) (eq 3); the paper's Delta = I - F\n"
       << "strategy,n,bias,bias_se,bias_eq4,bias_eq4_se,variance,variance_eq5,variance_exact\n";
   md << "# Bias and variance predicted from sampling spectra (eq 4, 5)\n\n"
@@ -204,8 +204,7 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
       writeShardState(ctx, c, sharding, range, estimates, elapsedMs(), integrator.gpuMs(), outDir);
       return 0;
     }
-    nlohmann::json outputs =
-        writeIntegrationReports(c, source, deviceLine(ctx.info.name, ctx.info.driver, ctx.info.driverInfo), outDir);
+    nlohmann::json outputs = writeIntegrationReports(c, source, deviceLine(ctx.info), outDir);
     if (c.predict) {
       runPrediction(ctx, c, outDir, integrator);
       outputs["prediction_csv"] = "prediction.csv";
@@ -260,8 +259,7 @@ std::function<void()> writeMergedIntegration(const MergedRun& merged, const std:
   for (const nlohmann::json& shard : merged.shards) {
     for (const nlohmann::json& d : shard["devices"]) {
       const nlohmann::json& info = d["device"];
-      const std::string line =
-          deviceLine(info.value("name", ""), info.value("driver", ""), info.value("driver_info", ""));
+      const std::string line = deviceLine(info);
       if (std::find(devices.begin(), devices.end(), line) == devices.end()) devices.push_back(line);
     }
     wallMs += shard["timings"].value("wall_ms", 0.0);

@@ -283,10 +283,6 @@ std::vector<std::vector<Integrand>> integrandInstances(const IntegrateExperiment
 
 bool shardable(const IntegrateExperiment& c) { return !c.predict; }
 
-std::string deviceLine(const std::string& name, const std::string& driver, const std::string& driverInfo) {
-  return name + " (" + driver + " " + driverInfo + ")";
-}
-
 std::string formatG(double v, int digits) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
@@ -294,9 +290,9 @@ std::string formatG(double v, int digits) {
 }
 
 std::string integrationCsvHeader(const std::string& device, const IntegrateExperiment& c) {
-  return "# stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")\n# device: " + device +
-         "\n# command: " + commandLine() + "\n# realizations per instance: " + std::to_string(c.m) +
-         "  instances: " + std::to_string(c.instances) + "  seed: " + std::to_string(c.seed) +
+  return "# " + toolLine() + "\n# device: " + device + "\n# command: " + commandLine() +
+         "\n# realizations per instance: " + std::to_string(c.m) + "  instances: " + std::to_string(c.instances) +
+         "  seed: " + std::to_string(c.seed) +
          "\n# rel_error = mean over instances of (mean estimate / analytic - 1); rel_variance = mean over instances "
          "of (unbiased variance / mean^2)\n";
 }

@@ -25,13 +25,11 @@ std::vector<std::vector<Integrand>> integrandInstances(const IntegrateExperiment
 // Whether `--shard` supports this run: every kind, but not `--predict` (its prediction samples the device).
 bool shardable(const IntegrateExperiment& c);
 
-// "name (driver info)", as the reports' headers name a device.
-std::string deviceLine(const std::string& name, const std::string& driver, const std::string& driverInfo);
-
 // %.*g
 std::string formatG(double v, int digits = 17);
 
-// The comment lines every integration CSV starts with (`device` as deviceLine writes it, or a list of them).
+// The comment lines every integration CSV starts with (`device` as io/manifest's deviceLine writes it, or a list of
+// them).
 std::string integrationCsvHeader(const std::string& device, const IntegrateExperiment& c);
 
 // Writes the reports of kind c.kind into `outDir`, asking `source` for the estimates: convergence: <name>.csv and,

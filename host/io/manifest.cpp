@@ -15,7 +15,11 @@ nlohmann::json toolJson() { return {{"name", "stochspec"}, {"version", STOCHSPEC
 
 std::string toolLine() { return "stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")"; }
 
-std::string deviceLine(const vk::DeviceInfo& d) { return d.name + " (" + d.driver + " " + d.driverInfo + ")"; }
+std::string deviceLine(const vk::DeviceInfo& d) { return deviceLine(deviceJson(d)); }
+
+std::string deviceLine(const nlohmann::json& d) {
+  return d.value("name", "") + " (" + d.value("driver", "") + " " + d.value("driver_info", "") + ")";
+}
 
 nlohmann::json deviceJson(const vk::DeviceInfo& d) {
   return {{"name", d.name}, {"type", d.type}, {"driver", d.driver}, {"driver_info", d.driverInfo}, {"api", d.api}};

@@ -25,6 +25,8 @@ nlohmann::json provenanceJson(const vk::DeviceInfo* device, nlohmann::json field
 // in manifests: "stochspec VERSION (commit)" and a device as "name (driver driver_info)".
 std::string toolLine();
 std::string deviceLine(const vk::DeviceInfo& device);
+// The same from a manifest's `device` object (deviceJson): what a merge knows of the shards' devices.
+std::string deviceLine(const nlohmann::json& device);
 // "llvmpipe (LLVM 15.0.6, 256 bits)" → "llvmpipe-llvm-15.0.6-256-bits": a folder name per device.
 std::string deviceSlug(const std::string& name);
 // Pretty-printed, written atomically.

@@ -22,11 +22,9 @@ nlohmann::json spreadJson(const Spread& s) { return {{"mean", s.mean}, {"sd", s.
 
 nlohmann::json writeMeasureOutputs(const vk::DeviceInfo* device, const MeasureOutputs& out, const MeasuresResult& r) {
   const unsigned measures = r.options.measures;
-  const std::vector<std::string> header = {
-      "stochspec " + std::string(STOCHSPEC_VERSION) + " (" + kGitCommit + ")", "label: " + out.label, out.originComment,
-      device ? "device: " + device->name + " (" + device->driver + " " + device->driverInfo + ")"
-             : "device: the CPU twin",
-      "command: " + commandLine()};
+  const std::vector<std::string> header = {toolLine(), "label: " + out.label, out.originComment,
+                                           device ? "device: " + deviceLine(*device) : "device: the CPU twin",
+                                           "command: " + commandLine()};
   nlohmann::json outputs = nlohmann::json::object(), summary = nlohmann::json::object();
 
   if (measures & kPcfMeasure) {
