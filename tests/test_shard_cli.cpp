@@ -8,9 +8,9 @@
 #include <cmath>
 #include <thread>
 
-#include "cli_harness.h"
 #include "io/points_file.h"
 #include "shard/state_file.h"
+#include "shard_harness.h"
 
 namespace stochspec {
 namespace {
@@ -22,26 +22,9 @@ std::string smallRun(int seed = 3, int k = 16) {
 }
 const std::string kRun = smallRun();
 
-class ShardTest : public CliTest {
+class ShardTest : public ShardCliTest {
  protected:
-  // Writes shards i/n of `args` into `dir`; returns their files in shard order.
-  std::vector<fs::path> shards(const std::string& args, int n, const fs::path& dir,
-                               const std::string& stem = "jitter") const {
-    std::vector<fs::path> files;
-    for (int i = 0; i < n; ++i) {
-      const Outcome r = run(args + " --shard " + std::to_string(i) + "/" + std::to_string(n) + " --out " + quoted(dir));
-      EXPECT_EQ(r.code, 0) << r.err;
-      files.push_back(dir / (stem + ".shard-" + std::to_string(i) + "-of-" + std::to_string(n) + ".state"));
-      EXPECT_TRUE(fs::exists(files.back())) << r.err;
-    }
-    return files;
-  }
-
-  static std::string joined(const std::vector<fs::path>& files) {
-    std::string s;
-    for (const auto& f : files) s += " " + quoted(f);
-    return s;
-  }
+  ShardTest() : ShardCliTest("jitter") {}
 
   // The whole run's state, written by `args --keep-state` into `dir`.
   Accumulator stateOf(const std::string& args, const fs::path& dir, const std::string& stem = "jitter") const {

@@ -6,8 +6,8 @@
 #include <cstring>
 #include <functional>
 
-#include "cli_harness.h"
 #include "shard/state_file.h"
+#include "shard_harness.h"
 
 namespace stochspec {
 namespace {
@@ -30,26 +30,9 @@ std::string data(const fs::path& file) {
   return kept;
 }
 
-class IntegrateShard : public CliTest {
+class IntegrateShard : public ShardCliTest {
  protected:
-  // Shards i/n of `args` written into `dir`, in shard order.
-  std::vector<fs::path> shards(const std::string& args, int n, const fs::path& dir,
-                               const std::string& stem = "integrate") const {
-    std::vector<fs::path> files;
-    for (int i = 0; i < n; ++i) {
-      const Outcome r = run(args + " --shard " + std::to_string(i) + "/" + std::to_string(n) + " --out " + quoted(dir));
-      EXPECT_EQ(r.code, 0) << r.err;
-      files.push_back(dir / (stem + ".shard-" + std::to_string(i) + "-of-" + std::to_string(n) + ".state"));
-      EXPECT_TRUE(fs::exists(files.back())) << r.err;
-    }
-    return files;
-  }
-
-  static std::string joined(const std::vector<fs::path>& files) {
-    std::string s;
-    for (const auto& f : files) s += " " + quoted(f);
-    return s;
-  }
+  IntegrateShard() : ShardCliTest("integrate") {}
 
   void runInto(const std::string& args, const fs::path& dir) const {
     const Outcome r = run(args + " --out " + quoted(dir));
