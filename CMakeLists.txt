@@ -90,6 +90,8 @@ stochspec_add_shaders(stochspec_shaders
   "shaders/spectrum/nufft_spread.comp|nufft_spread_fp64|SS_NUFFT64"
   "shaders/spectrum/nufft_convert.comp|nufft_convert_fp32"
   "shaders/spectrum/nufft_convert.comp|nufft_convert_fp64|SS_NUFFT64"
+  "shaders/spectrum/nufft_crop.comp|nufft_crop_fp32"
+  "shaders/spectrum/nufft_crop.comp|nufft_crop_fp64|SS_NUFFT64"
   "shaders/spectrum/nufft_deconvolve.comp|nufft_deconvolve_s32"
   "shaders/spectrum/nufft_deconvolve.comp|nufft_deconvolve_s64|SS_SPECTRUM64"
   "shaders/spectrum/nufft_deconvolve.comp|nufft_deconvolve_fp64|SS_NUFFT64+SS_SPECTRUM64"

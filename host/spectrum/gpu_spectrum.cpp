@@ -17,6 +17,9 @@
 namespace stochspec {
 namespace {
 
+// A CPU device's NUFFT batch: at most this many bytes of its largest fine grid (4 realizations at K = 512).
+constexpr std::uint64_t kCpuNufftBatchBytes = 32ull << 20;
+
 using vk::Buffer;
 using vk::Memory;
 
@@ -121,12 +124,16 @@ struct SpectrumAccumulator::Impl {
                                            : std::min(limit / std::max({tableBytes, pointBytes, spectrumBytes}),
                                                       texelLimit / tableBytes);
     if (method == Method::nufft) {
-      // The fine grids (int64 fixed point, complex) and the state may use the device's whole storage-buffer range
-      // (K = 2048 needs 67 MB of fp64 state).
+      // The fine grids (int64 fixed point, the FFT's) and the state may use the device's whole storage-buffer
+      // range (K = 2048 needs 67 MB of fp64 state).
       const std::uint64_t range = ctx.properties.limits.maxStorageBufferRange;
-      const std::uint64_t fineBytes = std::max<std::uint64_t>(NufftSpectrum::bytesPerRealization(plan),
-                                                              std::uint64_t(plan.fine) * std::uint64_t(plan.fine) * 8);
+      const std::uint64_t fineBytes = NufftSpectrum::bytesPerRealization(plan);
       fit = stateBytes > range ? 0 : std::min(range / std::max(pointBytes, spectrumBytes), range / fineBytes);
+      // On a CPU device (lavapipe) the FFT passes run fastest while a submission's grids stay in the caches:
+      // 20 realizations of a 1024² grid per submission took 1.6× the FFT time of 4 on the 2-core EPYC
+      // (docs/nufft.md). A GPU keeps the largest batch that fits.
+      if (ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU)
+        fit = std::min<std::uint64_t>(fit, std::max<std::uint64_t>(1, kCpuNufftBatchBytes / fineBytes));
     }
     batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
     if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));

@@ -1,6 +1,6 @@
-// VkFFT (Debian libvkfft-dev, Vulkan backend) behind one small interface: a batched forward 2D C2C FFT in
-// place on a buffer of nf×nf complex values per realization (fp32 or fp64). The only file that includes
-// vkFFT.h (the corrected copy cmake/vkfft.cmake writes into the build tree).
+// VkFFT (Debian libvkfft-dev, Vulkan backend) behind one small interface: the batched forward 2D FFT of a real
+// nf×nf fine grid per realization (fp32 or fp64), pruned to the frequencies the crop keeps. The only file that
+// includes vkFFT.h (the corrected copy cmake/vkfft.cmake writes into the build tree).
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -12,15 +12,31 @@
 
 namespace stochspec {
 
+// Two passes, so that the second transforms only the columns the crop keeps:
+//   rows:    in place on `rows`, per realization nf rows of nf + 2 reals holding the real grid → nf rows of
+//            nf/2 + 1 complex values F(ωx ∈ [0, nf/2], y) (real to complex along x);
+//   columns: in place on `columns`, per realization nf rows of columnPitch(K/2) complex values (ωx ∈ [0, K/2],
+//            copied from `rows` by nufft_crop.comp, then zeros) → F(ωx, ωy), ωy ∈ [0, nf) (complex along y).
+// At nf = 2K that is about 3/8 of a whole complex 2D FFT's work.
 class FineFft {
  public:
-  // Plans the FFT (VkFFT compiles its shaders with glslang here). Throws Error(Exit::noDevice) on failure.
-  FineFft(vk::Context& ctx, VkBuffer buffer, std::uint64_t bytes, int fine, int batch, bool fp64);
+  // Plans both passes (VkFFT compiles its shaders with glslang here). Throws Error(Exit::noDevice) on failure.
+  FineFft(vk::Context& ctx, VkBuffer rows, std::uint64_t rowBytes, VkBuffer columns, std::uint64_t columnBytes,
+          int fine, int halfK, int batch, bool fp64);
   ~FineFft();
   FineFft(const FineFft&) = delete;
   FineFft& operator=(const FineFft&) = delete;
-  // Records the forward transform F[k] = Σ f[i] exp(−2πi k·i/nf) of every realization, in place.
-  void record(VkCommandBuffer cmd);
+  // Each records its pass, F[k] = Σ f[i] exp(−2πi k·i/nf), for every realization of the batch.
+  void recordRows(VkCommandBuffer cmd);
+  void recordColumns(VkCommandBuffer cmd);
+
+  // The columns' row length: the least 7-smooth number ≥ K/2 + 1. VkFFT plans an axis whose length has a prime
+  // factor above 13 with Bluestein's algorithm even when the axis is omitted, and then binds a buffer it never
+  // made (K/2 + 1 = 257 at K = 512).
+  static int columnPitch(int halfK);
+  // Bytes per realization of the two buffers.
+  static std::uint64_t rowBytes(int fine, bool fp64);
+  static std::uint64_t columnBytes(int fine, int halfK, bool fp64);
 
  private:
   struct Impl;

@@ -1,5 +1,6 @@
 #include "spectrum/nufft_gpu.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "common/error.h"
@@ -21,35 +22,42 @@ void dispatchLinear(vk::Context& ctx, VkCommandBuffer cmd, const vk::Program& pr
   vk::dispatch(ctx, cmd, program, buffers, push, ceilDiv(groups, rows), rows, 1);
 }
 
+// Rows of `length` elements, `rows` per realization (shared.h: one row per workgroup row).
+void dispatchRows(vk::Context& ctx, VkCommandBuffer cmd, const vk::Program& program,
+                  std::initializer_list<const vk::Buffer*> buffers, const void* push, std::uint32_t length,
+                  std::uint32_t rows, std::uint32_t realizations) {
+  vk::dispatch(ctx, cmd, program, buffers, push, ceilDiv(length, gpu::kNufftGroup), rows, realizations);
+}
+
 }  // namespace
 
 struct NufftSpectrum::Impl {
   vk::Context& ctx;
   NufftPlan plan;
-  std::uint32_t n, batch, nf, half, elements;
+  std::uint32_t n, batch, nf, half, pitch;
   std::uint64_t cells;  // nf² per realization
-  vk::Program spread, convert, deconvolve;
-  vk::Buffer coef, correction, grid, fine;
+  vk::Program spread, convert, crop, deconvolve;
+  vk::Buffer coef, correction, grid, rows, columns;
   std::unique_ptr<FineFft> fft;
 
   Impl(vk::Context& c, const NufftPlan& p, int points, int b, bool spectrum64)
       : ctx(c), plan(p), n(std::uint32_t(points)), batch(std::uint32_t(b)) {
     ScopeExit undo([&] { destroy(); });
-    nf = std::uint32_t(plan.fine), half = std::uint32_t(plan.k / 2);
-    elements = (half + 1) * (2 * half + 1);
+    nf = std::uint32_t(plan.fine), half = std::uint32_t(plan.k / 2),
+    pitch = std::uint32_t(FineFft::columnPitch(plan.k / 2));
     cells = std::uint64_t(nf) * nf;
     const std::uint64_t real = plan.fp64 ? 8 : 4;
     if (plan.fp64 && !ctx.info.float64)
       throw Error(Exit::noDevice, "device lacks shaderFloat64, needed by the fp64 NUFFT");
     if (!ctx.info.int64Atomics)
       throw Error(Exit::noDevice, "device lacks shaderBufferInt64Atomics, needed by the NUFFT's spreading");
-    const char* suffix = plan.fp64 ? "fp64" : "s32";
-    spread = vk::createProgram(ctx, std::string("nufft_spread_") + (plan.fp64 ? "fp64" : "fp32"), 3,
-                               sizeof(gpu::NufftSpreadPush), {gpu::kNufftGroup});
-    convert = vk::createProgram(ctx, std::string("nufft_convert_") + (plan.fp64 ? "fp64" : "fp32"), 2,
-                                sizeof(gpu::NufftConvertPush), {gpu::kNufftGroup});
+    const std::string precision = plan.fp64 ? "fp64" : "fp32";
+    spread = vk::createProgram(ctx, "nufft_spread_" + precision, 3, sizeof(gpu::NufftSpreadPush), {gpu::kNufftGroup});
+    convert =
+        vk::createProgram(ctx, "nufft_convert_" + precision, 2, sizeof(gpu::NufftConvertPush), {gpu::kNufftGroup});
+    crop = vk::createProgram(ctx, "nufft_crop_" + precision, 2, sizeof(gpu::NufftCropPush), {gpu::kNufftGroup});
     deconvolve =
-        vk::createProgram(ctx, std::string("nufft_deconvolve_") + (plan.fp64 ? suffix : (spectrum64 ? "s64" : "s32")),
+        vk::createProgram(ctx, std::string("nufft_deconvolve_") + (plan.fp64 ? "fp64" : (spectrum64 ? "s64" : "s32")),
                           3, sizeof(gpu::NufftDeconvolvePush), {gpu::kNufftGroup});
     coef = vk::createBuffer(ctx, plan.coef.size() * real, vk::Memory::host);
     correction = vk::createBuffer(ctx, plan.correction.size() * real, vk::Memory::host);
@@ -64,18 +72,20 @@ struct NufftSpectrum::Impl {
       else
         static_cast<float*>(correction.mapped)[i] = float(plan.correction[i]);
     grid = vk::createBuffer(ctx, batch * cells * 8, vk::Memory::device);
-    fine = vk::createBuffer(ctx, batch * cells * 2 * real, vk::Memory::device);
+    rows = vk::createBuffer(ctx, batch * FineFft::rowBytes(plan.fine, plan.fp64), vk::Memory::device);
+    columns = vk::createBuffer(ctx, batch * FineFft::columnBytes(plan.fine, plan.k / 2, plan.fp64), vk::Memory::device);
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) { vkCmdFillBuffer(cmd, grid.buffer, 0, VK_WHOLE_SIZE, 0); });
-    fft = std::make_unique<FineFft>(ctx, fine.buffer, fine.size, int(nf), int(batch), plan.fp64);
+    fft = std::make_unique<FineFft>(ctx, rows.buffer, rows.size, columns.buffer, columns.size, int(nf), int(half),
+                                    int(batch), plan.fp64);
     undo.dismiss();
   }
   ~Impl() { destroy(); }
 
   void destroy() {
     fft.reset();
-    for (vk::Buffer* b : {&coef, &correction, &grid, &fine})
+    for (vk::Buffer* b : {&coef, &correction, &grid, &rows, &columns})
       if (b->buffer) vk::destroyBuffer(ctx, *b);
-    for (vk::Program* p : {&spread, &convert, &deconvolve})
+    for (vk::Program* p : {&spread, &convert, &crop, &deconvolve})
       if (p->pipeline) vk::destroyProgram(ctx, *p);
   }
 
@@ -89,16 +99,22 @@ struct NufftSpectrum::Impl {
     recordSpread(cmd, points, count);
     vk::computeBarrier(cmd);
     if (timer) timer->mark(cmd, "spread");
-    gpu::NufftConvertPush cp{std::uint32_t(count * cells), plan.scaleBits};
-    dispatchLinear(ctx, cmd, convert, {&grid, &fine}, &cp, count * cells);
+    gpu::NufftConvertPush cp{nf, plan.scaleBits};
+    dispatchRows(ctx, cmd, convert, {&grid, &rows}, &cp, nf, nf, count);
     vk::computeBarrier(cmd);
     if (timer) timer->mark(cmd, "convert");
     // VkFFT transforms the whole batch; realizations past `count` hold the previous batch's (unused) values.
-    fft->record(cmd);
+    // The crop between its passes counts as the FFT's: it is what makes the second pass a quarter.
+    fft->recordRows(cmd);
+    vk::computeBarrier(cmd);
+    gpu::NufftCropPush crp{nf, half, pitch};
+    dispatchRows(ctx, cmd, crop, {&rows, &columns}, &crp, pitch, nf, count);
+    vk::computeBarrier(cmd);
+    fft->recordColumns(cmd);
     vk::computeBarrier(cmd);
     if (timer) timer->mark(cmd, "fft");
-    gpu::NufftDeconvolvePush dp{nf, half, elements, count};
-    dispatchLinear(ctx, cmd, deconvolve, {&fine, &correction, &spectrum}, &dp, std::uint64_t(count) * elements);
+    gpu::NufftDeconvolvePush dp{nf, half, pitch};
+    dispatchRows(ctx, cmd, deconvolve, {&columns, &correction, &spectrum}, &dp, 2 * half + 1, half + 1, count);
     vk::computeBarrier(cmd);
     if (timer) timer->mark(cmd, "deconvolve");
   }
@@ -109,7 +125,9 @@ NufftSpectrum::NufftSpectrum(vk::Context& ctx, const NufftPlan& plan, int n, int
 NufftSpectrum::~NufftSpectrum() = default;
 
 std::uint64_t NufftSpectrum::bytesPerRealization(const NufftPlan& plan) {
-  return std::uint64_t(plan.fine) * std::uint64_t(plan.fine) * (plan.fp64 ? 16 : 8);
+  const std::uint64_t fixedPoint = std::uint64_t(plan.fine) * std::uint64_t(plan.fine) * 8;
+  return std::max(
+      {fixedPoint, FineFft::rowBytes(plan.fine, plan.fp64), FineFft::columnBytes(plan.fine, plan.k / 2, plan.fp64)});
 }
 
 void NufftSpectrum::record(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count,
@@ -122,13 +140,18 @@ void NufftSpectrum::warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const 
   gpu::NufftSpreadPush sp{};
   vk::dispatch(impl_->ctx, cmd, impl_->spread, {&points, &impl_->coef, &impl_->grid}, &sp, 1);
   gpu::NufftConvertPush cp{};
-  vk::dispatch(impl_->ctx, cmd, impl_->convert, {&impl_->grid, &impl_->fine}, &cp, 1);
+  vk::dispatch(impl_->ctx, cmd, impl_->convert, {&impl_->grid, &impl_->rows}, &cp, 1);
   // llvmpipe compiles a pipeline at its first dispatch: VkFFT's take seconds, which are not the spectrum's time.
   vk::computeBarrier(cmd);
-  impl_->fft->record(cmd);
+  impl_->fft->recordRows(cmd);
+  vk::computeBarrier(cmd);
+  gpu::NufftCropPush crp{};
+  vk::dispatch(impl_->ctx, cmd, impl_->crop, {&impl_->rows, &impl_->columns}, &crp, 1);
+  vk::computeBarrier(cmd);
+  impl_->fft->recordColumns(cmd);
   vk::computeBarrier(cmd);
   gpu::NufftDeconvolvePush dp{};
-  vk::dispatch(impl_->ctx, cmd, impl_->deconvolve, {&impl_->fine, &impl_->correction, &spectrum}, &dp, 1);
+  vk::dispatch(impl_->ctx, cmd, impl_->deconvolve, {&impl_->columns, &impl_->correction, &spectrum}, &dp, 1);
   vk::computeBarrier(cmd);
 }
 

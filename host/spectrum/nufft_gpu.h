@@ -22,7 +22,7 @@ class NufftSpectrum {
   NufftSpectrum(const NufftSpectrum&) = delete;
   NufftSpectrum& operator=(const NufftSpectrum&) = delete;
 
-  // Bytes of the largest device buffer one realization needs (the fine grid: int64 or complex).
+  // Bytes of the largest device buffer one realization needs (one of the fine grids: fixed point or the FFT's).
   static std::uint64_t bytesPerRealization(const NufftPlan& plan);
 
   // Records the spectra of `count` ≤ batch realizations (points: count·n fixed-point pairs) into `spectrum`,

@@ -154,20 +154,32 @@ struct NufftSpreadPush {
   int scaleBits;
 };
 
-// Fixed-point grid → complex fine grid (the FFT's input); zeroes the fixed-point grid for the next batch.
+// Convert, crop and deconvolve run one row per workgroup row: workgroup (x, y, z) covers kNufftGroup elements from
+// x·kNufftGroup of row y of realization z, so no lane divides by a run-time size (llvmpipe divides lane by lane).
+// Fixed-point grid → the real fine grid the FFT's first pass (real to complex along x) reads, rows padded to
+// nf + 2 reals for its nf/2 + 1 complex outputs; zeroes the fixed-point grid for the next batch.
 struct NufftConvertPush {
-  uint cells;  // realizations · nf²
+  uint fine;  // nf
   int scaleBits;
 };
 
-// S[r][row][c] = F[r][ωy mod nf][ωx mod nf] · corr[|ωx|] · corr[|ωy|] for ωy = row − K/2 ∈ [−K/2, 0],
-// ωx = c − K/2 ∈ [−K/2, K/2]; corr[0 … K/2] = 1/(N·φ̂(ω)) for x, corr[K/2 + 1 …] = 1/φ̂(ω) for y, from the host
-// (fp64, or rounded to fp32).
+// The FFT's rows (nf/2 + 1 complex each, ωx ∈ [0, nf/2]) → the columns ωx ∈ [0, K/2] the deconvolution needs,
+// `pitch` ≥ K/2 + 1 per row (zeros after ωx = K/2): the FFT's second pass (along y) transforms only those
+// (host/spectrum/nufft_fft.cpp).
+struct NufftCropPush {
+  uint fine;  // nf
+  uint halfK;
+  uint pitch;
+};
+
+// S[r][row][c] = F[r][ωy mod nf][ωx] · corr[|ωx|] · corr[|ωy|] for ωy = row − K/2 ∈ [−K/2, 0],
+// ωx = c − K/2 ∈ [−K/2, K/2], from the cropped columns ωx ∈ [0, K/2] (F of a real grid: F(−ωx, ωy) is
+// conj F(ωx, −ωy)); corr[0 … K/2] = 1/(N·φ̂(ω)) for x, corr[K/2 + 1 …] = 1/φ̂(ω) for y, from the host (fp64, or
+// rounded to fp32).
 struct NufftDeconvolvePush {
   uint fine;
-  uint halfK;     // K/2
-  uint elements;  // (K/2 + 1)·(K + 1)
-  uint realizations;
+  uint halfK;  // K/2
+  uint pitch;  // complex values per row of the columns (NufftCropPush)
 };
 
 // bench/fma_peak.comp: flops per invocation = 64 · iterations.
@@ -213,7 +225,8 @@ SS_ASSERT_PUSH(OuterProductPush, 7, n);
 SS_ASSERT_PUSH(AccumulatePush, 3, realizations);
 SS_ASSERT_PUSH(NufftSpreadPush, 6, scaleBits);
 SS_ASSERT_PUSH(NufftConvertPush, 2, scaleBits);
-SS_ASSERT_PUSH(NufftDeconvolvePush, 4, realizations);
+SS_ASSERT_PUSH(NufftCropPush, 3, pitch);
+SS_ASSERT_PUSH(NufftDeconvolvePush, 3, pitch);
 SS_ASSERT_PUSH(PeakPush, 1, iterations);
 SS_ASSERT_PUSH(MeasurePush, 6, bins);
 }  // namespace stochspec::gpu

@@ -1,8 +1,9 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Deconvolution and crop: the direct path's layout S[r][row][c] (ωy = row − K/2 ∈ [−K/2, 0], ωx = c − K/2 ∈
-// [−K/2, K/2]) from the transformed fine grid F[r][ωy mod nf][ωx mod nf], times 1/(N·φ̂(ωx)) and 1/φ̂(ωy)
-// computed on the host in fp64 (NufftDeconvolvePush). Then accumulate.comp as for the direct path.
+// Deconvolution: the direct path's layout S[r][row][c] (ωy = row − K/2 ∈ [−K/2, 0], ωx = c − K/2 ∈ [−K/2, K/2])
+// from the transformed columns F[r][ωy mod nf][ωx], ωx ∈ [0, K/2] (the fine grid is real, so F(−ωx, ωy) =
+// conj F(ωx, −ωy)), times 1/(N·φ̂(ωx)) and 1/φ̂(ωy) computed on the host in fp64 (NufftDeconvolvePush). Then
+// accumulate.comp as for the direct path.
 // SS_NUFFT64: fp64 fine grid and corrections (else fp32); SS_SPECTRUM64: fp64 spectra.
 #include "shared.h"
 #include "precision.glsl"
@@ -19,20 +20,20 @@
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint kGroup = kNufftGroup;
 layout(push_constant) uniform Push { NufftDeconvolvePush p; };
-layout(std430, binding = 0) readonly buffer Fine { real2 fine[]; };
+layout(std430, binding = 0) readonly buffer Columns { real2 fine[]; };
 layout(std430, binding = 1) readonly buffer Correction { real corr[]; };
 layout(std430, binding = 2) writeonly buffer Spectrum { spec2 spectrum[]; };
 
 void main() {
-  uint e = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * kGroup + gl_LocalInvocationID.x;
-  if (e >= p.realizations * p.elements) return;
-  uint r = e / p.elements, i = e - r * p.elements;
-  uint cols = 2u * p.halfK + 1u;
-  uint row = i / cols, c = i - row * cols;
+  uint c = gl_WorkGroupID.x * kGroup + gl_LocalInvocationID.x, cols = 2u * p.halfK + 1u;
+  if (c >= cols) return;
+  uint r = gl_WorkGroupID.z, row = gl_WorkGroupID.y;
   int wy = int(row) - int(p.halfK), wx = int(c) - int(p.halfK);
-  uint fy = uint(wy + int(p.fine)) % p.fine, fx = uint(wx + int(p.fine)) % p.fine;
-  real2 f = fine[(r * p.fine + fy) * p.fine + fx];  // buffers stay below 2³² elements
+  // ωx < 0: the mirror (−ωx, −ωy), conjugated; −ωy ∈ [0, K/2] is row −ωy of the FFT, ωy ≤ 0 row nf + ωy (mod nf).
+  uint fy = wx < 0 ? uint(-wy) : (wy == 0 ? 0u : uint(int(p.fine) + wy));
+  real2 f = fine[(r * p.fine + fy) * p.pitch + uint(abs(wx))];  // buffers stay below 2³² elements
+  if (wx < 0) f.y = -f.y;
   precise real scale = corr[abs(wx)] * corr[p.halfK + 1u + uint(abs(wy))];
   precise real2 s = f * scale;
-  spectrum[e] = spec2(s);
+  spectrum[(r * (p.halfK + 1u) + row) * cols + c] = spec2(s);
 }
