@@ -112,6 +112,7 @@ add_library(stochspec_core STATIC
   host/shard/shard.cpp
   host/shard/state_file.cpp
   host/shard/merge.cpp
+  host/shard/integrate_checkpoint.cpp
   host/spectrum/reference.cpp
   host/spectrum/gpu_spectrum.cpp
   host/spectrum/nufft.cpp

@@ -1,7 +1,11 @@
 // Shared by the shard tests (spectrum, run, analyze, integrate): the CLI harness plus writing a run's shards.
 #pragma once
 
+#include <signal.h>
+
+#include <chrono>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -25,6 +29,22 @@ class ShardCliTest : public CliTest {
       EXPECT_TRUE(fs::exists(files.back())) << r.err;
     }
     return files;
+  }
+
+  // Starts `stochspec args` in the background and kills it with SIGKILL as soon as `file` (its checkpoint) appears,
+  // within two minutes; false if the file never appeared.
+  bool killOnceWritten(const std::string& args, const fs::path& file) const {
+    const fs::path pid = dir_ / "pid";
+    const std::string background = "sh -c " + quoted("exec " + quoted(STOCHSPEC_BINARY) + " " + args +
+                                                     " >/dev/null 2>&1 & echo $! > " + quoted(pid));
+    if (std::system(background.c_str()) != 0) return false;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+    while (!fs::exists(file) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const pid_t child = pid_t(std::stol(readAll(pid)));
+    ::kill(child, SIGKILL);
+    while (::kill(child, 0) == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));  // reaped by init
+    return fs::exists(file);
   }
 
   // The files as arguments of a command line.

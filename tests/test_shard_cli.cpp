@@ -1,12 +1,8 @@
 // Shards, merges, checkpoints and device lists, end to end through the binary on lavapipe: merged shards are
 // bitwise the run with the same layout (--split n) and within 1e-13 of a plain run; merge refuses what does not
 // belong together and writes nothing; a run killed with SIGKILL resumes to bitwise the uninterrupted result.
-#include <signal.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "io/points_file.h"
 #include "shard/state_file.h"
@@ -303,18 +299,9 @@ TEST_F(ShardTest, AKilledRunResumesToTheUninterruptedResult) {
   // Long enough on lavapipe that checkpoints (every 0.1 s) happen well before the end.
   const std::string args = "spectrum -s jitter -n 1024 -m 150 -r 128 --batch 2 --seed 5";
   const Accumulator whole = stateOf(args + " --checkpoint-seconds 0", dir_ / "whole");
-  const fs::path pid = dir_ / "pid", checkpoint = out_ / "jitter.checkpoint.state";
-  const std::string background =
-      "sh -c " + quoted("exec " + quoted(STOCHSPEC_BINARY) + " " + args + " --checkpoint-seconds 0.1 --keep-state" +
-                        outArg() + " >/dev/null 2>&1 & echo $! > " + quoted(pid));
-  ASSERT_EQ(std::system(background.c_str()), 0);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  while (!fs::exists(checkpoint) && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_TRUE(fs::exists(checkpoint)) << "no checkpoint appeared";
-  const pid_t child = pid_t(std::stol(readAll(pid)));
-  ASSERT_EQ(::kill(child, SIGKILL), 0);
-  while (::kill(child, 0) == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));  // reaped by init
+  const fs::path checkpoint = out_ / "jitter.checkpoint.state";
+  ASSERT_TRUE(killOnceWritten(args + " --checkpoint-seconds 0.1 --keep-state" + outArg(), checkpoint))
+      << "no checkpoint appeared";
   const std::int64_t done = readStateFile(checkpoint).state.count;
   EXPECT_GT(done, 0);
   EXPECT_LT(done, 150) << "the run finished before it was killed: nothing was resumed";

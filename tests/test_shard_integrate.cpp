@@ -232,6 +232,95 @@ TEST_F(IntegrateShard, MergeRefusesWhatDoesNotBelongTogether) {
   EXPECT_EQ(ok.code, 0) << ok.err;
 }
 
+// The estimates of a shard state file or checkpoint.
+std::vector<double> estimatesOf(const fs::path& file) { return readStateFile(file).estimates; }
+
+// Killed with SIGKILL after a checkpoint, a run (and a shard) resumes to the uninterrupted run's estimates: 192
+// realizations of N = 16384 (3 submissions of 2^20 points), checkpoints every 0.1 s.
+TEST_F(IntegrateShard, AKilledRunResumesToTheUninterruptedResult) {
+  const std::string args = "integrate -s jitter --integrand II -n 16384 --instances 4 --seed 7";
+  for (const std::string shard : {"", " --shard 1/3"}) {
+    SCOPED_TRACE(shard.empty() ? "run" : "shard");
+    const std::string stem = shard.empty() ? "integrate" : "integrate.shard-1-of-3";
+    const std::string run_ = args + (shard.empty() ? " -m 48" : " -m 144") + shard;  // 192 realizations either way
+    const fs::path whole = dir_ / ("whole" + stem), resumed = dir_ / ("resumed" + stem);
+    runInto(run_ + " --checkpoint-seconds 0", whole);
+    const fs::path checkpoint = resumed / (stem + ".checkpoint.state");
+    ASSERT_TRUE(killOnceWritten(run_ + " --checkpoint-seconds 0.1 --out " + quoted(resumed), checkpoint))
+        << "no checkpoint appeared";
+    const StateFile saved = readStateFile(checkpoint);
+    EXPECT_EQ(saved.manifest["kind"], "checkpoint");
+    const std::size_t done = saved.estimates.size();
+    EXPECT_GT(done, 0u);
+    EXPECT_LT(done, 192u) << "the run finished before it was killed: nothing was resumed";
+    EXPECT_FALSE(fs::exists(resumed / "integrate.csv"));
+    const Outcome r = run(run_ + " --checkpoint-seconds 0.1 --resume --out " + quoted(resumed));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("resuming after " + std::to_string(done) + " realizations"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(checkpoint)) << "a finished run leaves no checkpoint";
+    if (shard.empty()) {
+      expectSameData(resumed, whole, {"integrate.csv"});
+    } else {
+      EXPECT_EQ(estimatesOf(resumed / (stem + ".state")), estimatesOf(whole / (stem + ".state")));
+      EXPECT_EQ(estimatesOf(whole / (stem + ".state")).size(), 192u);
+    }
+  }
+}
+
+// A checkpoint is refused (exit 3, nothing written) unless it is this run's at this commit and its estimates fit;
+// one that holds every estimate already finishes the run without the device estimating anything.
+TEST_F(IntegrateShard, ResumeRefusesTheCheckpointOfAnotherRun) {
+  // A whole run's estimates as a checkpoint: shard 0/1 of it, with the realizations of each (sampler, N).
+  auto checkpointOf = [&](const std::string& args, const std::string& tag) {
+    StateFile f = readStateFile(shards(args, 1, dir_ / tag)[0]);
+    f.manifest["kind"] = "checkpoint";
+    for (nlohmann::json& block : f.manifest["estimates"]) block["realizations"] = 15;
+    return f;
+  };
+  const StateFile mine = checkpointOf(kRun, "mine"), other = checkpointOf(adHoc(3), "other");
+  const fs::path checkpoint = out_ / "integrate.checkpoint.state";
+  auto expectRefused = [&](const StateFile& f, const std::string& why) {
+    SCOPED_TRACE(why);
+    fs::create_directories(out_);
+    writeStateFile(checkpoint, f, true);
+    const Outcome r = run(kRun + " --resume" + outArg());
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+    EXPECT_EQ(outputFiles(), 1u) << "nothing written beside the refused checkpoint";
+    fs::remove_all(out_);
+  };
+  expectRefused(other, "the checkpoint is of another run (config: seed (3 vs 2)");
+  StateFile commit = mine;
+  commit.manifest["tool"]["commit"] = "0123456";
+  expectRefused(commit, "written by commit \"0123456\"");
+  StateFile shard = mine;
+  shard.manifest["shard"]["count"] = 2;
+  expectRefused(shard, "(shard: count (2 vs 1)");
+  StateFile tooMany = mine;
+  tooMany.manifest["estimates"][2]["realizations"] = 16;
+  expectRefused(tooMany, "do not fit the run");
+  StateFile gap = mine;
+  gap.manifest["estimates"][0]["realizations"] = 14;  // only the last may be partial
+  expectRefused(gap, "do not fit the run");
+  StateFile extra = mine;
+  extra.estimates.push_back(0.5);
+  expectRefused(extra, "more estimates than its manifest lists");
+  // No checkpoint: a note, and the run starts from the first realization.
+  runInto(kRun, dir_ / "plain");
+  const Outcome none = run(kRun + " --resume" + outArg("none"));
+  ASSERT_EQ(none.code, 0) << none.err;
+  EXPECT_NE(none.err.find("no checkpoint, starting from the first realization"), std::string::npos) << none.err;
+  expectSameData(out_ / "none", dir_ / "plain", {"integrate.csv", "convergence.csv"});
+  // Every estimate in the checkpoint: the run reports from them alone.
+  fs::create_directories(out_ / "all");
+  writeStateFile(out_ / "all" / "integrate.checkpoint.state", mine, true);
+  const Outcome all = run(kRun + " --resume" + outArg("all"));
+  ASSERT_EQ(all.code, 0) << all.err;
+  EXPECT_NE(all.err.find("resuming after 90 realizations of 6 (sampler, N)"), std::string::npos) << all.err;
+  expectSameData(out_ / "all", dir_ / "plain", {"integrate.csv", "convergence.csv"});
+  EXPECT_FALSE(fs::exists(out_ / "all" / "integrate.checkpoint.state"));
+}
+
 TEST_F(IntegrateShard, ShardOptionsAreValidatedBeforeAnyWork) {
   expectFailure(kRun + " --shard 2/2" + outArg(), 2, "0 ≤ i < n");
   expectFailure(kRun + " --shard 0/16" + outArg(), 2, "would leave some empty");
@@ -239,8 +328,10 @@ TEST_F(IntegrateShard, ShardOptionsAreValidatedBeforeAnyWork) {
   expectFailure("integrate -s jitter --integrand trig -n 16 -m 4 --instances 1 --predict --shard 0/2" + outArg(), 2,
                 "not sharded yet");
   const fs::path toml = write("e.toml", "strategies = [\"jitter\"]\nintegrands = [\"I\"]\nn = [4]\n");
-  expectFailure("run " + quoted(toml.string()) + " --shard 0/2 --resume" + outArg(), 2,
-                "integration files take --shard and --split");
+  expectFailure("run " + quoted(toml.string()) + " --shard 0/2 --keep-state" + outArg(), 2,
+                "integration files take all but --keep-state");
+  expectFailure(kRun + " --keep-state" + outArg(), 2, "--keep-state");
+  expectFailure(kRun + " --split 2 --resume" + outArg(), 2, "--resume");
   expectFailure("render scene.toml --shard 0/2" + outArg(), 2, "render is not sharded yet");
 }
 

@@ -31,6 +31,7 @@
 #include "io/manifest.h"
 #include "io/toml_fields.h"
 #include "samplers/gpu_samplers.h"
+#include "shard/integrate_checkpoint.h"
 #include "shard/merge.h"
 #include "shard/shard.h"
 #include "shard/state_file.h"
@@ -93,30 +94,105 @@ void runPrediction(vk::Context& ctx, const Config& c, const std::filesystem::pat
 }
 
 // How an integration run splits its realizations [0, instances·m) of every (key, N): shard i of n computes part
-// i only and writes its estimates; --split n computes its range in n parts, concatenated in order.
+// i only and writes its estimates; --split n computes its range in n parts, concatenated in order. A run in one
+// part checkpoints its estimates every checkpointSeconds (0: never) and, with `resume`, continues from them.
 struct Sharding {
   ShardSpec shard;
   int split = 1;
+  bool resume = false;
+  double checkpointSeconds = 5;
 };
 
-Sharding parseSharding(const std::string& shard, long long split) {
+Sharding parseSharding(const ShardOptions& options) {
   Sharding s;
-  if (!shard.empty()) s.shard = parseShard(shard, "--shard");
-  s.split = int(split);
+  if (!options.shard.empty()) s.shard = parseShard(options.shard, "--shard");
+  s.split = int(options.split);
+  if (options.resume && s.split != 1)
+    throw Error(Exit::usage, "--resume: only a run in one part checkpoints (use --shard to split)");
+  s.resume = options.resume;
+  s.checkpointSeconds = options.checkpointSeconds;
   return s;
 }
 
+// Called after each submission with a reader of the estimates of the (key, N) in progress so far.
+using CheckpointHook = std::function<void(const std::function<EstimateSet()>& soFar)>;
+
 // The estimates of `range`, in `parts` parts concatenated: a realization's estimate never depends on its part.
+// `out` holds a checkpoint's prefix of the range (one part only) or is empty.
 EstimateSet estimateParts(Integrator& integrator, const SamplerRun& run, const Config& c,
-                          const std::vector<std::vector<Integrand>>& integrands, RealizationRange range, int parts) {
-  EstimateSet out(integrands.size());
+                          const std::vector<std::vector<Integrand>>& integrands, RealizationRange range, int parts,
+                          EstimateSet out, const CheckpointHook& checkpoint) {
+  out.resize(integrands.size());
+  const auto have = int(out[0].size());
   for (int p = 0; p < parts; ++p) {
-    const RealizationRange part = partRange(range.count, p, parts);
-    const EstimateSet est = integrator.estimate(run, c.m, integrands, range.first + part.first, part.count);
+    RealizationRange part = partRange(range.count, p, parts);
+    part.first += have, part.count -= have;  // have = 0 unless one part
+    auto prefixed = [&](int, const std::function<EstimateSet()>& soFar) {
+      checkpoint([&] {
+        EstimateSet all = out;
+        const EstimateSet more = soFar();
+        for (std::size_t k = 0; k < all.size(); ++k) all[k].insert(all[k].end(), more[k].begin(), more[k].end());
+        return all;
+      });
+    };
+    const EstimateSet est = integrator.estimate(run, c.m, integrands, range.first + part.first, part.count, {},
+                                                checkpoint ? prefixed : Integrator::CheckpointFn{});
     for (std::size_t k = 0; k < out.size(); ++k) out[k].insert(out[k].end(), est[k].begin(), est[k].end());
   }
   return out;
 }
+
+// A run's checkpoint (shard/integrate_checkpoint.h): loaded with --resume, saved every checkpointSeconds.
+class IntegrationCheckpoint {
+ public:
+  IntegrationCheckpoint(const Config& c, const Sharding& sharding, RealizationRange range,
+                        const std::filesystem::path& outDir)
+      : manifest_({{"kind", "checkpoint"},
+                   {"tool", toolJson()},
+                   {"stem", c.name},
+                   {"config", integrateConfigJson(c)},
+                   {"shard",
+                    {{"index", sharding.shard.index},
+                     {"count", sharding.shard.count},
+                     {"first", range.first},
+                     {"realizations", range.count}}}}),
+        path_(outDir / checkpointName(c.name, sharding.shard)) {
+    if (!sharding.resume) return;
+    if (!std::filesystem::exists(path_)) {
+      std::fprintf(stderr, "stochspec: %s: no checkpoint, starting from the first realization\n",
+                   path_.string().c_str());
+      return;
+    }
+    resumed_ = readIntegrationCheckpoint(path_, manifest_);
+    std::size_t done = 0;
+    for (const auto& [key, set] : resumed_) done += set.empty() ? 0 : set[0].size();
+    std::fprintf(stderr, "stochspec: %s: resuming after %zu realizations of %zu (sampler, N)\n", path_.string().c_str(),
+                 done, resumed_.size());
+  }
+
+  // The checkpoint's estimates of (key, N): a prefix of the range, or none.
+  EstimateSet resumed(const EstimateKey& key) const {
+    const auto at = resumed_.find(key);
+    return at == resumed_.end() ? EstimateSet{} : at->second;
+  }
+  // The finished (key, N) of `order` (their estimates in `done`), then `current` with its `partial` estimates.
+  void save(const std::vector<EstimateKey>& order, const std::map<EstimateKey, EstimateSet>& done,
+            const EstimateKey& current, const EstimateSet& partial) const {
+    CheckpointBlocks blocks;
+    for (const EstimateKey& key : order) blocks.emplace_back(key, &done.at(key));
+    blocks.emplace_back(current, &partial);
+    writeIntegrationCheckpoint(path_, manifest_, blocks);
+  }
+  void remove() const {
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);  // the run is whole: nothing to resume
+  }
+
+ private:
+  nlohmann::json manifest_;
+  std::filesystem::path path_;
+  std::map<EstimateKey, EstimateSet> resumed_;
+};
 
 // One shard's state: every (key, N) of estimateKeys(c), its estimates of `range` (docs/shards.md, version 2).
 void writeShardState(vk::Context& ctx, const Config& c, const Sharding& sharding, RealizationRange range,
@@ -187,12 +263,24 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
     const auto integrands = integrandInstances(c);
     const std::vector<EstimateKey> keys = estimateKeys(c);
     Progress progress(c.name);
+    const IntegrationCheckpoint checkpoint(c, sharding, range, outDir);
     std::map<EstimateKey, EstimateSet> estimates;  // each (key, N) computed once, when first asked for
+    std::vector<EstimateKey> order;                // the finished ones, in that order
+    auto lastCheckpoint = start;
     const EstimateSource source = [&](const std::string& key, int n) -> const EstimateSet& {
       const auto [at, fresh] = estimates.try_emplace({key, n});
       if (fresh) {
         progress.update(int(estimates.size()) - 1, int(keys.size()));
-        at->second = estimateParts(integrator, validatedRun(key, n, c.seed), c, integrands, range, sharding.split);
+        const CheckpointHook save = [&](const std::function<EstimateSet()>& soFar) {
+          const auto now = std::chrono::steady_clock::now();
+          if (std::chrono::duration<double>(now - lastCheckpoint).count() < sharding.checkpointSeconds) return;
+          checkpoint.save(order, estimates, at->first, soFar());
+          lastCheckpoint = now;
+        };
+        at->second = estimateParts(integrator, validatedRun(key, n, c.seed), c, integrands, range, sharding.split,
+                                   checkpoint.resumed(at->first),
+                                   sharding.split == 1 && sharding.checkpointSeconds > 0 ? save : CheckpointHook{});
+        order.push_back(at->first);
       }
       return at->second;
     };
@@ -202,6 +290,7 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
     if (sharding.shard.given) {
       for (const auto& [key, n] : keys) source(key, n);
       writeShardState(ctx, c, sharding, range, estimates, elapsedMs(), integrator.gpuMs(), outDir);
+      checkpoint.remove();
       return 0;
     }
     nlohmann::json outputs = writeIntegrationReports(c, source, deviceLine(ctx.info), outDir);
@@ -215,6 +304,7 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
     writeJsonFile(outDir / (c.name + ".json"),
                   manifestJson(&ctx.info, c, wallMs, integrator.gpuMs(),
                                {{"outputs", outputs}, {"layout", {{"parts", sharding.split}}}}));
+    checkpoint.remove();
     std::fprintf(stderr, "stochspec: %s: %.1f s on %s\n", c.name.c_str(), wallMs / 1000, ctx.info.name.c_str());
     return 0;
   });
@@ -236,7 +326,7 @@ Config loadFile(const FileOptions& options) {
 }  // namespace
 
 int runIntegrationFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard) {
-  return runIntegration(global, loadFile(options), fileOutDir(options), parseSharding(shard.shard, shard.split));
+  return runIntegration(global, loadFile(options), fileOutDir(options), parseSharding(shard));
 }
 
 std::function<void()> writeMergedIntegration(const MergedRun& merged, const std::filesystem::path& outDir, bool noPlot,
@@ -309,18 +399,16 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
           ->check(inBound(kSeedBound))
           ->capture_default_str(),
       cmd->add_flag("--predict", *predict, "Also predict bias and variance from spectra (eq 4, 5; trig only)")};
-  auto shard = std::make_shared<std::string>();
-  auto split = std::make_shared<long long>(1);
-  cmd->add_option("--shard", *shard,
-                  "Estimate only shard i of n (i/n, 0-based) of the realizations and write them for `stochspec merge`");
-  cmd->add_option("--split", *split, "Estimate in this many parts concatenated in order, as merged shards are")
-      ->check(inBound(kShardsBound))
-      ->capture_default_str();
+  auto shard = std::make_shared<ShardOptions>();
+  const std::vector<CLI::Option*> shardFlags = addShardOptions(cmd, shard);
   cmd->add_flag("--no-plot", options->noPlot, "Skip the experiment's plot script");
   addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
   addOutOption(cmd, std::shared_ptr<std::string>(options, &options->out),
                "Output folder (default " + outputRoot() + "/integration, or " + outputRoot() + "/integrate)");
   return [=, &global] {
+    for (const CLI::Option* o : shardFlags)
+      if (o->get_name() == "--keep-state" && o->count() > 0)
+        throw Error(Exit::usage, "--keep-state: an integration's estimates are its whole state (use --shard)");
     if (!options->file.empty()) {
       requireVerb(options->file, parseExperimentFile(options->file), "integrate");
       for (const CLI::Option* o : adHoc)
@@ -328,7 +416,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
           throw Error(Exit::usage, o->get_name() + " does not apply to an experiment file (" + options->file +
                                        " sets its own strategies, N, M, instances and seed): edit the file, or "
                                        "leave the file out for an ad-hoc run");
-      return runIntegration(global, loadFile(*options), fileOutDir(*options), parseSharding(*shard, *split));
+      return runIntegration(global, loadFile(*options), fileOutDir(*options), parseSharding(*shard));
     }
     if (keys->empty()) throw Error(Exit::usage, "integrate needs an experiment file or -s KEYS");
     if (!options->plotScript.empty()) throw Error(Exit::usage, "--plot-script needs an experiment file");
@@ -346,7 +434,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
     return runIntegration(
         global, c,
         options->out.empty() ? std::filesystem::path(outputRoot()) / "integrate" : std::filesystem::path(options->out),
-        parseSharding(*shard, *split));
+        parseSharding(*shard));
   };
 }
 

@@ -125,16 +125,16 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   const std::vector<CLI::Option*> methodFlags = addMethodOptions(cmd, method);
   return [=, &global] {
     const FileKind kind = classifyFile(options->file, parseExperimentFile(options->file));
-    // An integration file shards its estimates (--shard, --split); it has no checkpoint or state to keep.
+    // An integration file shards and checkpoints its estimates; they are its whole state (no --keep-state).
     const auto integrationTakes = [&](const CLI::Option* o) {
-      return kind == FileKind::integration && (o->get_name() == "--shard" || o->get_name() == "--split");
+      return kind == FileKind::integration && o->get_name() != "--keep-state";
     };
     if (kind != FileKind::spectrumList)
       for (const CLI::Option* o : shardFlags)
         if (o->count() > 0 && !integrationTakes(o))
           throw Error(Exit::usage,
                       o->get_name() + " applies to spectrum lists" +
-                          (kind == FileKind::integration ? " (integration files take --shard and --split)" : " only") +
+                          (kind == FileKind::integration ? " (integration files take all but --keep-state)" : " only") +
                           "; " + options->file + " is " + fileKindName(kind));
     if (kind != FileKind::spectrumList && kind != FileKind::theory)
       for (const CLI::Option* o : methodFlags)

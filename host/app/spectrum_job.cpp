@@ -65,8 +65,7 @@ nlohmann::json methodJson(const SpectrumOptions& options, const SpectrumResult& 
 namespace {
 
 std::string checkpointPath(const SpectrumJob& job) {
-  const std::string stem = job.shard.given ? shardStem(job.stem, job.shard) : job.stem;
-  return (job.outDir / (stem + ".checkpoint.state")).string();
+  return (job.outDir / checkpointName(job.stem, job.shard)).string();
 }
 
 // The state a checkpoint or shard file names its run by.

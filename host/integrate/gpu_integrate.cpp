@@ -48,10 +48,10 @@ Integrator::~Integrator() {
   destroySamplerStage(ctx_, sampler_);
 }
 
-std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int m,
-                                                      const std::vector<std::vector<Integrand>>& integrands, int first,
-                                                      int count,
-                                                      const std::function<void(int done, int total)>& progress) {
+Integrator::Estimates Integrator::estimate(const SamplerRun& run, int m,
+                                           const std::vector<std::vector<Integrand>>& integrands, int first, int count,
+                                           const std::function<void(int done, int total)>& progress,
+                                           const CheckpointFn& checkpoint) {
   if (integrands.empty()) return {};
   checkIntegrationSize(static_cast<long long>(integrands[0].size()), m);
   const auto instances = int(integrands[0].size());
@@ -99,9 +99,27 @@ std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int
     j.push.stride = std::uint32_t(stride);
   }
 
-  const auto start = std::chrono::steady_clock::now();
+  // The estimates of realizations [first, upTo), from the sums the submissions so far wrote.
+  auto readBack = [&](int upTo) {
+    Estimates out(jobs.size());
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      const auto* sums = static_cast<const gpu::IntegrateSum*>(jobs[k].sums.mapped);
+      const bool triangles = hasTriangles(integrands[k][0].family);
+      out[k].resize(std::size_t(upTo - first));
+      for (int r = first; r < upTo; ++r) {
+        if (triangles && sums[r].covered != std::uint32_t(run.n))
+          throw Error(Exit::checkFailed, "point location: realization " + std::to_string(r) + " covered " +
+                                             std::to_string(sums[r].covered) + " of " + std::to_string(run.n) +
+                                             " points once");
+        out[k][std::size_t(r - first)] = sums[r].sum / run.n;
+      }
+    }
+    return out;
+  };
+
   for (int done = first; done < end; done += batch) {
     const int size = std::min(batch, end - done);
+    const auto start = std::chrono::steady_clock::now();
     vk::submitAndWait(ctx_, [&](VkCommandBuffer cmd) {
       recordSampler(ctx_, sampler_, cmd, run, std::uint32_t(done), size, points);
       vk::computeBarrier(cmd);
@@ -111,24 +129,11 @@ std::vector<std::vector<double>> Integrator::estimate(const SamplerRun& run, int
       }
       vk::computeBarrier(cmd);
     });
+    gpuMs_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (progress) progress(done + size - first, end - first);
+    if (checkpoint) checkpoint(done + size - first, [&, upTo = done + size] { return readBack(upTo); });
   }
-  gpuMs_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-
-  std::vector<std::vector<double>> out(jobs.size());
-  for (std::size_t k = 0; k < jobs.size(); ++k) {
-    const auto* sums = static_cast<const gpu::IntegrateSum*>(jobs[k].sums.mapped);
-    const bool triangles = hasTriangles(integrands[k][0].family);
-    out[k].resize(std::size_t(count));
-    for (int r = first; r < end; ++r) {
-      if (triangles && sums[r].covered != std::uint32_t(run.n))
-        throw Error(Exit::checkFailed, "point location: realization " + std::to_string(r) + " covered " +
-                                           std::to_string(sums[r].covered) + " of " + std::to_string(run.n) +
-                                           " points once");
-      out[k][std::size_t(r - first)] = sums[r].sum / run.n;
-    }
-  }
-  return out;
+  return readBack(end);
 }
 
 std::vector<double> estimateOnCpu(const PointSet& points, int realization0, int m,

@@ -27,10 +27,14 @@ class Integrator {
   // integrands. Throws Error(Exit::checkFailed) if point location in triangles missed or double-counted a point,
   // Error(Exit::usage) for sizes checkIntegrationSize rejects. `progress` (if any) is called after each submission
   // with the realizations done and the range's count; an exception it throws ends the estimate (Ctrl-C in Python).
-  std::vector<std::vector<double>> estimate(const SamplerRun& run, int m,
-                                            const std::vector<std::vector<Integrand>>& integrands, int first = 0,
-                                            int count = -1,
-                                            const std::function<void(int done, int total)>& progress = {});
+  // `checkpoint` (if any) is called after each submission too, with the realizations done and a reader of their
+  // estimates (as the result, for [first, first + done)), which reads back only when called: the caller decides
+  // whether a checkpoint is due.
+  using Estimates = std::vector<std::vector<double>>;
+  using CheckpointFn = std::function<void(int done, const std::function<Estimates()>& soFar)>;
+  Estimates estimate(const SamplerRun& run, int m, const std::vector<std::vector<Integrand>>& integrands, int first = 0,
+                     int count = -1, const std::function<void(int done, int total)>& progress = {},
+                     const CheckpointFn& checkpoint = {});
 
   double gpuMs() const { return gpuMs_; }  // wall time spent in submissions, summed
 

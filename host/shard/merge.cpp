@@ -26,16 +26,6 @@ struct Loaded {
   throw Error(Exit::input, file + ": " + why);
 }
 
-// The first field of the configuration that differs, as "field (a vs b)"; "" when they agree.
-std::string difference(const nlohmann::json& a, const nlohmann::json& b) {
-  for (const auto& [key, value] : a.items())
-    if (!b.contains(key) || b[key] != value)
-      return key + " (" + value.dump() + " vs " + (b.contains(key) ? b[key].dump() : "none") + ")";
-  for (const auto& [key, value] : b.items())
-    if (!a.contains(key)) return key + " (none vs " + value.dump() + ")";
-  return "";
-}
-
 Loaded load(const std::filesystem::path& path) {
   Loaded l;
   l.file = path.string();
@@ -104,6 +94,15 @@ void checkIntegration(const Loaded& l) {
 
 }  // namespace
 
+std::string configDifference(const nlohmann::json& a, const nlohmann::json& b) {
+  for (const auto& [key, value] : a.items())
+    if (!b.contains(key) || b[key] != value)
+      return key + " (" + value.dump() + " vs " + (b.contains(key) ? b[key].dump() : "none") + ")";
+  for (const auto& [key, value] : b.items())
+    if (!a.contains(key)) return key + " (none vs " + value.dump() + ")";
+  return "";
+}
+
 std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& files) {
   std::map<std::string, std::vector<Loaded>> runs;  // by stem: a fixed order
   for (const auto& f : files) {
@@ -116,7 +115,7 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
     for (const Loaded& b : shards) {
       if (b.state.payload != a.state.payload)
         refuse(b.file, "holds " + b.state.payload + ", " + a.file + " " + a.state.payload + ": not one run");
-      const std::string diff = difference(a.state.manifest["config"], b.state.manifest["config"]);
+      const std::string diff = configDifference(a.state.manifest["config"], b.state.manifest["config"]);
       if (!diff.empty()) refuse(b.file, "configuration differs from " + a.file + ": " + diff);
       if (a.state.manifest.value("estimates", nlohmann::json()) !=
           b.state.manifest.value("estimates", nlohmann::json()))

@@ -22,6 +22,10 @@ struct MergedRun {
   bool shardsPassed = true;                         // every shard's own check passed
 };
 
+// The first field of configuration `a` that differs in `b`, as "field (a vs b)"; "" when they agree: what merge
+// and an integration's --resume name when state files are not of one run.
+std::string configDifference(const nlohmann::json& a, const nlohmann::json& b);
+
 // One MergedRun per stem, ordered by stem. Throws Error(Exit::input) naming the file(s) for what does not belong
 // together: different payloads, configuration (seed, sampler, N, K, M, precision; an integration's whole
 // experiment) or commit, a different split, a missing, duplicated or overlapping shard, a count that does not match

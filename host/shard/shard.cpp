@@ -28,4 +28,8 @@ std::string shardStem(const std::string& stem, const ShardSpec& shard) {
   return stem + ".shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count);
 }
 
+std::string checkpointName(const std::string& stem, const ShardSpec& shard) {
+  return (shard.given ? shardStem(stem, shard) : stem) + ".checkpoint.state";
+}
+
 }  // namespace stochspec

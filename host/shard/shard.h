@@ -24,4 +24,7 @@ RealizationRange partRange(int m, int index, int parts);
 // "<stem>.shard-<i>-of-<n>": the file stem of a shard's state.
 std::string shardStem(const std::string& stem, const ShardSpec& shard);
 
+// "<stem>[.shard-<i>-of-<n>].checkpoint.state": the checkpoint of a run, or of a shard when one is given.
+std::string checkpointName(const std::string& stem, const ShardSpec& shard);
+
 }  // namespace stochspec

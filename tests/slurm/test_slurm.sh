@@ -101,7 +101,7 @@ def state(path):
 a, b = state(sys.argv[1]), state(sys.argv[2])
 sys.exit(0 if a == b else 1)
 PY
-# integrate shards (no --resume: the task leaves it out for them): the merged CSV's data is the local run's.
+# integrate shards (with the task's --resume, as every verb): the merged CSV's data is the local run's.
 integrate=(integrate -s jitter --integrand I -n 4 9 16 -m 4 --instances 2)
 mkdir -p "$tmp/ishards" "$tmp/imerged"
 "$src/scripts/slurm/submit.sh" 3 "$tmp/ishards" "$tmp/imerged" --wait -- "${integrate[@]}" \
