@@ -3,6 +3,7 @@
 // on the device's estimates. The validation layer is on; any message it emits fails the test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -156,6 +157,25 @@ TEST_F(IntegrateGpu, Eq3OnDeviceEstimates) {
     const PointSet points = samplePoints(*ctx_, run, 4);
     for (int r = 0; r < 4; ++r)
       EXPECT_NEAR(gpu[0][std::size_t(r)] - f[0].reference, spectralError(terms, points, r).real(), 1e-13) << key;
+  }
+}
+
+// What a prediction shard computes (docs/shards.md, --predict): the points of realizations [first, first + count)
+// are those realizations of the whole run bit for bit, so their spectra at the integrand's frequencies are too, and
+// the prediction from the concatenated spectra is the prediction from the points.
+TEST_F(IntegrateGpu, PredictionInputsOfARangeAreThatRangeOfTheWholeRun) {
+  const auto terms = trigSpectrum(instances(IntegrandFamily::trig, 5, 1)[0]);
+  for (const char* key : {"jitter", "random", "poisson"}) {
+    const SamplerRun run = makeRun(key, 64, 3);
+    const PointSet whole = samplePoints(*ctx_, run, 6), part = samplePoints(*ctx_, run, 3, 2);
+    ASSERT_EQ(part.realizations, 3);
+    EXPECT_TRUE(std::equal(part.xy.begin(), part.xy.end(), whole.xy.begin() + 2 * 2 * 64)) << key;
+    const auto all = spectraAtTerms(terms, whole), some = spectraAtTerms(terms, part);
+    EXPECT_TRUE(std::equal(some.begin(), some.end(), all.begin() + std::ptrdiff_t(2 * terms.size()))) << key;
+    const SpectralPrediction a = predictFromSpectra(terms, whole), b = predictFromSpectra(terms, all, 6);
+    EXPECT_EQ(a.bias, b.bias);
+    EXPECT_EQ(a.varianceExact, b.varianceExact);
+    EXPECT_EQ(a.varianceEq5, b.varianceEq5);
   }
 }
 

@@ -235,6 +235,52 @@ TEST_F(IntegrateShard, MergeRefusesWhatDoesNotBelongTogether) {
 // The estimates of a shard state file or checkpoint.
 std::vector<double> estimatesOf(const fs::path& file) { return readStateFile(file).estimates; }
 
+// --predict: the prediction's M realizations of each (sampler, N) split by the same rule (M = 7: parts 3, 4 and
+// 2, 2, 3), so merged shards write bitwise the prediction of the plain run and of the --split n run.
+const std::string kPredict = "integrate -s jitter,random --integrand trig -n 16 64 -m 7 --instances 2 --predict";
+
+TEST_F(IntegrateShard, PredictionShardsMergeBitwise) {
+  runInto(kPredict, dir_ / "plain");
+  const std::vector<std::string> outputs = {"prediction.csv", "prediction.md", "integrate.csv"};
+  for (int n : {1, 2, 3}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const std::string tag = std::to_string(n);
+    const std::vector<fs::path> files = shards(kPredict, n, dir_ / ("shards" + tag));
+    const nlohmann::json prediction = readStateFile(files.back()).manifest["prediction"];
+    EXPECT_EQ(prediction["realizations"].get<int>(), 7 - 7 * (n - 1) / n);
+    EXPECT_EQ(prediction["blocks"].size(), 4u);
+    runInto(kPredict + " --split " + tag, dir_ / ("split" + tag));
+    const Outcome r = run("merge" + joined(files) + outArg(tag));
+    ASSERT_EQ(r.code, 0) << r.err;
+    expectSameData(out_ / tag, dir_ / ("split" + tag), outputs);
+    expectSameData(out_ / tag, dir_ / "plain", outputs);
+    const auto manifest = nlohmann::json::parse(readAll(out_ / tag / "integrate.json"));
+    EXPECT_EQ(manifest["outputs"]["prediction_csv"], "prediction.csv");
+  }
+}
+
+TEST_F(IntegrateShard, MergeRefusesPredictionShardsThatDoNotBelongTogether) {
+  const std::vector<fs::path> two = shards(kPredict, 2, dir_ / "two");
+  // Shards of the same run without --predict.
+  const std::string plain = kPredict.substr(0, kPredict.size() - std::string(" --predict").size());
+  const std::vector<fs::path> without = shards(plain, 2, dir_ / "without");
+  expectFailure("merge" + joined({two[0], without[1]}) + outArg(), 3, "predict (true vs false)");
+  // A shard that says --predict but carries no prediction (its estimates alone, a consistent file).
+  StateFile f = readStateFile(two[1]);
+  f.manifest.erase("prediction");
+  f.estimates.resize(4 * f.manifest["shard"]["realizations"].get<std::size_t>());
+  writeStateFile(dir_ / "bare.state", f, true);
+  expectFailure("merge" + joined({two[0], dir_ / "bare.state"}) + outArg(), 3,
+                "holds no prediction, which its configuration asks for");
+  // Or the prediction of another part of M.
+  StateFile moved = readStateFile(two[1]);
+  moved.manifest["prediction"]["first"] = 2;
+  writeStateFile(dir_ / "moved.state", moved, true);
+  expectFailure("merge" + joined({two[0], dir_ / "moved.state"}) + outArg(), 3, "holds the prediction's realizations");
+  const Outcome ok = run("merge" + joined(two) + outArg());
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
 // Killed with SIGKILL after a checkpoint, a run (and a shard) resumes to the uninterrupted run's estimates: 192
 // realizations of N = 16384 (3 submissions of 2^20 points), checkpoints every 0.1 s.
 TEST_F(IntegrateShard, AKilledRunResumesToTheUninterruptedResult) {
@@ -325,8 +371,6 @@ TEST_F(IntegrateShard, ShardOptionsAreValidatedBeforeAnyWork) {
   expectFailure(kRun + " --shard 2/2" + outArg(), 2, "0 ≤ i < n");
   expectFailure(kRun + " --shard 0/16" + outArg(), 2, "would leave some empty");
   expectFailure(kRun + " --split 16" + outArg(), 2, "would leave some empty");
-  expectFailure("integrate -s jitter --integrand trig -n 16 -m 4 --instances 1 --predict --shard 0/2" + outArg(), 2,
-                "not sharded yet");
   const fs::path toml = write("e.toml", "strategies = [\"jitter\"]\nintegrands = [\"I\"]\nn = [4]\n");
   expectFailure("run " + quoted(toml.string()) + " --shard 0/2 --keep-state" + outArg(), 2,
                 "integration files take all but --keep-state");

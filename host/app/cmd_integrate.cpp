@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -58,13 +59,69 @@ void runPlot(const Config& c, const std::filesystem::path& outDir) {
   std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
 }
 
-// Eq 3–5 for a trig integrand (instance 0): measured on the device with `seed`, predicted from the spectra of
-// M independent realizations (seed + 1) at the integrand's frequencies.
-void runPrediction(vk::Context& ctx, const Config& c, const std::filesystem::path& outDir, Integrator& integrator) {
-  const Integrand f = makeIntegrand(IntegrandFamily::trig, c.seed, 0, c.params);
+// The prediction's integrand: trig instance 0 of the experiment's seed.
+Integrand predictionIntegrand(const Config& c) { return makeIntegrand(IntegrandFamily::trig, c.seed, 0, c.params); }
+
+// What eq 3–5 need of realizations [first, first + count) of [0, M), for each (key, N) of strategies × N in order:
+// the device's estimates of the prediction's integrand (seed) and the spectra at its frequencies of independent
+// realizations (seed + 1). Both are per realization, so the prediction splits and merges as estimates do.
+struct PredictionInputs {
+  std::vector<std::vector<double>> measured;               // per (key, N)
+  std::vector<std::vector<std::complex<double>>> spectra;  // per (key, N), spectraAtTerms's layout
+};
+
+// The inputs of `range`, computed in `parts` parts concatenated (a part may be empty: shards beyond M).
+PredictionInputs predictionInputs(vk::Context& ctx, Integrator& integrator, const Config& c, RealizationRange range,
+                                  int parts) {
+  const Integrand f = predictionIntegrand(c);
+  const auto terms = trigSpectrum(f);
+  PredictionInputs in;
+  for (const std::string& key : c.strategies)
+    for (int n : c.ns) {
+      std::vector<double>& measured = in.measured.emplace_back();
+      std::vector<std::complex<double>>& spectra = in.spectra.emplace_back();
+      for (int p = 0; p < parts; ++p) {
+        const RealizationRange part = partRange(range.count, p, parts);
+        if (part.count == 0) continue;
+        const int first = range.first + part.first;
+        const auto est = integrator.estimate(validatedRun(key, n, c.seed), c.m, {{f}}, first, part.count);
+        measured.insert(measured.end(), est[0].begin(), est[0].end());
+        const auto s = spectraAtTerms(terms, samplePoints(ctx, validatedRun(key, n, c.seed + 1), part.count, first));
+        spectra.insert(spectra.end(), s.begin(), s.end());
+      }
+    }
+  return in;
+}
+
+// In a state file's payload, after the estimates: per (key, N), the measured estimates, then the spectra as
+// (re, im) pairs (docs/shards.md, version 2).
+void appendPrediction(std::vector<double>& out, const PredictionInputs& in) {
+  for (std::size_t b = 0; b < in.measured.size(); ++b) {
+    out.insert(out.end(), in.measured[b].begin(), in.measured[b].end());
+    for (const std::complex<double>& s : in.spectra[b]) out.push_back(s.real()), out.push_back(s.imag());
+  }
+}
+
+// The whole run's inputs from merged shards (MergedRun::prediction: that layout over realizations [0, M)).
+PredictionInputs mergedPrediction(const Config& c, const std::vector<double>& values) {
+  const std::size_t m = std::size_t(c.m), terms = trigSpectrum(predictionIntegrand(c)).size();
+  PredictionInputs in;
+  for (auto at = values.begin(); at != values.end();) {
+    in.measured.emplace_back(at, at + std::ptrdiff_t(m));
+    at += std::ptrdiff_t(m);
+    std::vector<std::complex<double>>& spectra = in.spectra.emplace_back();
+    for (std::size_t v = 0; v < m * terms; ++v, at += 2) spectra.emplace_back(at[0], at[1]);
+  }
+  return in;
+}
+
+// Eq 3–5 for the prediction's integrand from the inputs of every realization [0, M): prediction.csv and .md.
+void writePrediction(const Config& c, const PredictionInputs& in, const std::string& device,
+                     const std::filesystem::path& outDir) {
+  const Integrand f = predictionIntegrand(c);
   const auto terms = trigSpectrum(f);
   std::ostringstream csv, md;
-  csv << integrationCsvHeader(deviceLine(ctx.info), c)
+  csv << integrationCsvHeader(device, c)
       << "# error = F - I = sum over w of fhat(-w) S(w) (eq 3); the paper's Delta = I - F\n"
       << "strategy,n,bias,bias_se,bias_eq4,bias_eq4_se,variance,variance_eq5,variance_exact\n";
   md << "# Bias and variance predicted from sampling spectra (eq 4, 5)\n\n"
@@ -74,13 +131,14 @@ void runPrediction(vk::Context& ctx, const Config& c, const std::filesystem::pat
      << "). Exact variance = Σ_ω Σ_ω' f̂(−ω) f̂(−ω')* Cov(S(ω), S(ω')), i.e. eq 5 plus every cross-covariance.\n\n"
      << "| strategy | N | bias (measured) | bias eq 4 | variance (measured) | eq 5 | exact | eq 5 / exact |\n"
      << "|---|---|---|---|---|---|---|---|\n";
+  std::size_t b = 0;
   for (const std::string& key : c.strategies)
     for (int n : c.ns) {
-      const auto est = integrator.estimate(validatedRun(key, n, c.seed), c.m, {{f}});
-      const EstimateSummary s = summarizeEstimates(est[0], c.m, {f.reference});
+      const std::vector<double>& est = in.measured[b];
+      const EstimateSummary s = summarizeEstimates(est, c.m, {f.reference});
       double variance = 0;
-      for (double e : est[0]) variance += std::pow(e - f.reference - s.meanError, 2) / (c.m - 1);
-      const SpectralPrediction p = predictFromSpectra(terms, samplePoints(ctx, validatedRun(key, n, c.seed + 1), c.m));
+      for (double e : est) variance += std::pow(e - f.reference - s.meanError, 2) / (c.m - 1);
+      const SpectralPrediction p = predictFromSpectra(terms, in.spectra[b++], c.m);
       csv << csvKey(key) << "," << n << "," << formatG(s.meanError) << "," << formatG(s.meanErrorSe) << ","
           << formatG(p.bias) << "," << formatG(p.biasSe) << "," << formatG(variance) << "," << formatG(p.varianceEq5)
           << "," << formatG(p.varianceExact) << "\n";
@@ -194,9 +252,11 @@ class IntegrationCheckpoint {
   std::map<EstimateKey, EstimateSet> resumed_;
 };
 
-// One shard's state: every (key, N) of estimateKeys(c), its estimates of `range` (docs/shards.md, version 2).
+// One shard's state: every (key, N) of estimateKeys(c), its estimates of `range` (docs/shards.md, version 2), and
+// with --predict the prediction's inputs of `predicted` (part i of M).
 void writeShardState(vk::Context& ctx, const Config& c, const Sharding& sharding, RealizationRange range,
-                     const std::map<EstimateKey, EstimateSet>& estimates, double wallMs, double gpuMs,
+                     const std::map<EstimateKey, EstimateSet>& estimates, RealizationRange predicted,
+                     const PredictionInputs& prediction, double wallMs, double gpuMs,
                      const std::filesystem::path& outDir) {
   StateFile file;
   file.payload = kEstimates;
@@ -221,6 +281,16 @@ void writeShardState(vk::Context& ctx, const Config& c, const Sharding& sharding
       {"timings", {{"wall_ms", wallMs}, {"device_submissions_ms", gpuMs}}},
       {"host", hostJson()},
       {"command", commandLine()}};
+  if (c.predict) {
+    nlohmann::json predictedBlocks = nlohmann::json::array();
+    for (const std::string& key : c.strategies)
+      for (int n : c.ns) predictedBlocks.push_back({{"sampler", key}, {"n", n}});
+    file.manifest["prediction"] = {{"blocks", predictedBlocks},
+                                   {"terms", trigSpectrum(predictionIntegrand(c)).size()},
+                                   {"first", predicted.first},
+                                   {"realizations", predicted.count}};
+    appendPrediction(file.estimates, prediction);
+  }
   const std::filesystem::path path = outDir / (shardStem(c.name, sharding.shard) + ".state");
   writeStateFile(path, file);
   std::fprintf(stderr, "stochspec: %s: realizations [%d, %d) of %d for %zu (sampler, N)\n", path.string().c_str(),
@@ -245,9 +315,6 @@ std::vector<std::string> splitKeys(const std::string& s) {
 int runIntegration(const GlobalOptions& global, const Config& c, const std::filesystem::path& outDir,
                    const Sharding& sharding = {}) {
   const int total = c.instances * c.m;  // ≤ kMaxIntegrationRealizations after validation
-  if ((sharding.shard.given || sharding.split != 1) && !shardable(c))
-    throw Error(Exit::usage, std::string(sharding.shard.given ? "--shard" : "--split") +
-                                 ": --predict is not sharded yet (its prediction samples the device); run it whole");
   if (sharding.shard.count > total)
     throw Error(Exit::usage, "--shard: " + std::to_string(sharding.shard.count) + " shards of instances × M = " +
                                  std::to_string(total) + " realizations would leave some empty");
@@ -289,13 +356,18 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
     };
     if (sharding.shard.given) {
       for (const auto& [key, n] : keys) source(key, n);
-      writeShardState(ctx, c, sharding, range, estimates, elapsedMs(), integrator.gpuMs(), outDir);
+      // The prediction's realizations [0, M) split by the same rule: part i of M.
+      const RealizationRange predicted = partRange(c.m, sharding.shard.index, sharding.shard.count);
+      const PredictionInputs prediction =
+          c.predict ? predictionInputs(ctx, integrator, c, predicted, sharding.split) : PredictionInputs{};
+      writeShardState(ctx, c, sharding, range, estimates, predicted, prediction, elapsedMs(), integrator.gpuMs(),
+                      outDir);
       checkpoint.remove();
       return 0;
     }
     nlohmann::json outputs = writeIntegrationReports(c, source, deviceLine(ctx.info), outDir);
     if (c.predict) {
-      runPrediction(ctx, c, outDir, integrator);
+      writePrediction(c, predictionInputs(ctx, integrator, c, {0, c.m}, sharding.split), deviceLine(ctx.info), outDir);
       outputs["prediction_csv"] = "prediction.csv";
       outputs["prediction_md"] = "prediction.md";
     }
@@ -362,6 +434,11 @@ std::function<void()> writeMergedIntegration(const MergedRun& merged, const std:
   if (!noPlot && (!plotScript.empty() || !script.is_null()))
     c.plotScript = plotScript.empty() ? suitePlotScript(script) : std::filesystem::path(plotScript);
   nlohmann::json outputs = writeIntegrationReports(c, source, device, outDir);
+  if (c.predict) {
+    writePrediction(c, mergedPrediction(c, merged.prediction), device, outDir);
+    outputs["prediction_csv"] = "prediction.csv";
+    outputs["prediction_md"] = "prediction.md";
+  }
   if (!c.plotScript.empty()) outputs["png"] = c.name + ".png";
   writeJsonFile(
       outDir / (c.name + ".json"),

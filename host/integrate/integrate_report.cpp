@@ -281,8 +281,6 @@ std::vector<std::vector<Integrand>> integrandInstances(const IntegrateExperiment
   return out;
 }
 
-bool shardable(const IntegrateExperiment& c) { return !c.predict; }
-
 std::string formatG(double v, int digits) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);

@@ -22,9 +22,6 @@ using EstimateSource = std::function<const EstimateSet&(const std::string& key, 
 // instances[k][i]: instance i of integrand c.integrands[k].
 std::vector<std::vector<Integrand>> integrandInstances(const IntegrateExperiment& c);
 
-// Whether `--shard` supports this run: every kind, but not `--predict` (its prediction samples the device).
-bool shardable(const IntegrateExperiment& c);
-
 // %.*g
 std::string formatG(double v, int digits = 17);
 

@@ -21,15 +21,24 @@ std::complex<double> spectralError(const std::vector<SpectralTerm>& terms, const
   return sum;
 }
 
+std::vector<std::complex<double>> spectraAtTerms(const std::vector<SpectralTerm>& terms, const PointSet& points) {
+  std::vector<std::complex<double>> s(terms.size() * std::size_t(points.realizations));
+  for (int r = 0; r < points.realizations; ++r)
+    for (std::size_t t = 0; t < terms.size(); ++t)
+      s[std::size_t(r) * terms.size() + t] = directSpectrum(points, r, terms[t].wx, terms[t].wy);
+  return s;
+}
+
 SpectralPrediction predictFromSpectra(const std::vector<SpectralTerm>& terms, const PointSet& points) {
-  const int m = points.realizations;
+  return predictFromSpectra(terms, spectraAtTerms(terms, points), points.realizations);
+}
+
+SpectralPrediction predictFromSpectra(const std::vector<SpectralTerm>& terms,
+                                      const std::vector<std::complex<double>>& s, int m) {
   const std::size_t k = terms.size();
-  std::vector<std::complex<double>> s(k * std::size_t(m)), mean(k);
+  std::vector<std::complex<double>> mean(k);
   for (int r = 0; r < m; ++r)
-    for (std::size_t t = 0; t < k; ++t) {
-      s[std::size_t(r) * k + t] = directSpectrum(points, r, terms[t].wx, terms[t].wy);
-      mean[t] += s[std::size_t(r) * k + t] / double(m);
-    }
+    for (std::size_t t = 0; t < k; ++t) mean[t] += s[std::size_t(r) * k + t] / double(m);
   SpectralPrediction p;
   for (std::size_t t = 0; t < k; ++t) p.bias += (terms[t].fHatMinus * mean[t]).real();
   // Complex covariance C(ω, ω') = Σ_r (S_r(ω) − ⟨S(ω)⟩)(S_r(ω') − ⟨S(ω')⟩)* / (M − 1).

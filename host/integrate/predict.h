@@ -29,7 +29,14 @@ struct SpectralPrediction {
   double varianceExact = 0;  // Σ_ω Σ_ω' f̂(−ω) conj f̂(−ω') Cov(S(ω), S(ω')): eq 5 plus every cross-covariance
 };
 
-// Predictions from the realizations of `points` (independent of the ones integrated).
+// S_r(ω) of every term for each realization r of `points`, at [r·terms.size() + t] (fp64 direct sums): what a
+// prediction needs of a realization, so that it splits by realization (shards, docs/shards.md).
+std::vector<std::complex<double>> spectraAtTerms(const std::vector<SpectralTerm>& terms, const PointSet& points);
+
+// Predictions from the spectra (spectraAtTerms's layout) of m realizations independent of the ones integrated.
+SpectralPrediction predictFromSpectra(const std::vector<SpectralTerm>& terms,
+                                      const std::vector<std::complex<double>>& spectra, int m);
+// The same from the realizations of `points`.
 SpectralPrediction predictFromSpectra(const std::vector<SpectralTerm>& terms, const PointSet& points);
 
 }  // namespace stochspec

@@ -72,7 +72,7 @@ void warmUpSamplerStage(vk::Context& ctx, const SamplerStage& stage, VkCommandBu
   vk::dispatch(ctx, cmd, stage.sequences, {&points}, &empty, 1);
 }
 
-PointSet samplePoints(vk::Context& ctx, const SamplerRun& run, int realizations) {
+PointSet samplePoints(vk::Context& ctx, const SamplerRun& run, int realizations, int first) {
   // Batches as large as the buffer range allows (capped like the spectrum's), and within the dispatch's y count.
   const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
   const std::uint64_t bytes = 8 * std::uint64_t(run.n);
@@ -94,7 +94,7 @@ PointSet samplePoints(vk::Context& ctx, const SamplerRun& run, int realizations)
   for (int done = 0; done < realizations; done += batch) {
     const int count = std::min(batch, realizations - done);
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
-      recordSampler(ctx, stage, cmd, run, std::uint32_t(done), count, points);
+      recordSampler(ctx, stage, cmd, run, std::uint32_t(first + done), count, points);
       vk::computeBarrier(cmd);
     });
     const auto* words = static_cast<const std::uint32_t*>(points.mapped);

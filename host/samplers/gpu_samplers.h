@@ -27,8 +27,8 @@ void recordSampler(vk::Context& ctx, const SamplerStage& stage, VkCommandBuffer 
 // timestamps measure execution only.
 void warmUpSamplerStage(vk::Context& ctx, const SamplerStage& stage, VkCommandBuffer cmd, const vk::Buffer& points);
 
-// Realizations [0, realizations) from the sampler stage alone, read back: the points computeSpectrum uses for the
-// same run. Throws Error(Exit::usage) if one realization does not fit the device's storage-buffer range.
-PointSet samplePoints(vk::Context& ctx, const SamplerRun& run, int realizations);
+// Realizations [first, first + realizations) from the sampler stage alone, read back: the points computeSpectrum
+// uses for the same run. Throws Error(Exit::usage) if one realization does not fit the device's storage-buffer range.
+PointSet samplePoints(vk::Context& ctx, const SamplerRun& run, int realizations, int first = 0);
 
 }  // namespace stochspec

@@ -20,6 +20,12 @@ struct Loaded {
   int index = 0, count = 0, first = 0, realizations = 0;
   int total = 0;             // realizations of the whole run: M, or an integration's instances × M
   std::size_t segments = 0;  // kEstimates: blocks × integrands, each `realizations` values
+  // kEstimates with --predict: the prediction's part of [0, M) (perInstance), its blocks and spectral terms
+  bool predicts = false;
+  int perInstance = 0, predictedFirst = 0, predicted = 0, terms = 0;
+  std::size_t predictedBlocks = 0;
+  // Values of a realization of the prediction: its measured estimate and `terms` spectra (re, im).
+  std::size_t predictionWidth() const { return 1 + 2 * std::size_t(terms); }
 };
 
 [[noreturn]] void refuse(const std::string& file, const std::string& why) {
@@ -54,6 +60,14 @@ Loaded load(const std::filesystem::path& path) {
         refuse(l.file, "instances × M out of range");
       l.total = int(instances.get<long long>() * perInstance.get<long long>());
       l.segments = m.at("estimates").size() * config.at("integrands").size();
+      l.perInstance = int(perInstance.get<long long>());
+      l.predicts = m.contains("prediction");
+      if (l.predicts) {
+        const nlohmann::json& p = m.at("prediction");
+        l.predictedFirst = integer(p.at("first")), l.predicted = integer(p.at("realizations"));
+        l.terms = integer(p.at("terms")), l.predictedBlocks = p.at("blocks").size();
+        if (l.predicted < 0 || l.terms < 0) refuse(l.file, "negative prediction count");
+      }
     } else {
       l.total = integer(config.at("realizations"));
       (void)integer(config.at("k"));
@@ -66,9 +80,12 @@ Loaded load(const std::filesystem::path& path) {
     refuse(l.file, "shard " + std::to_string(l.index) + "/" + std::to_string(l.count) + " is out of range");
   if (l.realizations < 0) refuse(l.file, "negative realization count");
   if (estimates) {
-    if (l.state.values != std::uint64_t(l.segments) * std::uint64_t(l.realizations))
+    const std::uint64_t predicted =
+        std::uint64_t(l.predictedBlocks) * std::uint64_t(l.predicted) * std::uint64_t(l.predictionWidth());
+    if (l.state.values != std::uint64_t(l.segments) * std::uint64_t(l.realizations) + predicted)
       refuse(l.file, "holds " + std::to_string(l.state.values) + " estimates, its manifest says " +
-                         std::to_string(l.segments) + " series of " + std::to_string(l.realizations));
+                         std::to_string(l.segments) + " series of " + std::to_string(l.realizations) +
+                         (l.predicts ? " and " + std::to_string(predicted) + " of the prediction" : ""));
   } else {
     if (l.state.state.count != l.realizations)
       refuse(l.file, "holds " + std::to_string(l.state.state.count) + " realizations, its manifest says " +
@@ -87,6 +104,18 @@ void checkIntegration(const Loaded& l) {
     nlohmann::json want = nlohmann::json::array();
     for (const auto& [key, n] : estimateKeys(c)) want.push_back({{"sampler", key}, {"n", n}});
     if (m["estimates"] != want) refuse(l.file, "its estimates are not the (sampler, N) its configuration needs");
+    if (c.predict != l.predicts)
+      refuse(l.file, c.predict ? "holds no prediction, which its configuration asks for (--predict)"
+                               : "holds a prediction its configuration does not ask for");
+    if (c.predict) {
+      nlohmann::json blocks = nlohmann::json::array();
+      for (const std::string& key : c.strategies)
+        for (int n : c.ns) blocks.push_back({{"sampler", key}, {"n", n}});
+      // trigSpectrum's ±ω of each of the prediction integrand's terms (cmd_integrate's predictionIntegrand)
+      const auto terms = 2 * makeIntegrand(IntegrandFamily::trig, c.seed, 0, c.params).terms.size();
+      if (m["prediction"]["blocks"] != blocks || std::size_t(l.terms) != terms)
+        refuse(l.file, "its prediction is not of the (sampler, N) and frequencies its configuration needs");
+    }
   } catch (const Error& e) {
     refuse(l.file, std::string("not a valid integration: ") + e.what());
   }
@@ -130,7 +159,8 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
                            " (shard " + std::to_string(a.index) + "/" + std::to_string(a.count) +
                            "): shards of different splits");
     }
-    if (a.state.payload == kEstimates) checkIntegration(a);
+    if (a.state.payload == kEstimates)
+      for (const Loaded& b : shards) checkIntegration(b);
     std::vector<const Loaded*> byIndex(std::size_t(a.count), nullptr);
     for (const Loaded& b : shards) {
       if (byIndex[std::size_t(b.index)])
@@ -152,6 +182,12 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
                            std::to_string(b.first + b.realizations) + "), shard " + std::to_string(i) + "/" +
                            std::to_string(a.count) + " of " + std::to_string(m) + " realizations is [" +
                            std::to_string(r.first) + ", " + std::to_string(r.first + r.count) + ")");
+      const RealizationRange p = partRange(b.perInstance, i, a.count);  // the prediction's: part i of M
+      if (b.predicts && (b.predictedFirst != p.first || b.predicted != p.count))
+        refuse(b.file, "holds the prediction's realizations [" + std::to_string(b.predictedFirst) + ", " +
+                           std::to_string(b.predictedFirst + b.predicted) + "), shard " + std::to_string(i) + "/" +
+                           std::to_string(a.count) + " of M = " + std::to_string(b.perInstance) + " is [" +
+                           std::to_string(p.first) + ", " + std::to_string(p.first + p.count) + ")");
     }
   }
   std::vector<MergedRun> merged;
@@ -165,6 +201,7 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
     const bool estimates = run.payload == kEstimates;
     if (estimates) {
       run.estimates.assign(a.segments * std::size_t(a.total), 0.0);
+      run.prediction.assign(a.predictedBlocks * std::size_t(a.perInstance) * a.predictionWidth(), 0.0);
     } else {
       run.state.k = a.state.state.k;
       run.state.values.assign(4 * Accumulator::elements(run.state.k), 0.0);
@@ -182,6 +219,17 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
           std::copy(full.estimates.begin() + std::ptrdiff_t(series) * count,
                     full.estimates.begin() + std::ptrdiff_t(series + 1) * count,
                     run.estimates.begin() + std::ptrdiff_t(series * std::size_t(a.total)) + b->first);
+        // Then per prediction block its measured estimates and spectra: realizations [first, first + count) of M.
+        auto from = full.estimates.begin() + std::ptrdiff_t(a.segments) * count;
+        const auto m = std::ptrdiff_t(a.perInstance), predicted = std::ptrdiff_t(b->predicted),
+                   spectra = std::ptrdiff_t(a.predictionWidth()) - 1;
+        for (std::size_t block = 0; block < a.predictedBlocks; ++block) {
+          const auto to = run.prediction.begin() + std::ptrdiff_t(block) * m * (1 + spectra);
+          std::copy(from, from + predicted, to + b->predictedFirst);
+          from += predicted;
+          std::copy(from, from + predicted * spectra, to + m + b->predictedFirst * spectra);
+          from += predicted * spectra;
+        }
       }
       const nlohmann::json& m = b->state.manifest;
       // An integration shard has no check of its own to report: point location that fails stops the shard.

@@ -18,6 +18,9 @@ struct MergedRun {
   Accumulator state;        // kWelfordGrid
   // kEstimates: per block of manifest["estimates"], per integrand, every realization of the run in order
   std::vector<double> estimates;
+  // kEstimates with --predict: per (key, N) of the prediction's blocks, the M measured estimates, then the M × terms
+  // spectra as (re, im), every realization of [0, M) in order
+  std::vector<double> prediction;
   nlohmann::json shards = nlohmann::json::array();  // per shard: file, index, first, realizations, device, check
   bool shardsPassed = true;                         // every shard's own check passed
 };
