@@ -357,6 +357,11 @@ TEST_F(IntegrateShard, ResumeRefusesTheCheckpointOfAnotherRun) {
   ASSERT_EQ(none.code, 0) << none.err;
   EXPECT_NE(none.err.find("no checkpoint, starting from the first realization"), std::string::npos) << none.err;
   expectSameData(out_ / "none", dir_ / "plain", {"integrate.csv", "convergence.csv"});
+  // `run` hands an integration file's --resume and --checkpoint-seconds to integrate.
+  const fs::path toml = write("e.toml", "strategies = [\"jitter\"]\nintegrands = [\"I\"]\nn = [4]\n");
+  const Outcome file = run("run " + quoted(toml.string()) + " --resume --checkpoint-seconds 0.5" + outArg("file"));
+  ASSERT_EQ(file.code, 0) << file.err;
+  EXPECT_NE(file.err.find("e.checkpoint.state: no checkpoint"), std::string::npos) << file.err;
   // Every estimate in the checkpoint: the run reports from them alone.
   fs::create_directories(out_ / "all");
   writeStateFile(out_ / "all" / "integrate.checkpoint.state", mine, true);

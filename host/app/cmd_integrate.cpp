@@ -324,13 +324,13 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
     throw Error(Exit::usage, "--split: " + std::to_string(sharding.split) + " parts of " + std::to_string(range.count) +
                                  " realizations would leave some empty");
   ensureWritableDir(outDir);
+  const IntegrationCheckpoint checkpoint(c, sharding, range, outDir);  // read and checked before the device starts
   const int code = withContext(global, [&](vk::Context& ctx) {
     const auto start = std::chrono::steady_clock::now();
     Integrator integrator(ctx);
     const auto integrands = integrandInstances(c);
     const std::vector<EstimateKey> keys = estimateKeys(c);
     Progress progress(c.name);
-    const IntegrationCheckpoint checkpoint(c, sharding, range, outDir);
     std::map<EstimateKey, EstimateSet> estimates;  // each (key, N) computed once, when first asked for
     std::vector<EstimateKey> order;                // the finished ones, in that order
     auto lastCheckpoint = start;
