@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -31,6 +32,7 @@
 #include "io/manifest.h"
 #include "io/toml_fields.h"
 #include "samplers/gpu_samplers.h"
+#include "shard/integrate_checkpoint.h"
 #include "shard/merge.h"
 #include "shard/shard.h"
 #include "shard/state_file.h"
@@ -57,13 +59,69 @@ void runPlot(const Config& c, const std::filesystem::path& outDir) {
   std::fprintf(stderr, "stochspec: wrote %s\n", png.c_str());
 }
 
-// Eq 3–5 for a trig integrand (instance 0): measured on the device with `seed`, predicted from the spectra of
-// M independent realizations (seed + 1) at the integrand's frequencies.
-void runPrediction(vk::Context& ctx, const Config& c, const std::filesystem::path& outDir, Integrator& integrator) {
-  const Integrand f = makeIntegrand(IntegrandFamily::trig, c.seed, 0, c.params);
+// The prediction's integrand: trig instance 0 of the experiment's seed.
+Integrand predictionIntegrand(const Config& c) { return makeIntegrand(IntegrandFamily::trig, c.seed, 0, c.params); }
+
+// What eq 3–5 need of realizations [first, first + count) of [0, M), for each (key, N) of strategies × N in order:
+// the device's estimates of the prediction's integrand (seed) and the spectra at its frequencies of independent
+// realizations (seed + 1). Both are per realization, so the prediction splits and merges as estimates do.
+struct PredictionInputs {
+  std::vector<std::vector<double>> measured;               // per (key, N)
+  std::vector<std::vector<std::complex<double>>> spectra;  // per (key, N), spectraAtTerms's layout
+};
+
+// The inputs of `range`, computed in `parts` parts concatenated (a part may be empty: shards beyond M).
+PredictionInputs predictionInputs(vk::Context& ctx, Integrator& integrator, const Config& c, RealizationRange range,
+                                  int parts) {
+  const Integrand f = predictionIntegrand(c);
+  const auto terms = trigSpectrum(f);
+  PredictionInputs in;
+  for (const std::string& key : c.strategies)
+    for (int n : c.ns) {
+      std::vector<double>& measured = in.measured.emplace_back();
+      std::vector<std::complex<double>>& spectra = in.spectra.emplace_back();
+      for (int p = 0; p < parts; ++p) {
+        const RealizationRange part = partRange(range.count, p, parts);
+        if (part.count == 0) continue;
+        const int first = range.first + part.first;
+        const auto est = integrator.estimate(validatedRun(key, n, c.seed), c.m, {{f}}, first, part.count);
+        measured.insert(measured.end(), est[0].begin(), est[0].end());
+        const auto s = spectraAtTerms(terms, samplePoints(ctx, validatedRun(key, n, c.seed + 1), part.count, first));
+        spectra.insert(spectra.end(), s.begin(), s.end());
+      }
+    }
+  return in;
+}
+
+// In a state file's payload, after the estimates: per (key, N), the measured estimates, then the spectra as
+// (re, im) pairs (docs/shards.md, version 2).
+void appendPrediction(std::vector<double>& out, const PredictionInputs& in) {
+  for (std::size_t b = 0; b < in.measured.size(); ++b) {
+    out.insert(out.end(), in.measured[b].begin(), in.measured[b].end());
+    for (const std::complex<double>& s : in.spectra[b]) out.push_back(s.real()), out.push_back(s.imag());
+  }
+}
+
+// The whole run's inputs from merged shards (MergedRun::prediction: that layout over realizations [0, M)).
+PredictionInputs mergedPrediction(const Config& c, const std::vector<double>& values) {
+  const std::size_t m = std::size_t(c.m), terms = trigSpectrum(predictionIntegrand(c)).size();
+  PredictionInputs in;
+  for (auto at = values.begin(); at != values.end();) {
+    in.measured.emplace_back(at, at + std::ptrdiff_t(m));
+    at += std::ptrdiff_t(m);
+    std::vector<std::complex<double>>& spectra = in.spectra.emplace_back();
+    for (std::size_t v = 0; v < m * terms; ++v, at += 2) spectra.emplace_back(at[0], at[1]);
+  }
+  return in;
+}
+
+// Eq 3–5 for the prediction's integrand from the inputs of every realization [0, M): prediction.csv and .md.
+void writePrediction(const Config& c, const PredictionInputs& in, const std::string& device,
+                     const std::filesystem::path& outDir) {
+  const Integrand f = predictionIntegrand(c);
   const auto terms = trigSpectrum(f);
   std::ostringstream csv, md;
-  csv << integrationCsvHeader(deviceLine(ctx.info), c)
+  csv << integrationCsvHeader(device, c)
       << "# error = F - I = sum over w of fhat(-w) S(w) (eq 3); the paper's Delta = I - F\n"
       << "strategy,n,bias,bias_se,bias_eq4,bias_eq4_se,variance,variance_eq5,variance_exact\n";
   md << "# Bias and variance predicted from sampling spectra (eq 4, 5)\n\n"
@@ -73,13 +131,14 @@ void runPrediction(vk::Context& ctx, const Config& c, const std::filesystem::pat
      << "). Exact variance = Σ_ω Σ_ω' f̂(−ω) f̂(−ω')* Cov(S(ω), S(ω')), i.e. eq 5 plus every cross-covariance.\n\n"
      << "| strategy | N | bias (measured) | bias eq 4 | variance (measured) | eq 5 | exact | eq 5 / exact |\n"
      << "|---|---|---|---|---|---|---|---|\n";
+  std::size_t b = 0;
   for (const std::string& key : c.strategies)
     for (int n : c.ns) {
-      const auto est = integrator.estimate(validatedRun(key, n, c.seed), c.m, {{f}});
-      const EstimateSummary s = summarizeEstimates(est[0], c.m, {f.reference});
+      const std::vector<double>& est = in.measured[b];
+      const EstimateSummary s = summarizeEstimates(est, c.m, {f.reference});
       double variance = 0;
-      for (double e : est[0]) variance += std::pow(e - f.reference - s.meanError, 2) / (c.m - 1);
-      const SpectralPrediction p = predictFromSpectra(terms, samplePoints(ctx, validatedRun(key, n, c.seed + 1), c.m));
+      for (double e : est) variance += std::pow(e - f.reference - s.meanError, 2) / (c.m - 1);
+      const SpectralPrediction p = predictFromSpectra(terms, in.spectra[b++], c.m);
       csv << csvKey(key) << "," << n << "," << formatG(s.meanError) << "," << formatG(s.meanErrorSe) << ","
           << formatG(p.bias) << "," << formatG(p.biasSe) << "," << formatG(variance) << "," << formatG(p.varianceEq5)
           << "," << formatG(p.varianceExact) << "\n";
@@ -93,34 +152,111 @@ void runPrediction(vk::Context& ctx, const Config& c, const std::filesystem::pat
 }
 
 // How an integration run splits its realizations [0, instances·m) of every (key, N): shard i of n computes part
-// i only and writes its estimates; --split n computes its range in n parts, concatenated in order.
+// i only and writes its estimates; --split n computes its range in n parts, concatenated in order. A run in one
+// part checkpoints its estimates every checkpointSeconds (0: never) and, with `resume`, continues from them.
 struct Sharding {
   ShardSpec shard;
   int split = 1;
+  bool resume = false;
+  double checkpointSeconds = 5;
 };
 
-Sharding parseSharding(const std::string& shard, long long split) {
+Sharding parseSharding(const ShardOptions& options) {
   Sharding s;
-  if (!shard.empty()) s.shard = parseShard(shard, "--shard");
-  s.split = int(split);
+  if (!options.shard.empty()) s.shard = parseShard(options.shard, "--shard");
+  s.split = int(options.split);
+  if (options.resume && s.split != 1)
+    throw Error(Exit::usage, "--resume: only a run in one part checkpoints (use --shard to split)");
+  s.resume = options.resume;
+  s.checkpointSeconds = options.checkpointSeconds;
   return s;
 }
 
+// Called after each submission with a reader of the estimates of the (key, N) in progress so far.
+using CheckpointHook = std::function<void(const std::function<EstimateSet()>& soFar)>;
+
 // The estimates of `range`, in `parts` parts concatenated: a realization's estimate never depends on its part.
+// `out` holds a checkpoint's prefix of the range (one part only) or is empty.
 EstimateSet estimateParts(Integrator& integrator, const SamplerRun& run, const Config& c,
-                          const std::vector<std::vector<Integrand>>& integrands, RealizationRange range, int parts) {
-  EstimateSet out(integrands.size());
+                          const std::vector<std::vector<Integrand>>& integrands, RealizationRange range, int parts,
+                          EstimateSet out, const CheckpointHook& checkpoint) {
+  out.resize(integrands.size());
+  const auto have = int(out[0].size());
   for (int p = 0; p < parts; ++p) {
-    const RealizationRange part = partRange(range.count, p, parts);
-    const EstimateSet est = integrator.estimate(run, c.m, integrands, range.first + part.first, part.count);
+    RealizationRange part = partRange(range.count, p, parts);
+    part.first += have, part.count -= have;  // have = 0 unless one part
+    auto prefixed = [&](int, const std::function<EstimateSet()>& soFar) {
+      checkpoint([&] {
+        EstimateSet all = out;
+        const EstimateSet more = soFar();
+        for (std::size_t k = 0; k < all.size(); ++k) all[k].insert(all[k].end(), more[k].begin(), more[k].end());
+        return all;
+      });
+    };
+    const EstimateSet est = integrator.estimate(run, c.m, integrands, range.first + part.first, part.count, {},
+                                                checkpoint ? prefixed : Integrator::CheckpointFn{});
     for (std::size_t k = 0; k < out.size(); ++k) out[k].insert(out[k].end(), est[k].begin(), est[k].end());
   }
   return out;
 }
 
-// One shard's state: every (key, N) of estimateKeys(c), its estimates of `range` (docs/shards.md, version 2).
+// A run's checkpoint (shard/integrate_checkpoint.h): loaded with --resume, saved every checkpointSeconds.
+class IntegrationCheckpoint {
+ public:
+  IntegrationCheckpoint(const Config& c, const Sharding& sharding, RealizationRange range,
+                        const std::filesystem::path& outDir)
+      : manifest_({{"kind", "checkpoint"},
+                   {"tool", toolJson()},
+                   {"stem", c.name},
+                   {"config", integrateConfigJson(c)},
+                   {"shard",
+                    {{"index", sharding.shard.index},
+                     {"count", sharding.shard.count},
+                     {"first", range.first},
+                     {"realizations", range.count}}}}),
+        path_(outDir / checkpointName(c.name, sharding.shard)) {
+    if (!sharding.resume) return;
+    if (!std::filesystem::exists(path_)) {
+      std::fprintf(stderr, "stochspec: %s: no checkpoint, starting from the first realization\n",
+                   path_.string().c_str());
+      return;
+    }
+    resumed_ = readIntegrationCheckpoint(path_, manifest_);
+    std::size_t done = 0;
+    for (const auto& [key, set] : resumed_) done += set.empty() ? 0 : set[0].size();
+    std::fprintf(stderr, "stochspec: %s: resuming after %zu realizations of %zu (sampler, N)\n", path_.string().c_str(),
+                 done, resumed_.size());
+  }
+
+  // The checkpoint's estimates of (key, N): a prefix of the range, or none.
+  EstimateSet resumed(const EstimateKey& key) const {
+    const auto at = resumed_.find(key);
+    return at == resumed_.end() ? EstimateSet{} : at->second;
+  }
+  // The finished (key, N) of `order` (their estimates in `done`), then `current` with its `partial` estimates.
+  void save(const std::vector<EstimateKey>& order, const std::map<EstimateKey, EstimateSet>& done,
+            const EstimateKey& current, const EstimateSet& partial) const {
+    CheckpointBlocks blocks;
+    for (const EstimateKey& key : order) blocks.emplace_back(key, &done.at(key));
+    blocks.emplace_back(current, &partial);
+    writeIntegrationCheckpoint(path_, manifest_, blocks);
+  }
+  void remove() const {
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);  // the run is whole: nothing to resume
+  }
+
+ private:
+  nlohmann::json manifest_;
+  std::filesystem::path path_;
+  std::map<EstimateKey, EstimateSet> resumed_;
+};
+
+// One shard's state: every (key, N) of estimateKeys(c), its estimates of `range` (docs/shards.md, version 2), and
+// with --predict the prediction's inputs of `predicted` (part i of M).
 void writeShardState(vk::Context& ctx, const Config& c, const Sharding& sharding, RealizationRange range,
-                     const std::map<EstimateKey, EstimateSet>& estimates, double wallMs, double gpuMs,
+                     const std::map<EstimateKey, EstimateSet>& estimates, RealizationRange predicted,
+                     const PredictionInputs& prediction, double wallMs, double gpuMs,
                      const std::filesystem::path& outDir) {
   StateFile file;
   file.payload = kEstimates;
@@ -145,6 +281,16 @@ void writeShardState(vk::Context& ctx, const Config& c, const Sharding& sharding
       {"timings", {{"wall_ms", wallMs}, {"device_submissions_ms", gpuMs}}},
       {"host", hostJson()},
       {"command", commandLine()}};
+  if (c.predict) {
+    nlohmann::json predictedBlocks = nlohmann::json::array();
+    for (const std::string& key : c.strategies)
+      for (int n : c.ns) predictedBlocks.push_back({{"sampler", key}, {"n", n}});
+    file.manifest["prediction"] = {{"blocks", predictedBlocks},
+                                   {"terms", trigSpectrum(predictionIntegrand(c)).size()},
+                                   {"first", predicted.first},
+                                   {"realizations", predicted.count}};
+    appendPrediction(file.estimates, prediction);
+  }
   const std::filesystem::path path = outDir / (shardStem(c.name, sharding.shard) + ".state");
   writeStateFile(path, file);
   std::fprintf(stderr, "stochspec: %s: realizations [%d, %d) of %d for %zu (sampler, N)\n", path.string().c_str(),
@@ -169,9 +315,6 @@ std::vector<std::string> splitKeys(const std::string& s) {
 int runIntegration(const GlobalOptions& global, const Config& c, const std::filesystem::path& outDir,
                    const Sharding& sharding = {}) {
   const int total = c.instances * c.m;  // ≤ kMaxIntegrationRealizations after validation
-  if ((sharding.shard.given || sharding.split != 1) && !shardable(c))
-    throw Error(Exit::usage, std::string(sharding.shard.given ? "--shard" : "--split") +
-                                 ": --predict is not sharded yet (its prediction samples the device); run it whole");
   if (sharding.shard.count > total)
     throw Error(Exit::usage, "--shard: " + std::to_string(sharding.shard.count) + " shards of instances × M = " +
                                  std::to_string(total) + " realizations would leave some empty");
@@ -181,6 +324,7 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
     throw Error(Exit::usage, "--split: " + std::to_string(sharding.split) + " parts of " + std::to_string(range.count) +
                                  " realizations would leave some empty");
   ensureWritableDir(outDir);
+  const IntegrationCheckpoint checkpoint(c, sharding, range, outDir);  // read and checked before the device starts
   const int code = withContext(global, [&](vk::Context& ctx) {
     const auto start = std::chrono::steady_clock::now();
     Integrator integrator(ctx);
@@ -188,11 +332,22 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
     const std::vector<EstimateKey> keys = estimateKeys(c);
     Progress progress(c.name);
     std::map<EstimateKey, EstimateSet> estimates;  // each (key, N) computed once, when first asked for
+    std::vector<EstimateKey> order;                // the finished ones, in that order
+    auto lastCheckpoint = start;
     const EstimateSource source = [&](const std::string& key, int n) -> const EstimateSet& {
       const auto [at, fresh] = estimates.try_emplace({key, n});
       if (fresh) {
         progress.update(int(estimates.size()) - 1, int(keys.size()));
-        at->second = estimateParts(integrator, validatedRun(key, n, c.seed), c, integrands, range, sharding.split);
+        const CheckpointHook save = [&](const std::function<EstimateSet()>& soFar) {
+          const auto now = std::chrono::steady_clock::now();
+          if (std::chrono::duration<double>(now - lastCheckpoint).count() < sharding.checkpointSeconds) return;
+          checkpoint.save(order, estimates, at->first, soFar());
+          lastCheckpoint = now;
+        };
+        at->second = estimateParts(integrator, validatedRun(key, n, c.seed), c, integrands, range, sharding.split,
+                                   checkpoint.resumed(at->first),
+                                   sharding.split == 1 && sharding.checkpointSeconds > 0 ? save : CheckpointHook{});
+        order.push_back(at->first);
       }
       return at->second;
     };
@@ -201,12 +356,18 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
     };
     if (sharding.shard.given) {
       for (const auto& [key, n] : keys) source(key, n);
-      writeShardState(ctx, c, sharding, range, estimates, elapsedMs(), integrator.gpuMs(), outDir);
+      // The prediction's realizations [0, M) split by the same rule: part i of M.
+      const RealizationRange predicted = partRange(c.m, sharding.shard.index, sharding.shard.count);
+      const PredictionInputs prediction =
+          c.predict ? predictionInputs(ctx, integrator, c, predicted, sharding.split) : PredictionInputs{};
+      writeShardState(ctx, c, sharding, range, estimates, predicted, prediction, elapsedMs(), integrator.gpuMs(),
+                      outDir);
+      checkpoint.remove();
       return 0;
     }
     nlohmann::json outputs = writeIntegrationReports(c, source, deviceLine(ctx.info), outDir);
     if (c.predict) {
-      runPrediction(ctx, c, outDir, integrator);
+      writePrediction(c, predictionInputs(ctx, integrator, c, {0, c.m}, sharding.split), deviceLine(ctx.info), outDir);
       outputs["prediction_csv"] = "prediction.csv";
       outputs["prediction_md"] = "prediction.md";
     }
@@ -215,6 +376,7 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
     writeJsonFile(outDir / (c.name + ".json"),
                   manifestJson(&ctx.info, c, wallMs, integrator.gpuMs(),
                                {{"outputs", outputs}, {"layout", {{"parts", sharding.split}}}}));
+    checkpoint.remove();
     std::fprintf(stderr, "stochspec: %s: %.1f s on %s\n", c.name.c_str(), wallMs / 1000, ctx.info.name.c_str());
     return 0;
   });
@@ -236,7 +398,7 @@ Config loadFile(const FileOptions& options) {
 }  // namespace
 
 int runIntegrationFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard) {
-  return runIntegration(global, loadFile(options), fileOutDir(options), parseSharding(shard.shard, shard.split));
+  return runIntegration(global, loadFile(options), fileOutDir(options), parseSharding(shard));
 }
 
 std::function<void()> writeMergedIntegration(const MergedRun& merged, const std::filesystem::path& outDir, bool noPlot,
@@ -272,6 +434,11 @@ std::function<void()> writeMergedIntegration(const MergedRun& merged, const std:
   if (!noPlot && (!plotScript.empty() || !script.is_null()))
     c.plotScript = plotScript.empty() ? suitePlotScript(script) : std::filesystem::path(plotScript);
   nlohmann::json outputs = writeIntegrationReports(c, source, device, outDir);
+  if (c.predict) {
+    writePrediction(c, mergedPrediction(c, merged.prediction), device, outDir);
+    outputs["prediction_csv"] = "prediction.csv";
+    outputs["prediction_md"] = "prediction.md";
+  }
   if (!c.plotScript.empty()) outputs["png"] = c.name + ".png";
   writeJsonFile(
       outDir / (c.name + ".json"),
@@ -309,18 +476,16 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
           ->check(inBound(kSeedBound))
           ->capture_default_str(),
       cmd->add_flag("--predict", *predict, "Also predict bias and variance from spectra (eq 4, 5; trig only)")};
-  auto shard = std::make_shared<std::string>();
-  auto split = std::make_shared<long long>(1);
-  cmd->add_option("--shard", *shard,
-                  "Estimate only shard i of n (i/n, 0-based) of the realizations and write them for `stochspec merge`");
-  cmd->add_option("--split", *split, "Estimate in this many parts concatenated in order, as merged shards are")
-      ->check(inBound(kShardsBound))
-      ->capture_default_str();
+  auto shard = std::make_shared<ShardOptions>();
+  const std::vector<CLI::Option*> shardFlags = addShardOptions(cmd, shard);
   cmd->add_flag("--no-plot", options->noPlot, "Skip the experiment's plot script");
   addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
   addOutOption(cmd, std::shared_ptr<std::string>(options, &options->out),
                "Output folder (default " + outputRoot() + "/integration, or " + outputRoot() + "/integrate)");
   return [=, &global] {
+    for (const CLI::Option* o : shardFlags)
+      if (o->get_name() == "--keep-state" && o->count() > 0)
+        throw Error(Exit::usage, "--keep-state: an integration's estimates are its whole state (use --shard)");
     if (!options->file.empty()) {
       requireVerb(options->file, parseExperimentFile(options->file), "integrate");
       for (const CLI::Option* o : adHoc)
@@ -328,7 +493,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
           throw Error(Exit::usage, o->get_name() + " does not apply to an experiment file (" + options->file +
                                        " sets its own strategies, N, M, instances and seed): edit the file, or "
                                        "leave the file out for an ad-hoc run");
-      return runIntegration(global, loadFile(*options), fileOutDir(*options), parseSharding(*shard, *split));
+      return runIntegration(global, loadFile(*options), fileOutDir(*options), parseSharding(*shard));
     }
     if (keys->empty()) throw Error(Exit::usage, "integrate needs an experiment file or -s KEYS");
     if (!options->plotScript.empty()) throw Error(Exit::usage, "--plot-script needs an experiment file");
@@ -346,7 +511,7 @@ Command addIntegrateCommand(CLI::App& app, const GlobalOptions& global) {
     return runIntegration(
         global, c,
         options->out.empty() ? std::filesystem::path(outputRoot()) / "integrate" : std::filesystem::path(options->out),
-        parseSharding(*shard, *split));
+        parseSharding(*shard));
   };
 }
 

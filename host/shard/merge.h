@@ -18,9 +18,16 @@ struct MergedRun {
   Accumulator state;        // kWelfordGrid
   // kEstimates: per block of manifest["estimates"], per integrand, every realization of the run in order
   std::vector<double> estimates;
+  // kEstimates with --predict: per (key, N) of the prediction's blocks, the M measured estimates, then the M × terms
+  // spectra as (re, im), every realization of [0, M) in order
+  std::vector<double> prediction;
   nlohmann::json shards = nlohmann::json::array();  // per shard: file, index, first, realizations, device, check
   bool shardsPassed = true;                         // every shard's own check passed
 };
+
+// The first field of configuration `a` that differs in `b`, as "field (a vs b)"; "" when they agree: what merge
+// and an integration's --resume name when state files are not of one run.
+std::string configDifference(const nlohmann::json& a, const nlohmann::json& b);
 
 // One MergedRun per stem, ordered by stem. Throws Error(Exit::input) naming the file(s) for what does not belong
 // together: different payloads, configuration (seed, sampler, N, K, M, precision; an integration's whole
