@@ -108,10 +108,14 @@ double maxDeviation(vk::Context& ctx, const PointSet& set, const BenchMode& mode
   return worst;
 }
 
-// The last workload as one run of M, then as shards of M/n run one after another on this device and merged on the
-// host: what sharding costs beyond the work itself (inside one process: a shard's process start is not counted).
-nlohmann::json benchSharding(vk::Context& ctx, const BenchOptions& options, const BenchWorkload& w) {
+// One run of M, then shards of M/n run one after another on this device and merged on the host: what sharding
+// costs beyond the work itself (inside one process: a shard's process start is not counted). Not --quick, each
+// shard is one whole submission (64 realizations), as the single run's are: below that a shard's smaller
+// submissions cost more per realization on lavapipe (W3 in 5s: +22 % GPU time against 20s), which is the batch
+// size's cost, not sharding's.
+nlohmann::json benchSharding(vk::Context& ctx, const BenchOptions& options) {
   constexpr int kShards = 4;
+  const BenchWorkload w = options.quick ? benchWorkloads(true).back() : BenchWorkload{"W2", 1024, kShards * 64};
   const SamplerRun run{parseSamplerKey("random"), w.n, options.seed};
   SpectrumOptions o;
   o.k = options.k;
@@ -145,6 +149,8 @@ nlohmann::json benchSharding(vk::Context& ctx, const BenchOptions& options, cons
           {"k", options.k},
           {"realizations", w.realizations},
           {"shards", shards},
+          {"single_batch", single.batch},
+          {"shard_batch", parts.front().batch},
           {"single_wall_ms", single.wallMs},
           {"sharded_wall_ms", shardedWall},
           {"merge_ms", mergeMs},
@@ -407,7 +413,7 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
                    w.name.c_str(), ms, mean.max);
     }
   }
-  const nlohmann::json sharding = benchSharding(ctx, options, benchWorkloads(options.quick).back());
+  const nlohmann::json sharding = benchSharding(ctx, options);
   nlohmann::json hard = nlohmann::json::array();
   for (const BenchMode& bm : benchModes(options)) {
     if (needsFloat64(bm.precision) && !ctx.info.float64) continue;
@@ -555,11 +561,12 @@ std::string benchMarkdown(const nlohmann::json& bench) {
   const auto& sh = bench["sharding"];
   std::snprintf(line, sizeof line,
                 "\n## Sharding overhead\n\n%s (N = %d, M = %d, exact32-acc64) as %d shards one after another on this "
-                "device, merged on the host: %.1f ms + merge %.1f ms against %.1f ms in one run (overhead %+.1f %%; "
-                "a shard's process start not counted).\n",
+                "device (submissions of %d realizations; the single run's: %d), merged on the host: %.1f ms + merge "
+                "%.1f ms against %.1f ms in one run (overhead %+.1f %%; a shard's process start not counted).\n",
                 sh["workload"].get<std::string>().c_str(), sh["n"].get<int>(), sh["realizations"].get<int>(),
-                sh["shards"].get<int>(), sh["sharded_wall_ms"].get<double>(), sh["merge_ms"].get<double>(),
-                sh["single_wall_ms"].get<double>(), 100 * sh["overhead"].get<double>());
+                sh["shards"].get<int>(), sh["shard_batch"].get<int>(), sh["single_batch"].get<int>(),
+                sh["sharded_wall_ms"].get<double>(), sh["merge_ms"].get<double>(), sh["single_wall_ms"].get<double>(),
+                100 * sh["overhead"].get<double>());
   md += line;
   md +=
       "\n## Hard cases (docs/numerics.md, the numerical hard cases), largest error over all frequencies of the "
