@@ -150,6 +150,7 @@ add_library(stochspec_core STATIC
   host/render/effects.cpp
   host/render/cpu_render.cpp
   host/render/gpu_render.cpp
+  host/render/render_files.cpp
   ${git_commit_cpp}
 )
 add_dependencies(stochspec_core stochspec_git_commit)

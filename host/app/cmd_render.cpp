@@ -5,13 +5,8 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <optional>
-#include <sstream>
 
 #include "app/commands.h"
 #include "app/options.h"
@@ -21,67 +16,19 @@
 #include "io/atomic_file.h"
 #include "io/experiment.h"
 #include "io/file_kind.h"
-#include "io/image_files.h"
 #include "io/manifest.h"
 #include "io/npy.h"
-#include "io/png_file.h"
 #include "io/toml_fields.h"
 #include "render/cpu_render.h"
 #include "render/gpu_render.h"
+#include "render/render_files.h"
 #include "render/sheet.h"
-#include "vk/embedded_shaders.h"
 
 namespace stochspec {
-
-RenderSetup makeSetup(const Scene& scene, const RenderRequest& r) {
-  checked(kSppBound, r.spp);
-  RenderSetup setup;
-  setup.scene = scene;
-  setup.effects = deriveEffects(scene, r.forced);
-  setup.domains = packDomains(setup.effects, scene, r.spp, r.strategy, r.domainStrategies, r.seed);
-  setup.spp = r.spp;
-  return setup;
-}
 
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr const char* kReferenceStrategy = "sobol.owen";     // unbiased, and the lowest variance per sample here
-constexpr std::uint32_t kReferenceSeedOffset = 0x9e3779b9u;  // the reference's noise is independent of the render's
-
-double meanSquaredError(const Image& a, const Image& b) {
-  double sum = 0;
-  for (std::size_t i = 0; i < a.rgb.size(); ++i) sum += (double(a.rgb[i]) - b.rgb[i]) * (double(a.rgb[i]) - b.rgb[i]);
-  return sum / double(a.rgb.size());
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// FNV-1a over everything the reference depends on: the scene file, the effects forced, its spp and seed, and
-// the render shader itself.
-std::string referenceKey(const Scene& scene, const RenderRequest& r, int spp) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, std::size_t bytes) {
-    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ static_cast<const unsigned char*>(data)[i]) * 1099511628211ull;
-  };
-  const std::string text = readFile(scene.file);
-  mix(text.data(), text.size());
-  for (const auto& [effect, on] : r.forced) {
-    const int v[2] = {int(effect), on};
-    mix(v, sizeof v);
-  }
-  const std::uint32_t v[2] = {std::uint32_t(spp), r.seed};
-  mix(v, sizeof v);
-  for (const vk::EmbeddedShader& s : vk::embeddedShaders())
-    if (s.name == "render") mix(s.words, s.count * sizeof(std::uint32_t));
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
-}
 
 struct Reference {
   Image image;
@@ -95,20 +42,13 @@ Reference referenceImage(GpuRenderer& renderer, const Scene& scene, const Render
                          const fs::path& out) {
   Reference ref;
   ref.spp = spp;
-  ref.file = out / "reference" / (scene.name + "-" + referenceKey(scene, r, spp) + ".exr");
-  if (fs::exists(ref.file)) {
-    ref.image = readImageExr(ref.file);
-    if (ref.image.width == scene.camera.width && ref.image.height == scene.camera.height) {
-      ref.cached = true;
-      return ref;
-    }
+  ref.file = referencePath(out, scene, r, spp);
+  if (std::optional<Image> cached = readCachedReference(ref.file, scene)) {
+    ref.image = std::move(*cached);
+    ref.cached = true;
+    return ref;
   }
-  RenderRequest rr = r;
-  rr.strategy = kReferenceStrategy;
-  rr.domainStrategies.clear();
-  rr.spp = spp;
-  rr.seed = r.seed + kReferenceSeedOffset;
-  const RenderSetup setup = makeSetup(scene, rr);
+  const RenderSetup setup = makeSetup(scene, referenceRequest(r, spp));
   std::fprintf(stderr, "stochspec: rendering the %d spp reference of %s (cached as %s)\n", spp, scene.name.c_str(),
                ref.file.string().c_str());
   ref.image = renderer.render(setup).image;
@@ -119,17 +59,6 @@ Reference referenceImage(GpuRenderer& renderer, const Scene& scene, const Render
   writeImageExr(ref.file, ref.image);
   commitOutputs();  // a cache, valid whatever becomes of this run (nothing else is written yet)
   return ref;
-}
-
-nlohmann::json effectsJson(const RenderSetup& s) {
-  nlohmann::json effects = nlohmann::json::array(), domains = nlohmann::json::array();
-  for (int i = 0; i < kEffects; ++i)
-    effects.push_back(
-        {{"name", effectName(Effect(i))}, {"on", s.effects.state[i].on}, {"reason", s.effects.state[i].reason}});
-  for (const Domain& d : s.domains)
-    domains.push_back(
-        {{"name", d.name}, {"dims", {d.first, d.first + d.dims - 1}}, {"strategy", d.spec.key}, {"n", d.n}});
-  return {{"effects", effects}, {"domains", domains}};
 }
 
 struct RenderResult {
@@ -154,39 +83,17 @@ RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& sce
     reference = {
         {"strategy", kReferenceStrategy}, {"spp", ref->spp}, {"file", ref->file.string()}, {"cached", ref->cached}};
   }
-  writeImageExr(out / (stem + ".exr"), img);
-  writePng(out / (stem + ".png"), img.width, img.height, img.rgb);
-  if (npy) writeNpyFloat32(out / (stem + ".npy"), img.rgb, {img.height, img.width, 3});
-  res.manifest = provenanceJson(&ctx.info, {{"scene",
-                                             {{"file", scene.file},
-                                              {"name", scene.name},
-                                              {"width", img.width},
-                                              {"height", img.height},
-                                              {"light_samples", scene.lightSamples}}},
-                                            {"strategy", parseSamplerKey(r.strategy).key},
-                                            {"spp", r.spp},
-                                            {"seed", r.seed},
-                                            {"sampling", effectsJson(setup)},
-                                            {"render_ms", res.gpu.milliseconds},
-                                            {"render_ms_source", ctx.timestamps ? "device timestamps" : "unavailable"},
-                                            {"reference", reference},
-                                            {"mse", ref ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
-                                            {"check",
-                                             {{"against", "CPU twin (fp64), 8x8 pixels"},
-                                              {"pixels", res.check.pixels},
-                                              {"edge_flips", res.check.flips},
-                                              {"mismatches", res.check.mismatches},
-                                              {"max_abs_diff", res.check.maxDiff},
-                                              {"passed", res.check.passed()}}},
-                                            {"outputs", {stem + ".exr", stem + ".png"}}});
+  writeRenderImages(out, stem, img, npy);
+  nlohmann::json fields = renderFields(setup, r);
+  fields.update({{"render_ms", res.gpu.milliseconds},
+                 {"render_ms_source", ctx.timestamps ? "device timestamps" : "unavailable"},
+                 {"reference", reference},
+                 {"mse", ref ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
+                 {"check", checkJson(res.check, "CPU twin (fp64), 8x8 pixels")},
+                 {"outputs", {stem + ".exr", stem + ".png"}}});
+  res.manifest = provenanceJson(&ctx.info, fields);
   writeJsonFile(out / (stem + ".json"), res.manifest);
   return res;
-}
-
-std::string fileStem(const std::string& key) {
-  std::string s;
-  for (char c : key) s += std::isalnum(static_cast<unsigned char>(c)) || c == '.' ? c : '_';
-  return s;
 }
 
 // ---- comparison sheets ----
@@ -194,7 +101,7 @@ std::string fileStem(const std::string& key) {
 int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs::path& outRoot) {
   const fs::path out = outRoot / deviceSlug(ctx.info.name) / sheet.name;
   ensureWritableDir(out / "renders");
-  nlohmann::json rows = nlohmann::json::array();
+  std::vector<SheetRow> rows;
   bool passed = true;
   RenderRequest base;
   base.seed = sheet.seed;
@@ -214,15 +121,11 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
       const std::string stem = fileStem(parseSamplerKey(key).key) + "-" + std::to_string(spp) + "spp";
       const RenderResult res = renderJob(ctx, renderer, scene, r, &ref, out / "renders", stem, true);
       passed = passed && res.check.passed();
-      rows.push_back({{"strategy", res.manifest["strategy"]},
-                      {"spp", spp},
-                      {"render_ms", res.gpu.milliseconds},
-                      {"mse", res.mse},
-                      {"check_passed", res.check.passed()},
-                      {"image", "renders/" + stem + ".npy"}});
+      rows.push_back({res.manifest["strategy"], spp, res.gpu.milliseconds, res.mse, res.check.passed(),
+                      "renders/" + stem + ".npy"});
     }
   // What each effect the scene has costs: the same render with that effect compiled out, at the largest spp.
-  nlohmann::json costs = nlohmann::json::array();
+  std::vector<EffectCost> costs;
   RenderRequest c = base;
   c.strategy = sheet.costStrategy, c.spp = sheet.spps.back();
   // One render's time varies by tens of ms on a shared CPU device: each side is the fastest of three.
@@ -239,46 +142,10 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
     RenderRequest off = c;
     off.forced[Effect(i)] = false;
     const double without = fastest(off);
-    costs.push_back(
-        {{"effect", effectName(Effect(i))}, {"ms_with", all}, {"ms_without", without}, {"cost_ms", all - without}});
+    costs.push_back({effectName(Effect(i)), all, without});
   }
-  const RenderSetup setup = makeSetup(scene, base);
-  nlohmann::json summary = provenanceJson(
-      &ctx.info, {{"sheet", sheet.name},
-                  {"title", sheet.title},
-                  {"scene", scene.file},
-                  {"resolution", {scene.camera.width, scene.camera.height}},
-                  {"light_samples", scene.lightSamples},
-                  {"sampling", effectsJson(setup)},
-                  {"reference",
-                   {{"strategy", kReferenceStrategy}, {"spp", sheet.referenceSpp}, {"image", "renders/reference.npy"}}},
-                  {"renders", rows},
-                  {"effect_costs", {{"strategy", parseSamplerKey(c.strategy).key}, {"spp", c.spp}, {"effects", costs}}},
-                  {"checks_passed", passed}});
-  writeJsonFile(out / "summary.json", summary);
-
-  std::ostringstream md;
-  md << "# " << sheet.title << "\n\nCommand: `" << commandLine() << "` (commit " << kGitCommit << "); device "
-     << ctx.info.name << ". Scene " << scene.file << ", " << scene.camera.width << "×" << scene.camera.height
-     << ", reference " << kReferenceStrategy << " at " << sheet.referenceSpp << " spp.\n\n";
-  md << "| strategy | spp | render ms | MSE |\n|---|---|---|---|\n";
-  for (const auto& row : rows) {
-    char line[160];
-    std::snprintf(line, sizeof line, "| %s | %d | %.2f | %.3e |\n", row["strategy"].get<std::string>().c_str(),
-                  row["spp"].get<int>(), row["render_ms"].get<double>(), row["mse"].get<double>());
-    md << line;
-  }
-  md << "\nWhat each effect costs (" << parseSamplerKey(c.strategy).key << ", " << c.spp
-     << " spp; the same render with the effect compiled out, fastest of three each):\n\n| effect | ms with | ms "
-        "without | cost ms |\n"
-     << "|---|---|---|---|\n";
-  for (const auto& e : costs) {
-    char line[160];
-    std::snprintf(line, sizeof line, "| %s | %.2f | %.2f | %.2f |\n", e["effect"].get<std::string>().c_str(),
-                  e["ms_with"].get<double>(), e["ms_without"].get<double>(), e["cost_ms"].get<double>());
-    md << line;
-  }
-  writeTextFile(out / "table.md", md.str());
+  writeSheetFiles(out, ctx.info, sheet, scene, makeSetup(scene, base), rows, parseSamplerKey(c.strategy).key, c.spp,
+                  costs);
   if (!sheet.plot.empty()) runPlotScript(sheet.plot, {(out / "summary.json").string()});
   return passed ? 0 : int(Exit::checkFailed);
 }
@@ -316,8 +183,7 @@ int renderScene(const GlobalOptions& global, const FileOptions& options, const S
   const fs::path outDir = options.out.empty() ? fs::path(outputRoot()) / "render" : fs::path(options.out);
   ensureWritableDir(outDir);
   return withContext(global, [&](vk::Context& ctx) {
-    const std::string stem =
-        scene.name + "-" + fileStem(parseSamplerKey(r.strategy).key) + "-" + std::to_string(r.spp) + "spp";
+    const std::string stem = renderStem(scene, r);
     GpuRenderer renderer(ctx);
     std::optional<Reference> ref;
     if (!settings.noReference) ref = referenceImage(renderer, scene, r, settings.referenceSpp, outDir);

@@ -15,7 +15,7 @@
 #include "io/points_file.h"
 #include "io/spectrum_files.h"
 #include "measures/measures.h"
-#include "render/effects.h"
+#include "render/render_files.h"
 #include "samplers/sampler_key.h"
 #include "shard/merge.h"
 #include "shard/shard.h"
@@ -64,16 +64,6 @@ int runTheoryFile(const GlobalOptions& global, const FileOptions& options, const
 int runSheetFile(const GlobalOptions& global, const FileOptions& options);
 // A scene rendered with the render verb's defaults (random sampling, 16 spp, a 1024 spp reference).
 int runSceneFile(const GlobalOptions& global, const FileOptions& options);
-// What `render SCENE` takes from its flags (-s, --spp, --domain, --effect, --seed), and the setup it renders:
-// makeSetup checks spp and the domains' strategies (Error(Exit::usage)) before any device work.
-struct RenderRequest {
-  std::string strategy = "jitter";
-  int spp = 16;
-  std::map<std::string, std::string> domainStrategies;
-  std::map<Effect, bool> forced;
-  std::uint32_t seed = 1;
-};
-RenderSetup makeSetup(const Scene& scene, const RenderRequest& request);
 Command addViewCommand(CLI::App& app, const GlobalOptions& global);
 
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
