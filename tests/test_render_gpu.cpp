@@ -1,5 +1,6 @@
 // The renderer on the device against its fp64 CPU twin, the effects-drive-sampling contract, and closed forms:
-// irradiance under a disc light, the thin-lens circle of confusion, the smear of a moving shape.
+// irradiance under a disc light, the thin-lens circle of confusion, the smear of a moving shape; estimate ranges
+// (what render shards compute) against the whole render and the twin.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -204,6 +205,106 @@ TEST_F(RenderGpu, MovingShapeSmearsOverVelocityTimesShutter) {
   const double expected = v * t * pixelsPerUnit;
   const Image img = renderOnGpu(*ctx_, setupOf(s, "jitter", 256)).image;
   EXPECT_NEAR(litWidth(img), expected, 1.5) << "expected streak " << expected << " px";
+}
+
+// ---- estimate ranges: what render shards compute (docs/shards.md) ----
+
+// Every effect on, an uneven spp, and 70 rows: two bands of rows.
+RenderSetup rangeSetup(const std::string& key = "jitter") {
+  Scene scene = testScene(16);
+  scene.camera.height = 70;
+  scene.camera.apertureRadius = 0.2, scene.camera.focusDistance = 3;
+  scene.lights.push_back(discLight({0, 3, 0}, 0.8, {4, 4, 4}));
+  scene.camera.shutterClose = 1, scene.shapes[1].velocity = {0.6, 0, 0};
+  return setupOf(scene, key, 9);
+}
+
+bool bitwiseEqual(const PixelStats& a, const PixelStats& b) {
+  return a.width == b.width && a.height == b.height && a.count == b.count && a.values.size() == b.values.size() &&
+         std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;
+}
+
+// A range's state is the Welford fold of its estimates, each the one any other range computes for it: estimates
+// rendered one by one and folded on the host give the range's state bit for bit.
+TEST_F(RenderGpu, ARangeIsItsEstimatesFoldedInOrder) {
+  const RenderSetup setup = rangeSetup();
+  GpuRenderer renderer(*ctx_);
+  const GpuRender range = renderer.render(setup, {2, 5});
+  EXPECT_EQ(range.stats.count, 5);
+  PixelStats folded = range.stats;
+  std::fill(folded.values.begin(), folded.values.end(), 0.0);
+  for (int e = 2; e < 7; ++e) {
+    const GpuRender one = renderer.render(setup, {e, 1});
+    ASSERT_EQ(one.stats.count, 1);
+    for (std::size_t i = 0; i < one.stats.values.size(); i += 2) {
+      EXPECT_EQ(one.stats.values[i + 1], 0.0);  // one estimate has no spread
+      welfordAdd(&folded.values[i], one.stats.values[i], double(e - 1));
+    }
+  }
+  EXPECT_TRUE(bitwiseEqual(folded, range.stats));
+  EXPECT_TRUE(bitwiseEqual(range.image, range.stats.image()));
+}
+
+// Split into parts and folded with Chan's update, the state is the whole render's up to the rounding of the
+// updates (largest difference of each quantity over its largest magnitude), and the same split twice is bitwise.
+TEST_F(RenderGpu, PartsFoldToTheWholeRender) {
+  const RenderSetup setup = rangeSetup();
+  GpuRenderer renderer(*ctx_);
+  const GpuRender whole = renderer.render(setup);
+  EXPECT_TRUE(bitwiseEqual(renderInParts(renderer, setup, {0, 9}, 1).stats, whole.stats));
+  for (int parts : {2, 3, 9}) {
+    SCOPED_TRACE(parts);
+    const GpuRender split = renderInParts(renderer, setup, {0, 9}, parts);
+    ASSERT_EQ(split.stats.count, 9);
+    for (int q = 0; q < 2; ++q) {  // mean, m2
+      double largest = 0, worst = 0;
+      for (std::size_t i = std::size_t(q); i < whole.stats.values.size(); i += 2) {
+        largest = std::max(largest, std::abs(whole.stats.values[i]));
+        worst = std::max(worst, std::abs(split.stats.values[i] - whole.stats.values[i]));
+      }
+      EXPECT_GT(largest, 0);
+      EXPECT_LE(worst, 1e-13 * largest) << (q ? "m2" : "mean");
+    }
+    // A split of parts 1 … n − 1 folded onto part 0 by hand is the same fold.
+    PixelStats byHand;
+    for (int p = 0; p < parts; ++p) {
+      const GpuRender r = renderer.render(setup, partRange(9, p, parts));
+      if (p == 0)
+        byHand = r.stats;
+      else
+        mergeInto(byHand, r.stats);
+    }
+    EXPECT_TRUE(bitwiseEqual(byHand, split.stats));
+  }
+}
+
+// A range against the twin's same range: the means as a whole render is checked, and the m2 of every pixel
+// whose estimates agree (no estimate flipped across an edge) within fp32 rounding of the estimates.
+TEST_F(RenderGpu, ARangeMatchesTheTwinsRange) {
+  GpuRenderer renderer(*ctx_);  // the same effects, so one pipeline
+  for (const char* key : {"jitter", "sobol.owen", "random"}) {
+    SCOPED_TRACE(key);
+    const RenderSetup setup = rangeSetup(key);
+    const RealizationRange range{3, 4};
+    const GpuRender r = renderer.render(setup, range);
+    const TwinComparison c = compareWithTwin(setup, r.image, 0, range);
+    EXPECT_EQ(c.mismatches, 0) << "largest difference " << c.maxDiff;
+    EXPECT_LE(16 * c.flips, c.pixels);
+    int checked = 0;
+    for (int y = 0; y < r.stats.height; y += 3)
+      for (int x = 0; x < r.stats.width; x += 3) {
+        const auto twin = renderPixelStatsOnCpu(setup, x, y, range);
+        const double* s = &r.stats.values[6 * (std::size_t(y) * r.stats.width + x)];
+        bool agree = true;
+        for (int k = 0; k < 3; ++k)
+          agree = agree && std::abs(s[2 * k] - twin[2 * k]) <= 1e-5 * std::max(1.0, twin[2 * k]);
+        if (!agree) continue;
+        ++checked;
+        for (int k = 0; k < 3; ++k)
+          EXPECT_NEAR(s[2 * k + 1], twin[2 * k + 1], 1e-4 * std::max(1.0, twin[2 * k + 1])) << x << "," << y;
+      }
+    EXPECT_GT(checked, 100);
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "../../shaders/render/render_shared.h"  // beside its shader: domain ids
 #include "render/geometry.h"
+#include "render/pixel_stats.h"
 
 namespace stochspec {
 namespace {
@@ -161,7 +162,7 @@ Vec3 radiance(const Context& c, const Vec3& o, const Vec3& d, double dt, std::ui
 
 }  // namespace
 
-std::array<double, 3> renderPixelOnCpu(const RenderSetup& setup, int x, int y) {
+std::array<double, 6> renderPixelStatsOnCpu(const RenderSetup& setup, int x, int y, RealizationRange estimates) {
   const Scene& scene = setup.scene;
   const Context c{setup,
                   scene,
@@ -173,8 +174,9 @@ std::array<double, 3> renderPixelOnCpu(const RenderSetup& setup, int x, int y) {
   const int w = scene.camera.width, h = scene.camera.height;
   const auto pixel = std::uint32_t(y * w + x);
   const double shutter = scene.camera.shutterClose - scene.camera.shutterOpen;
-  Vec3 sum{0, 0, 0};
-  for (std::uint32_t e = 0; e < std::uint32_t(setup.spp); ++e) {
+  std::array<double, 6> stats{};
+  for (int i = 0; i < estimates.count; ++i) {
+    const auto e = std::uint32_t(estimates.first + i);
     const auto film = setup.effects.on(Effect::antialiasing) ? sample(c, gpu::kDomainPixel, pixel, e)
                                                              : std::array<double, 2>{0.5, 0.5};
     const double sx = 2 * (x + film[0]) / w - 1, sy = 1 - 2 * (y + film[1]) / h;
@@ -187,9 +189,15 @@ std::array<double, 3> renderPixelOnCpu(const RenderSetup& setup, int x, int y) {
       dir = f.position + dir * scene.camera.focusDistance - origin;
     }
     const double dt = c.motion ? shutter * sample(c, gpu::kDomainTime, pixel, e)[0] : 0;
-    sum += radiance(c, origin, glm::normalize(dir), dt, pixel * std::uint32_t(setup.spp) + e);
+    const Vec3 v = radiance(c, origin, glm::normalize(dir), dt, pixel * std::uint32_t(setup.spp) + e);
+    for (int k = 0; k < 3; ++k) welfordAdd(&stats[2 * std::size_t(k)], v[k], double(i + 1));
   }
-  return {sum[0] / setup.spp, sum[1] / setup.spp, sum[2] / setup.spp};
+  return stats;
+}
+
+std::array<double, 3> renderPixelOnCpu(const RenderSetup& setup, int x, int y) {
+  const auto s = renderPixelStatsOnCpu(setup, x, y, {0, setup.spp});
+  return {s[0], s[2], s[4]};
 }
 
 Image renderOnCpu(const RenderSetup& setup) {
@@ -204,19 +212,24 @@ Image renderOnCpu(const RenderSetup& setup) {
 }
 
 TwinComparison compareWithTwin(const RenderSetup& setup, const Image& gpu, int spread) {
+  return compareWithTwin(setup, gpu, spread, {0, setup.spp});
+}
+
+TwinComparison compareWithTwin(const RenderSetup& setup, const Image& gpu, int spread, RealizationRange estimates) {
   const Scene& scene = setup.scene;
   double brightest = std::max(1.0f, *std::max_element(gpu.rgb.begin(), gpu.rgb.end()));
   for (const Shape& s : scene.shapes) brightest = std::max({brightest, s.emission[0], s.emission[1], s.emission[2]});
   for (const Light& l : scene.lights)
     if (l.area()) brightest = std::max({brightest, l.intensity[0], l.intensity[1], l.intensity[2]});
-  const double flip = brightest / setup.spp;
+  const double flip = brightest / estimates.count;
   const int nx = spread ? std::min(spread, gpu.width) : gpu.width,
             ny = spread ? std::min(spread, gpu.height) : gpu.height;
   TwinComparison c;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const int x = spread ? int((i + 0.5) * gpu.width / nx) : i, y = spread ? int((j + 0.5) * gpu.height / ny) : j;
-      const auto twin = renderPixelOnCpu(setup, x, y);
+      const auto stats = renderPixelStatsOnCpu(setup, x, y, estimates);
+      const double twin[3] = {stats[0], stats[2], stats[4]};
       double worst = 0;
       for (int k = 0; k < 3; ++k) {
         const double d = std::abs(double(gpu.rgb[3 * (std::size_t(y) * gpu.width + x) + k]) - twin[k]);

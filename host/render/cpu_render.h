@@ -7,9 +7,14 @@
 
 #include "io/image_files.h"
 #include "render/effects.h"
+#include "shard/shard.h"
 
 namespace stochspec {
 
+// The Welford state (per channel r, g, b: mean, m2) of estimates [first, first + count) of pixel (x, y),
+// accumulated as the device's are (render/pixel_stats.h).
+std::array<double, 6> renderPixelStatsOnCpu(const RenderSetup& setup, int x, int y, RealizationRange estimates);
+// The mean of all setup.spp estimates.
 std::array<double, 3> renderPixelOnCpu(const RenderSetup& setup, int x, int y);
 Image renderOnCpu(const RenderSetup& setup);
 
@@ -22,7 +27,9 @@ struct TwinComparison {
   double maxDiff = 0;
   bool passed() const { return mismatches == 0 && 16 * flips <= pixels; }
 };
-// `spread` = 0 compares every pixel, otherwise a spread×spread lattice of them.
+// `spread` = 0 compares every pixel, otherwise a spread×spread lattice of them. `gpu` holds the means of
+// `estimates` (by default all setup.spp), and the one-estimate bound is (brightest radiance)/estimates.count.
 TwinComparison compareWithTwin(const RenderSetup& setup, const Image& gpu, int spread);
+TwinComparison compareWithTwin(const RenderSetup& setup, const Image& gpu, int spread, RealizationRange estimates);
 
 }  // namespace stochspec

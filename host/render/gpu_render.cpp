@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "../../shaders/render/render_shared.h"  // beside its shader: the renderer's buffer layouts
+#include "common/error.h"
 #include "common/scope_exit.h"
 #include "render/geometry.h"
 #include "samplers/gpu_samplers.h"
@@ -16,6 +17,8 @@ namespace stochspec {
 namespace {
 
 constexpr std::uint32_t kBandRows = 64;  // rows per submission: keeps each one short on slow devices
+// The per-estimate values of one submission (a band's rows × a batch of estimates) at most.
+constexpr std::size_t kBatchBytes = std::size_t(32) << 20;
 
 void put(float* out, const Vec3& v) {
   for (int k = 0; k < 3; ++k) out[k] = float(v[k]);
@@ -95,7 +98,27 @@ GpuRenderer::~GpuRenderer() {
 
 GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup) { return GpuRenderer(ctx).render(setup); }
 
-GpuRender GpuRenderer::render(const RenderSetup& setup) {
+GpuRender renderInParts(GpuRenderer& renderer, const RenderSetup& setup, RealizationRange estimates, int parts) {
+  GpuRender out;
+  for (int p = 0; p < parts; ++p) {
+    RealizationRange part = partRange(estimates.count, p, parts);
+    part.first += estimates.first;
+    GpuRender r = renderer.render(setup, part);
+    if (p == 0)
+      out.stats = std::move(r.stats);
+    else
+      mergeInto(out.stats, r.stats);
+    out.milliseconds += r.milliseconds;
+  }
+  out.image = out.stats.image();
+  return out;
+}
+
+GpuRender GpuRenderer::render(const RenderSetup& setup) { return render(setup, {0, setup.spp}); }
+
+GpuRender GpuRenderer::render(const RenderSetup& setup, RealizationRange estimates) {
+  if (estimates.first < 0 || estimates.count < 0 || estimates.first + estimates.count > setup.spp)
+    throw Error(Exit::internal, "GpuRenderer::render: estimates outside [0, spp)");
   vk::Context& ctx = ctx_;
   const Scene& scene = setup.scene;
   const gpu::RenderParams params = renderParams(setup);
@@ -123,39 +146,56 @@ GpuRender GpuRenderer::render(const RenderSetup& setup) {
   vk::Buffer shapeBuffer = upload(ctx, shapes.data(), shapes.size());
   vk::Buffer lightBuffer = upload(ctx, lights.data(), lights.size());
   vk::Buffer poolBuffer = upload(ctx, pool.data(), pool.size());
-  const std::size_t pixels = std::size_t(scene.camera.width) * scene.camera.height;
-  vk::Buffer imageBuffer = vk::createBuffer(ctx, 3 * sizeof(float) * pixels, vk::Memory::host);
+  const std::uint32_t width = params.width, bandRows = std::min(kBandRows, params.height);
+  const std::size_t bytesPerEstimate = 3 * sizeof(float) * std::size_t(width) * bandRows;
+  const auto batch = std::uint32_t(std::clamp<std::size_t>(kBatchBytes / bytesPerEstimate, 1,
+                                                           std::max<std::size_t>(1, std::size_t(estimates.count))));
+  vk::Buffer valueBuffer = vk::createBuffer(ctx, bytesPerEstimate * batch, vk::Memory::host);
   ScopeExit release([&] {
-    for (vk::Buffer* b : {&paramBuffer, &domainBuffer, &shapeBuffer, &lightBuffer, &poolBuffer, &imageBuffer})
+    for (vk::Buffer* b : {&paramBuffer, &domainBuffer, &shapeBuffer, &lightBuffer, &poolBuffer, &valueBuffer})
       vk::destroyBuffer(ctx, *b);
   });
-  // Every estimate of a band of rows, in order, each dispatch adding to the sums of the one before.
-  auto band = [&](VkCommandBuffer cmd, std::uint32_t row0, std::uint32_t rows, std::uint32_t estimates) {
-    for (std::uint32_t estimate = 0; estimate < estimates; ++estimate) {
-      const gpu::RenderPush push{row0, rows, estimate};
+  // Estimates [e0, e0 + count) of a band of rows, estimate e0 + s written to slot s of the value buffer.
+  auto band = [&](VkCommandBuffer cmd, std::uint32_t row0, std::uint32_t rows, std::uint32_t e0, std::uint32_t count) {
+    for (std::uint32_t s = 0; s < count; ++s) {
+      const gpu::RenderPush push{row0, rows, e0 + s, s};
       vk::dispatch(ctx, cmd, program,
-                   {&paramBuffer, &domainBuffer, &shapeBuffer, &lightBuffer, &poolBuffer, &imageBuffer}, &push,
-                   (params.width + 7) / 8, (rows + 7) / 8);
-      vk::computeBarrier(cmd);
+                   {&paramBuffer, &domainBuffer, &shapeBuffer, &lightBuffer, &poolBuffer, &valueBuffer}, &push,
+                   (width + 7) / 8, (rows + 7) / 8);
     }
+    vk::computeBarrier(cmd);  // the values, for the host
   };
   // lavapipe compiles a pipeline at its first dispatch: an empty band first keeps that out of the timing.
-  if (created) vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) { band(cmd, 0, 0, 1); });
+  if (created) vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) { band(cmd, 0, 0, 0, 1); });
 
-  vk::GpuTimer timer(ctx, 2);
-  for (std::uint32_t row0 = 0; row0 < params.height; row0 += kBandRows) {
-    vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
-      timer.reset(cmd);
-      band(cmd, row0, std::min(kBandRows, params.height - row0), params.spp);
-      timer.mark(cmd, "render");
-    });
-    timer.collect();
-  }
   GpuRender out;
-  out.image = {scene.camera.width, scene.camera.height, {}};
-  const auto* data = static_cast<const float*>(imageBuffer.mapped);
-  out.image.rgb.assign(data, data + 3 * pixels);
-  for (float& v : out.image.rgb) v /= float(setup.spp);
+  PixelStats& stats = out.stats;
+  stats.width = scene.camera.width, stats.height = scene.camera.height, stats.count = estimates.count;
+  stats.values.assign(PixelStats::valuesFor(stats.width, stats.height), 0.0);
+  vk::GpuTimer timer(ctx, 2);
+  const auto* data = static_cast<const float*>(valueBuffer.mapped);
+  for (std::uint32_t row0 = 0; row0 < params.height; row0 += kBandRows) {
+    const std::uint32_t rows = std::min(kBandRows, params.height - row0);
+    for (int done = 0; done < estimates.count;) {
+      const auto count = std::uint32_t(std::min<std::int64_t>(batch, estimates.count - done));
+      vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+        timer.reset(cmd);
+        band(cmd, row0, rows, std::uint32_t(estimates.first + done), count);
+        timer.mark(cmd, "render");
+      });
+      timer.collect();
+      // Each pixel's estimates in estimate order: the state depends on the range only, not on bands or batches.
+      const std::size_t bandValues = 3 * std::size_t(width) * rows;
+      double* state = stats.values.data() + 6 * std::size_t(row0) * width;
+      for (std::uint32_t s = 0; s < count; ++s) {
+        const double n = double(done + s + 1);
+        const float* v = data + s * bandValues;
+        for (std::size_t i = 0; i < bandValues; ++i) welfordAdd(state + 2 * i, double(v[i]), n);
+      }
+      done += int(count);
+    }
+  }
+  out.image = stats.image();
   const auto& totals = timer.totalsMs();
   out.milliseconds = totals.count("render") ? totals.at("render") : 0;
   return out;

@@ -1,18 +1,22 @@
 // The renderer on the device: one pipeline per combination of effects (specialization constants), the scene
-// and its sampling domains in storage buffers, rows dispatched in bands.
+// and its sampling domains in storage buffers, rows dispatched in bands. The device writes each estimate of each
+// pixel in fp32; the host accumulates them in estimate order per pixel, in fp64 (render/pixel_stats.h).
 #pragma once
 
 #include <cstdint>
 #include <map>
 
 #include "render/cpu_render.h"
+#include "render/pixel_stats.h"
+#include "shard/shard.h"
 #include "vk/context.h"
 #include "vk/program.h"
 
 namespace stochspec {
 
 struct GpuRender {
-  Image image;
+  PixelStats stats;         // the Welford state of the estimates rendered
+  Image image;              // stats' means in fp32
   double milliseconds = 0;  // device time of the render dispatches (timestamps), pipeline warm-up excluded
 };
 
@@ -24,7 +28,10 @@ class GpuRenderer {
   ~GpuRenderer();
   GpuRenderer(const GpuRenderer&) = delete;
   GpuRenderer& operator=(const GpuRenderer&) = delete;
+  // Estimates [first, first + count) of every pixel (estimate e of a pixel is the same whatever range holds
+  // it: its sample streams are counter based per (pixel, e)); by default all setup.spp of them.
   GpuRender render(const RenderSetup& setup);
+  GpuRender render(const RenderSetup& setup, RealizationRange estimates);
 
  private:
   vk::Context& ctx_;
@@ -33,5 +40,9 @@ class GpuRenderer {
 
 // One render with a renderer of its own.
 GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup);
+
+// The estimates of `estimates` in `parts` parts (shard/shard.h's partRange within the range), each from a fresh
+// state, folded in part order with Chan's update: bitwise what merging `parts` shards of that range gives.
+GpuRender renderInParts(GpuRenderer& renderer, const RenderSetup& setup, RealizationRange estimates, int parts);
 
 }  // namespace stochspec

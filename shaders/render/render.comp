@@ -27,7 +27,9 @@ layout(std430, binding = 1) readonly buffer Domains { DomainParams domains[kDoma
 layout(std430, binding = 2) readonly buffer Shapes { GpuShape shapes[]; };
 layout(std430, binding = 3) readonly buffer Lights { GpuLight lights[]; };
 layout(std430, binding = 4) readonly buffer Pool { uvec2 pool[]; };
-layout(std430, binding = 5) buffer Image { float image[]; };  // the sum of the estimates so far
+// The estimates of one submission: its dispatch of slot s (one estimate of the band's rows) writes
+// [s][row - row0][x][channel]; the host accumulates them (render/gpu_render.cpp).
+layout(std430, binding = 5) writeonly buffer Values { float values[]; };
 
 const float kPi = 3.14159265358979;
 
@@ -216,5 +218,6 @@ void main() {
   }
   float dt = kMotion ? p.shutterLength * unit2(domainPoint(kDomainTime, pixel, e)).x : 0.0;
   vec3 value = radiance(origin, unitVector(dir), dt, pixel * p.spp + e);
-  for (uint c = 0u; c < 3u; ++c) image[3u * pixel + c] = (e == 0u ? 0.0 : image[3u * pixel + c]) + value[c];
+  uint at = 3u * ((push.slot * push.rows + gl_GlobalInvocationID.y) * p.width + x);
+  for (uint c = 0u; c < 3u; ++c) values[at + c] = value[c];
 }

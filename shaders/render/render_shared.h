@@ -81,12 +81,14 @@ struct RenderParams {
   float epsilon;  // ray offset against self-intersection, relative to the scene size
 };
 
-// One dispatch adds one estimate per pixel: lavapipe stops every loop of an invocation once the invocation's
-// loops have taken 65 535 back-edges in all (docs/render.md), so an invocation must not loop over estimates.
+// One dispatch computes one estimate per pixel: lavapipe stops every loop of an invocation once the
+// invocation's loops have taken 65 535 back-edges in all (docs/render.md), so an invocation must not loop over
+// estimates. The host accumulates them (render/gpu_render.cpp).
 struct RenderPush {
   uint row0;  // first image row of this dispatch
   uint rows;
   uint estimate;  // e: which estimate of each pixel
+  uint slot;      // where in the value buffer this dispatch writes its rows' estimates
 };
 
 #ifdef __cplusplus

@@ -1,0 +1,32 @@
+#include "render/pixel_stats.h"
+
+#include "common/error.h"
+
+namespace stochspec {
+
+Image PixelStats::image() const {
+  Image img{width, height, std::vector<float>(3 * std::size_t(width) * std::size_t(height))};
+  for (std::size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = float(values[2 * i]);
+  return img;
+}
+
+void mergeInto(PixelStats& into, const PixelStats& b) {
+  if (into.width != b.width || into.height != b.height || into.values.size() != b.values.size())
+    throw Error(Exit::internal, "mergeInto: pixel states of different images");
+  if (b.count == 0) return;
+  if (into.count == 0) {
+    into.values = b.values;
+    into.count = b.count;
+    return;
+  }
+  const double na = double(into.count), nb = double(b.count), n = na + nb;
+  const double wb = nb / n, wab = na * nb / n;
+  for (std::size_t i = 0; i < into.values.size(); i += 2) {
+    const double d = b.values[i] - into.values[i];
+    into.values[i] += d * wb;
+    into.values[i + 1] += b.values[i + 1] + d * d * wab;
+  }
+  into.count += b.count;
+}
+
+}  // namespace stochspec

@@ -1,0 +1,36 @@
+// A render's accumulator state: per pixel and channel, the Welford state (mean, m2) in fp64 of the estimates
+// [first, first + count) of every pixel. What render shards hold and merge folds (docs/shards.md, payload
+// `welford-image`).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "io/image_files.h"
+
+namespace stochspec {
+
+struct PixelStats {
+  int width = 0, height = 0;
+  std::int64_t count = 0;      // estimates accumulated, the same for every pixel
+  std::vector<double> values;  // row-major from the top row; per pixel r, g, b; per channel mean, m2
+
+  static std::size_t valuesFor(int width, int height) { return 6 * std::size_t(width) * std::size_t(height); }
+  // The means, rounded to fp32: the rendered image.
+  Image image() const;
+};
+
+// Welford's update of one channel's (mean, m2) with estimate v, the n-th (n ≥ 1) it has seen: the device's
+// estimates (gpu_render.cpp) and the CPU twin's (cpu_render.cpp) are accumulated by the same arithmetic.
+inline void welfordAdd(double* meanM2, double v, double n) {
+  const double d = v - meanM2[0];
+  meanM2[0] += d / n;
+  meanM2[1] += d * (v - meanM2[0]);
+}
+
+// Chan et al.'s pairwise update, per pixel and channel, as spectrum/accumulator.h does for a spectrum's grid:
+// `into` becomes the state of its estimates followed by those of `b`. An empty `into` becomes `b` exactly, so a
+// merge of one shard is that shard. Throws Error(Exit::internal) for images of different sizes.
+void mergeInto(PixelStats& into, const PixelStats& b);
+
+}  // namespace stochspec
