@@ -152,6 +152,7 @@ add_library(stochspec_core STATIC
   host/render/gpu_render.cpp
   host/render/render_files.cpp
   host/render/pixel_stats.cpp
+  host/render/render_shards.cpp
   ${git_commit_cpp}
 )
 add_dependencies(stochspec_core stochspec_git_commit)

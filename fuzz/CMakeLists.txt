@@ -26,6 +26,7 @@ add_library(stochspec_parsers STATIC
   ${src}/render/geometry.cpp
   ${src}/render/scene.cpp
   ${src}/render/sheet.cpp
+  ${src}/render/pixel_stats.cpp
   ${src}/spectrum/accumulator.cpp
   ${src}/shard/shard.cpp
   ${src}/shard/state_file.cpp

@@ -1,4 +1,4 @@
-// stochspec merge: shard state files (spectrum, run, analyze, integrate) → the outputs one run writes
+// stochspec merge: shard state files (spectrum, run, analyze, integrate, render) → the outputs one run writes
 // (docs/shards.md). No device is needed.
 #include <cstdio>
 #include <map>
@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "io/atomic_file.h"
 #include "io/experiment.h"
+#include "render/render_shards.h"
 #include "samplers/cpu_samplers.h"
 #include "shard/merge.h"
 #include "shard/state_file.h"
@@ -36,6 +37,10 @@ Command addMergeCommand(CLI::App& app, const GlobalOptions&) {
       if (*keepState && merged.payload == kEstimates)
         throw Error(Exit::usage, "--keep-state: " + merged.manifest["stem"].get<std::string>() +
                                      " is an integration, whose shards' estimates are its whole state already");
+    for (const MergedRun& merged : runs)
+      if (*keepState && merged.payload == kWelfordImage)
+        throw Error(Exit::usage, "--keep-state: " + merged.manifest["stem"].get<std::string>() +
+                                     " is a render, whose merged state is not kept (its shards' states are)");
     ensureWritableDir(*out);
     std::vector<std::function<void()>> integrationPlots;
     bool passed = true;
@@ -45,6 +50,10 @@ Command addMergeCommand(CLI::App& app, const GlobalOptions&) {
     for (const MergedRun& merged : runs) {
       if (merged.payload == kEstimates) {
         if (auto plot = writeMergedIntegration(merged, *out, *noPlot, *plotScript)) integrationPlots.push_back(plot);
+        continue;
+      }
+      if (merged.payload == kWelfordImage) {
+        passed = writeMergedRender(merged, *out) && passed;
         continue;
       }
       const nlohmann::json& m = merged.manifest;

@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <optional>
 
@@ -22,6 +23,7 @@
 #include "render/cpu_render.h"
 #include "render/gpu_render.h"
 #include "render/render_files.h"
+#include "render/render_shards.h"
 #include "render/sheet.h"
 
 namespace stochspec {
@@ -71,10 +73,10 @@ struct RenderResult {
 // Renders, checks the twin, compares with the reference (unless null) and writes <stem>.exr, .png, .json (and
 // .npy when `npy`).
 RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& scene, const RenderRequest& r,
-                       const Reference* ref, const fs::path& out, const std::string& stem, bool npy) {
+                       const Reference* ref, const fs::path& out, const std::string& stem, bool npy, int parts = 1) {
   const RenderSetup setup = makeSetup(scene, r);
   RenderResult res;
-  res.gpu = renderer.render(setup);
+  res.gpu = renderInParts(renderer, setup, {0, r.spp}, parts);
   res.check = compareWithTwin(setup, res.gpu.image, 8);
   const Image& img = res.gpu.image;
   nlohmann::json reference = nullptr;
@@ -91,6 +93,7 @@ RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& sce
                  {"mse", ref ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
                  {"check", checkJson(res.check, "CPU twin (fp64), 8x8 pixels")},
                  {"outputs", {stem + ".exr", stem + ".png"}}});
+  if (parts > 1) fields["layout"] = {{"parts", parts}};
   res.manifest = provenanceJson(&ctx.info, fields);
   writeJsonFile(out / (stem + ".json"), res.manifest);
   return res;
@@ -156,7 +159,37 @@ struct SceneSettings {
   std::vector<std::string> effects, domains;
   int referenceSpp = 1024;
   bool explainOnly = false, noReference = false;
+  std::string shard;  // --shard i/n
+  long long split = 1;
 };
+
+// Shard i of n renders estimates [⌊i·spp/n⌋, ⌊(i+1)·spp/n⌋) of every pixel, in --split parts, checks them against
+// the twin's same estimates and writes their state for `stochspec merge` (render/render_shards.h).
+int renderShard(vk::Context& ctx, const Scene& scene, const RenderRequest& r, const SceneSettings& settings,
+                const ShardSpec& shard, const fs::path& outDir) {
+  const RenderSetup setup = makeSetup(scene, r);
+  const RealizationRange range = partRange(r.spp, shard.index, shard.count);
+  GpuRenderer renderer(ctx);
+  const auto start = std::chrono::steady_clock::now();
+  const GpuRender g = renderInParts(renderer, setup, range, int(settings.split));
+  const TwinComparison check = compareWithTwin(setup, g.image, 8, range);
+  const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json fields = renderFields(setup, r);
+  fields.update(
+      {{"check", checkJson(check, "CPU twin (fp64), 8x8 pixels, this shard's estimates")},
+       {"timings", {{"render_ms", g.milliseconds}, {"wall_ms", wallMs}}},
+       {"devices", {{{"device", deviceJson(ctx.info)}, {"first", range.first}, {"realizations", range.count}}}},
+       {"layout", {{"parts", settings.split}}}});
+  const std::string stem = renderStem(scene, r);
+  writeRenderShard(outDir, stem,
+                   {shard, range, renderConfig(scene, r, settings.noReference ? 0 : settings.referenceSpp),
+                    provenanceJson(&ctx.info, fields)},
+                   g.stats);
+  std::printf("%s: estimates [%d, %d) of %d, %.2f ms%s\n", (outDir / (shardStem(stem, shard) + ".state")).c_str(),
+              range.first, range.first + range.count, r.spp, g.milliseconds,
+              check.passed() ? "" : " (CPU twin check FAILED)");
+  return check.passed() ? 0 : int(Exit::checkFailed);
+}
 
 int renderScene(const GlobalOptions& global, const FileOptions& options, const SceneSettings& settings) {
   if (!options.plotScript.empty()) throw Error(Exit::usage, "--plot-script needs a sheet file (a scene has no plot)");
@@ -176,6 +209,14 @@ int renderScene(const GlobalOptions& global, const FileOptions& options, const S
       throw Error(Exit::usage, "--domain " + d.substr(0, eq) + " is given twice");
   }
   const RenderSetup setup = makeSetup(scene, r);
+  const ShardSpec shard = settings.shard.empty() ? ShardSpec{} : parseShard(settings.shard, "--shard");
+  const RealizationRange range = partRange(r.spp, shard.index, shard.count);
+  if (shard.count > r.spp)
+    throw Error(Exit::usage, "--shard: " + std::to_string(shard.count) + " shards of " + std::to_string(r.spp) +
+                                 " estimates per pixel would leave some empty");
+  if (settings.split < 1 || settings.split > range.count)
+    throw Error(Exit::usage, "--split " + std::to_string(settings.split) + ": needs 1 to " +
+                                 std::to_string(range.count) + " parts (the estimates per pixel it renders)");
   if (settings.explainOnly) {
     std::fputs(explain(setup.effects, setup.domains).c_str(), stdout);
     return 0;
@@ -183,11 +224,13 @@ int renderScene(const GlobalOptions& global, const FileOptions& options, const S
   const fs::path outDir = options.out.empty() ? fs::path(outputRoot()) / "render" : fs::path(options.out);
   ensureWritableDir(outDir);
   return withContext(global, [&](vk::Context& ctx) {
+    if (shard.given) return renderShard(ctx, scene, r, settings, shard, outDir);
     const std::string stem = renderStem(scene, r);
     GpuRenderer renderer(ctx);
     std::optional<Reference> ref;
     if (!settings.noReference) ref = referenceImage(renderer, scene, r, settings.referenceSpp, outDir);
-    const RenderResult res = renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem, false);
+    const RenderResult res =
+        renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem, false, int(settings.split));
     std::printf("%s: %.2f ms", (outDir / (stem + ".exr")).c_str(), res.gpu.milliseconds);
     if (res.mse >= 0) std::printf(", MSE %.3e against %d spp", res.mse, settings.referenceSpp);
     std::printf("%s\n", res.check.passed() ? "" : " (CPU twin check FAILED)");
@@ -210,8 +253,10 @@ int runSheetFile(const GlobalOptions& global, const FileOptions& options) {
   return withContext(global, [&](vk::Context& ctx) { return runSheet(ctx, sheet, scene, outDir); });
 }
 
-int runSceneFile(const GlobalOptions& global, const FileOptions& options) {
-  return renderScene(global, options, SceneSettings{});
+int runSceneFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard) {
+  SceneSettings settings;
+  settings.shard = shard.shard, settings.split = shard.split;
+  return renderScene(global, options, settings);
 }
 
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
@@ -245,16 +290,24 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
   addOutOption(cmd, std::shared_ptr<std::string>(options, &options->out),
                "Output folder (default " + outputRoot() + "/render)");
   addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
-  // Taken so that it says where render's sharding stands, instead of being an unknown option.
-  auto shard = std::make_shared<std::string>();
-  const CLI::Option* shardOption =
-      cmd->add_option("--shard", *shard, "Not yet: render is not sharded (docs/shards.md)");
+  const std::vector<CLI::Option*> shardOptions = {
+      cmd->add_option("--shard", settings->shard,
+                      "Render only shard i of n (i/n, 0-based) of each pixel's estimates and write its state for "
+                      "`stochspec merge`"),
+      cmd->add_option("--split", settings->split,
+                      "Accumulate in this many parts merged in order, bitwise as many shards merged would")
+          ->check(inBound(kShardsBound))
+          ->capture_default_str()};
   return [=, &global] {
-    if (shardOption->count() > 0)
-      throw Error(Exit::usage, "--shard: render is not sharded yet (docs/shards.md, \"Not done\"); render it whole");
     const toml::table root = parseExperimentFile(options->file, "scene");
     requireVerb(options->file, root, "render");
     if (!isSheet(root)) return renderScene(global, *options, *settings);
+    for (const CLI::Option* o : shardOptions)
+      if (o->count() > 0)
+        throw Error(Exit::usage, o->get_name() +
+                                     ": render sheets are not sharded yet (docs/shards.md, \"Not done\"); "
+                                     "shard a scene, or render " +
+                                     options->file + " whole");
     for (const CLI::Option* o : sceneOnly)
       if (o->count() > 0)
         throw Error(Exit::usage, o->get_name() + " does not apply to a render sheet (" + options->file +

@@ -127,15 +127,17 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
     const FileKind kind = classifyFile(options->file, parseExperimentFile(options->file));
     // An integration file shards its estimates (--shard, --split); it has no checkpoint or state to keep.
     const auto integrationTakes = [&](const CLI::Option* o) {
-      return kind == FileKind::integration && (o->get_name() == "--shard" || o->get_name() == "--split");
+      return (kind == FileKind::integration || kind == FileKind::scene) &&
+             (o->get_name() == "--shard" || o->get_name() == "--split");
     };
     if (kind != FileKind::spectrumList)
       for (const CLI::Option* o : shardFlags)
         if (o->count() > 0 && !integrationTakes(o))
-          throw Error(Exit::usage,
-                      o->get_name() + " applies to spectrum lists" +
-                          (kind == FileKind::integration ? " (integration files take --shard and --split)" : " only") +
-                          "; " + options->file + " is " + fileKindName(kind));
+          throw Error(Exit::usage, o->get_name() + " applies to spectrum lists" +
+                                       (kind == FileKind::integration || kind == FileKind::scene
+                                            ? " (integration and scene files take --shard and --split)"
+                                            : " only") +
+                                       "; " + options->file + " is " + fileKindName(kind));
     if (kind != FileKind::spectrumList && kind != FileKind::theory)
       for (const CLI::Option* o : methodFlags)
         if (o->count() > 0)
@@ -153,7 +155,7 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
       case FileKind::sheet:
         return runSheetFile(global, *options);
       case FileKind::scene:
-        return runSceneFile(global, *options);
+        return runSceneFile(global, *options, *shard);
     }
     return int(Exit::internal);
   };

@@ -62,8 +62,6 @@ struct FileOptions {
 int runTheoryFile(const GlobalOptions& global, const FileOptions& options, const MethodOptions& method = {},
                   bool methodGiven = false);
 int runSheetFile(const GlobalOptions& global, const FileOptions& options);
-// A scene rendered with the render verb's defaults (random sampling, 16 spp, a 1024 spp reference).
-int runSceneFile(const GlobalOptions& global, const FileOptions& options);
 Command addViewCommand(CLI::App& app, const GlobalOptions& global);
 
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
@@ -114,6 +112,9 @@ struct ShardOptions {
 std::vector<CLI::Option*> addShardOptions(CLI::App* cmd, const std::shared_ptr<ShardOptions>& options);
 void applyShardOptions(const ShardOptions& options, const GlobalOptions& global, SpectrumJob& job);
 
+// A scene rendered with the render verb's defaults (jitter, 16 spp, a 1024 spp reference), or one shard of it
+// (--shard, --split of `shard`; its other fields do not apply).
+int runSceneFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
 // An integration experiment, whole or (--shard, --split of `shard`; its other fields do not apply) one shard of it.
 int runIntegrationFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
 // `merge` of integrate shards (estimates): writes what the unsharded run writes into `outDir`; returns its plot (the

@@ -23,29 +23,44 @@ std::string readFile(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// FNV-1a over everything the reference depends on: the scene file, the effects forced, its spp and seed, and
-// the render shader itself.
-std::string referenceKey(const Scene& scene, const RenderRequest& r, int spp) {
+// FNV-1a, 64 bits.
+struct Fnv1a {
   std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, std::size_t bytes) {
+  void mix(const void* data, std::size_t bytes) {
     for (std::size_t i = 0; i < bytes; ++i) h = (h ^ static_cast<const unsigned char*>(data)[i]) * 1099511628211ull;
-  };
+  }
+  std::string hex() const {
+    char out[17];
+    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+    return out;
+  }
+};
+
+// Over everything the reference depends on: the scene file, the effects forced, its spp and seed, and the render
+// shader itself.
+std::string referenceKey(const Scene& scene, const RenderRequest& r, int spp) {
+  Fnv1a h;
   const std::string text = readFile(scene.file);
-  mix(text.data(), text.size());
+  h.mix(text.data(), text.size());
   for (const auto& [effect, on] : r.forced) {
     const int v[2] = {int(effect), on};
-    mix(v, sizeof v);
+    h.mix(v, sizeof v);
   }
   const std::uint32_t v[2] = {std::uint32_t(spp), r.seed};
-  mix(v, sizeof v);
+  h.mix(v, sizeof v);
   for (const vk::EmbeddedShader& s : vk::embeddedShaders())
-    if (s.name == "render") mix(s.words, s.count * sizeof(std::uint32_t));
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
+    if (s.name == "render") h.mix(s.words, s.count * sizeof(std::uint32_t));
+  return h.hex();
 }
 
 }  // namespace
+
+std::string fileFingerprint(const std::string& file) {
+  Fnv1a h;
+  const std::string text = readFile(file);
+  h.mix(text.data(), text.size());
+  return h.hex();
+}
 
 RenderSetup makeSetup(const Scene& scene, const RenderRequest& r) {
   checked(kSppBound, r.spp);

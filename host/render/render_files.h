@@ -44,6 +44,9 @@ std::optional<Image> readCachedReference(const std::filesystem::path& file, cons
 
 double meanSquaredError(const Image& a, const Image& b);
 
+// FNV-1a (64 bits, hex) of a file's bytes: render shards name their scene file's, so merge refuses one that changed.
+std::string fileFingerprint(const std::string& file);
+
 // "<scene>-<key>-<spp>spp" (the key with anything but letters, digits and dots as '_').
 std::string fileStem(const std::string& key);
 std::string renderStem(const Scene& scene, const RenderRequest& r);

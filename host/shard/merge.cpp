@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <functional>
 #include <map>
 
 #include "common/error.h"
@@ -18,8 +19,9 @@ struct Loaded {
   std::string file;
   StateFile state;
   int index = 0, count = 0, first = 0, realizations = 0;
-  int total = 0;             // realizations of the whole run: M, or an integration's instances × M
-  std::size_t segments = 0;  // kEstimates: blocks × integrands, each `realizations` values
+  int total = 0;              // realizations of the whole run: M, or an integration's instances × M
+  std::size_t segments = 0;   // kEstimates: blocks × integrands, each `realizations` values
+  int width = 0, height = 0;  // kWelfordImage
 };
 
 [[noreturn]] void refuse(const std::string& file, const std::string& why) {
@@ -34,6 +36,18 @@ std::string difference(const nlohmann::json& a, const nlohmann::json& b) {
   for (const auto& [key, value] : b.items())
     if (!a.contains(key)) return key + " (none vs " + value.dump() + ")";
   return "";
+}
+
+// A render shard's size: its estimates are [0, spp) of every pixel of a width × height image.
+void loadRender(Loaded& l, const std::function<int(const nlohmann::json&)>& integer) {
+  const nlohmann::json& config = l.state.manifest.at("config");
+  l.total = integer(config.at("spp"));
+  l.width = integer(config.at("width")), l.height = integer(config.at("height"));
+  if (l.total < 1 || l.width < 1 || l.height < 1) refuse(l.file, "spp, width and height must be positive");
+  if (l.state.values != PixelStats::valuesFor(l.width, l.height))
+    refuse(l.file, "holds " + std::to_string(l.state.values) + " values, a " + std::to_string(l.width) + "×" +
+                       std::to_string(l.height) + " image has " +
+                       std::to_string(PixelStats::valuesFor(l.width, l.height)));
 }
 
 Loaded load(const std::filesystem::path& path) {
@@ -64,6 +78,8 @@ Loaded load(const std::filesystem::path& path) {
         refuse(l.file, "instances × M out of range");
       l.total = int(instances.get<long long>() * perInstance.get<long long>());
       l.segments = m.at("estimates").size() * config.at("integrands").size();
+    } else if (l.state.payload == kWelfordImage) {
+      loadRender(l, integer);
     } else {
       l.total = integer(config.at("realizations"));
       (void)integer(config.at("k"));
@@ -79,7 +95,7 @@ Loaded load(const std::filesystem::path& path) {
     if (l.state.values != std::uint64_t(l.segments) * std::uint64_t(l.realizations))
       refuse(l.file, "holds " + std::to_string(l.state.values) + " estimates, its manifest says " +
                          std::to_string(l.segments) + " series of " + std::to_string(l.realizations));
-  } else {
+  } else if (l.state.payload != kWelfordImage) {
     if (l.state.state.count != l.realizations)
       refuse(l.file, "holds " + std::to_string(l.state.state.count) + " realizations, its manifest says " +
                          std::to_string(l.realizations));
@@ -166,6 +182,9 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
     const bool estimates = run.payload == kEstimates;
     if (estimates) {
       run.estimates.assign(a.segments * std::size_t(a.total), 0.0);
+    } else if (run.payload == kWelfordImage) {
+      run.image.width = a.width, run.image.height = a.height;
+      run.image.values.assign(PixelStats::valuesFor(a.width, a.height), 0.0);
     } else {
       run.state.k = a.state.state.k;
       run.state.values.assign(4 * Accumulator::elements(run.state.k), 0.0);
@@ -174,7 +193,9 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
       // One shard's state in memory at a time; a corrupt one still stops the merge before any output.
       const StateFile full = readStateFile(b->path);
       if (full.manifest != b->state.manifest) refuse(b->file, "changed while it was being merged");
-      if (!estimates) {
+      if (run.payload == kWelfordImage) {
+        mergeInto(run.image, {a.width, a.height, b->realizations, full.pixels});
+      } else if (!estimates) {
         mergeInto(run.state, full.state);
       } else {
         // Series s of the shard is realizations [first, first + count) of series s of the run.

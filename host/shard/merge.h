@@ -1,6 +1,7 @@
 // Merging shard state files: every manifest is read and checked before anything merges, then each run's shards are
 // folded in shard order, so the answer never depends on the order the files were named in: a spectrum's Welford
-// grids with Chan's update (spectrum/accumulator.h), integrate's estimates concatenated.
+// grids with Chan's update (spectrum/accumulator.h), integrate's estimates concatenated, a render's per-pixel
+// Welford images with Chan's update (render/pixel_stats.h).
 #pragma once
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "render/pixel_stats.h"
 #include "spectrum/accumulator.h"
 
 namespace stochspec {
@@ -18,6 +20,7 @@ struct MergedRun {
   Accumulator state;        // kWelfordGrid
   // kEstimates: per block of manifest["estimates"], per integrand, every realization of the run in order
   std::vector<double> estimates;
+  PixelStats image;                                 // kWelfordImage: every estimate of every pixel
   nlohmann::json shards = nlohmann::json::array();  // per shard: file, index, first, realizations, device, check
   bool shardsPassed = true;                         // every shard's own check passed
 };

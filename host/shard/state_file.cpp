@@ -76,16 +76,17 @@ void writeStateFile(const std::filesystem::path& path, const StateFile& file, bo
     put(bytes, std::uint64_t(manifest.size()));
     bytes += manifest;
     bytes.append(reinterpret_cast<const char*>(a.values.data()), a.values.size() * sizeof(double));
-  } else if (file.payload == kEstimates) {
+  } else if (file.payload == kEstimates || file.payload == kWelfordImage) {
+    const std::vector<double>& values = file.payload == kEstimates ? file.estimates : file.pixels;
     put(bytes, kStateVersionTyped);
     std::string kind = file.payload;
     kind.resize(kKindBytes, '\0');
     bytes += kind;
     put(bytes, std::uint32_t(0));
     put(bytes, std::uint64_t(manifest.size()));
-    put(bytes, std::uint64_t(file.estimates.size() * sizeof(double)));
+    put(bytes, std::uint64_t(values.size() * sizeof(double)));
     bytes += manifest;
-    bytes.append(reinterpret_cast<const char*>(file.estimates.data()), file.estimates.size() * sizeof(double));
+    bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(double));
   } else {
     throw Error(Exit::internal, "writeStateFile: unknown payload " + file.payload);
   }
@@ -126,7 +127,8 @@ StateFile readStateFile(const std::filesystem::path& path, bool withState) {
     in.read(head.data() + kHeaderBytes, std::streamsize(kTypedHeaderBytes - kHeaderBytes));
     const std::string kind = head.substr(kMagicBytes + 4, kKindBytes);
     file.payload = kind.substr(0, kind.find('\0'));
-    if (file.payload != kEstimates || kind.find_first_not_of('\0', file.payload.size()) != std::string::npos)
+    if ((file.payload != kEstimates && file.payload != kWelfordImage) ||
+        kind.find_first_not_of('\0', file.payload.size()) != std::string::npos)
       throw bad("unknown payload kind in a version 2 state file");
     manifestBytes = get<std::uint64_t>(head, kMagicBytes + 4 + kKindBytes + 4);
     valueBytes = get<std::uint64_t>(head, kMagicBytes + 4 + kKindBytes + 12);
@@ -142,7 +144,9 @@ StateFile readStateFile(const std::filesystem::path& path, bool withState) {
   std::string manifest(manifestBytes, '\0');
   in.read(manifest.data(), std::streamsize(manifest.size()));
   if (withState) {
-    std::vector<double>& values = version == kStateVersion ? file.state.values : file.estimates;
+    std::vector<double>& values = version == kStateVersion     ? file.state.values
+                                  : file.payload == kEstimates ? file.estimates
+                                                               : file.pixels;
     values.resize(file.values);
     std::uint32_t stored = 0;
     in.read(reinterpret_cast<char*>(values.data()), std::streamsize(valueBytes));
