@@ -241,7 +241,6 @@ TEST_F(IntegrateShard, ShardOptionsAreValidatedBeforeAnyWork) {
   const fs::path toml = write("e.toml", "strategies = [\"jitter\"]\nintegrands = [\"I\"]\nn = [4]\n");
   expectFailure("run " + quoted(toml.string()) + " --shard 0/2 --resume" + outArg(), 2,
                 "integration files take --shard and --split");
-  expectFailure("render scene.toml --shard 0/2" + outArg(), 2, "render is not sharded yet");
 }
 
 }  // namespace

@@ -125,7 +125,8 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   const std::vector<CLI::Option*> methodFlags = addMethodOptions(cmd, method);
   return [=, &global] {
     const FileKind kind = classifyFile(options->file, parseExperimentFile(options->file));
-    // An integration file shards its estimates (--shard, --split); it has no checkpoint or state to keep.
+    // An integration file shards its estimates, a scene its estimates per pixel (--shard, --split); neither has a
+    // checkpoint or state to keep.
     const auto integrationTakes = [&](const CLI::Option* o) {
       return (kind == FileKind::integration || kind == FileKind::scene) &&
              (o->get_name() == "--shard" || o->get_name() == "--split");
@@ -134,9 +135,9 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
       for (const CLI::Option* o : shardFlags)
         if (o->count() > 0 && !integrationTakes(o))
           throw Error(Exit::usage, o->get_name() + " applies to spectrum lists" +
-                                       (kind == FileKind::integration || kind == FileKind::scene
-                                            ? " (integration and scene files take --shard and --split)"
-                                            : " only") +
+                                       (kind == FileKind::integration ? " (integration files take --shard and --split)"
+                                        : kind == FileKind::scene     ? " (scene files take --shard and --split)"
+                                                                      : " only") +
                                        "; " + options->file + " is " + fileKindName(kind));
     if (kind != FileKind::spectrumList && kind != FileKind::theory)
       for (const CLI::Option* o : methodFlags)
