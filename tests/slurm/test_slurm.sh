@@ -2,7 +2,8 @@
 # The job-array recipe (scripts/slurm/) against a real Slurm on this machine: munged, slurmctld and slurmd started
 # here as root with a minimal slurm.conf (one node, CPUs=2, proctrack/linuxproc, task/none) and everything in a
 # temporary folder; an array of 3 shards and the afterok merge submitted with --wait; the merged state must equal
-# a local run with the same layout (--split 3) byte for byte, and so must an integrate array's merged CSV data.
+# a local run with the same layout (--split 3) byte for byte, and so must an integrate array's merged CSV data and
+# a render array's merged image.
 # Only the daemons started here are stopped, by their pid files. If they cannot start, the test fails with their
 # logs.
 #   tests/slurm/test_slurm.sh STOCHSPEC_BINARY SOURCE_DIR
@@ -14,7 +15,7 @@ node=$(hostname -s)
 base=$((20000 + ($$ % 20000)))
 
 logs() {
-  for f in "$tmp"/*.log "$tmp"/{shards,merged,ishards,imerged}/slurm-*.out; do
+  for f in "$tmp"/*.log "$tmp"/{shards,merged,ishards,imerged,rshards,rmerged}/slurm-*.out; do
     [ -f "$f" ] && { echo "---- $f"; tail -n 40 "$f"; }
   done
 }
@@ -109,5 +110,29 @@ mkdir -p "$tmp/ishards" "$tmp/imerged"
 "$stochspec" "${integrate[@]}" --split 3 --out "$tmp/ilocal" 2>> "$tmp/local.log" || fail "the local integrate failed"
 cmp <(grep -v '^#' "$tmp/imerged/integrate.csv") <(grep -v '^#' "$tmp/ilocal/integrate.csv") ||
   fail "Slurm's merged integrate.csv differs from the local run's"
+# render shards (no --resume either) of a 6×4 scene: the merged EXR is the local --split 3 render's.
+cat > "$tmp/scene.toml" <<'SCENE'
+name = "slurm"
+[camera]
+position = [0, 1, 4]
+target = [0, 0, 0]
+fov = 40
+resolution = [6, 4]
+[[sphere]]
+center = [0, 0, 0]
+radius = 0.8
+albedo = [0.8, 0.8, 0.8]
+[[light]]
+type = "point"
+position = [2, 3, 2]
+intensity = [10, 10, 10]
+SCENE
+render=(render "$tmp/scene.toml" -s sobol.owen --spp 5 --no-reference)
+mkdir -p "$tmp/rshards" "$tmp/rmerged"
+"$src/scripts/slurm/submit.sh" 3 "$tmp/rshards" "$tmp/rmerged" --wait -- "${render[@]}" \
+  > "$tmp/rsubmit.out" 2> "$tmp/rsubmit.log" || fail "the render array or its merge failed: $(cat "$tmp/rsubmit.log")"
+"$stochspec" "${render[@]}" --split 3 --out "$tmp/rlocal" 2>> "$tmp/local.log" || fail "the local render failed"
+cmp "$tmp/rmerged/slurm-sobol.owen-5spp.exr" "$tmp/rlocal/slurm-sobol.owen-5spp.exr" ||
+  fail "Slurm's merged render differs from the local run's"
 echo "test_slurm: 3 shards on Slurm $(sinfo -V | cut -d' ' -f2), merged with afterok: bitwise the local --split 3 run" \
-  "(spectrum state, integrate CSV)"
+  "(spectrum state, integrate CSV, render EXR)"
