@@ -381,7 +381,6 @@ TEST_F(IntegrateShard, ShardOptionsAreValidatedBeforeAnyWork) {
                 "integration files take all but --keep-state");
   expectFailure(kRun + " --keep-state" + outArg(), 2, "--keep-state");
   expectFailure(kRun + " --split 2 --resume" + outArg(), 2, "--resume");
-  expectFailure("render scene.toml --shard 0/2" + outArg(), 2, "render is not sharded yet");
 }
 
 }  // namespace

@@ -6,12 +6,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <optional>
-#include <sstream>
 
 #include "app/commands.h"
 #include "app/options.h"
@@ -21,67 +17,20 @@
 #include "io/atomic_file.h"
 #include "io/experiment.h"
 #include "io/file_kind.h"
-#include "io/image_files.h"
 #include "io/manifest.h"
 #include "io/npy.h"
-#include "io/png_file.h"
 #include "io/toml_fields.h"
 #include "render/cpu_render.h"
 #include "render/gpu_render.h"
+#include "render/render_files.h"
+#include "render/render_shards.h"
 #include "render/sheet.h"
-#include "vk/embedded_shaders.h"
 
 namespace stochspec {
-
-RenderSetup makeSetup(const Scene& scene, const RenderRequest& r) {
-  checked(kSppBound, r.spp);
-  RenderSetup setup;
-  setup.scene = scene;
-  setup.effects = deriveEffects(scene, r.forced);
-  setup.domains = packDomains(setup.effects, scene, r.spp, r.strategy, r.domainStrategies, r.seed);
-  setup.spp = r.spp;
-  return setup;
-}
 
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr const char* kReferenceStrategy = "sobol.owen";     // unbiased, and the lowest variance per sample here
-constexpr std::uint32_t kReferenceSeedOffset = 0x9e3779b9u;  // the reference's noise is independent of the render's
-
-double meanSquaredError(const Image& a, const Image& b) {
-  double sum = 0;
-  for (std::size_t i = 0; i < a.rgb.size(); ++i) sum += (double(a.rgb[i]) - b.rgb[i]) * (double(a.rgb[i]) - b.rgb[i]);
-  return sum / double(a.rgb.size());
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// FNV-1a over everything the reference depends on: the scene file, the effects forced, its spp and seed, and
-// the render shader itself.
-std::string referenceKey(const Scene& scene, const RenderRequest& r, int spp) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, std::size_t bytes) {
-    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ static_cast<const unsigned char*>(data)[i]) * 1099511628211ull;
-  };
-  const std::string text = readFile(scene.file);
-  mix(text.data(), text.size());
-  for (const auto& [effect, on] : r.forced) {
-    const int v[2] = {int(effect), on};
-    mix(v, sizeof v);
-  }
-  const std::uint32_t v[2] = {std::uint32_t(spp), r.seed};
-  mix(v, sizeof v);
-  for (const vk::EmbeddedShader& s : vk::embeddedShaders())
-    if (s.name == "render") mix(s.words, s.count * sizeof(std::uint32_t));
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
-}
 
 struct Reference {
   Image image;
@@ -95,20 +44,13 @@ Reference referenceImage(GpuRenderer& renderer, const Scene& scene, const Render
                          const fs::path& out) {
   Reference ref;
   ref.spp = spp;
-  ref.file = out / "reference" / (scene.name + "-" + referenceKey(scene, r, spp) + ".exr");
-  if (fs::exists(ref.file)) {
-    ref.image = readImageExr(ref.file);
-    if (ref.image.width == scene.camera.width && ref.image.height == scene.camera.height) {
-      ref.cached = true;
-      return ref;
-    }
+  ref.file = referencePath(out, scene, r, spp);
+  if (std::optional<Image> cached = readCachedReference(ref.file, scene)) {
+    ref.image = std::move(*cached);
+    ref.cached = true;
+    return ref;
   }
-  RenderRequest rr = r;
-  rr.strategy = kReferenceStrategy;
-  rr.domainStrategies.clear();
-  rr.spp = spp;
-  rr.seed = r.seed + kReferenceSeedOffset;
-  const RenderSetup setup = makeSetup(scene, rr);
+  const RenderSetup setup = makeSetup(scene, referenceRequest(r, spp));
   std::fprintf(stderr, "stochspec: rendering the %d spp reference of %s (cached as %s)\n", spp, scene.name.c_str(),
                ref.file.string().c_str());
   ref.image = renderer.render(setup).image;
@@ -121,17 +63,6 @@ Reference referenceImage(GpuRenderer& renderer, const Scene& scene, const Render
   return ref;
 }
 
-nlohmann::json effectsJson(const RenderSetup& s) {
-  nlohmann::json effects = nlohmann::json::array(), domains = nlohmann::json::array();
-  for (int i = 0; i < kEffects; ++i)
-    effects.push_back(
-        {{"name", effectName(Effect(i))}, {"on", s.effects.state[i].on}, {"reason", s.effects.state[i].reason}});
-  for (const Domain& d : s.domains)
-    domains.push_back(
-        {{"name", d.name}, {"dims", {d.first, d.first + d.dims - 1}}, {"strategy", d.spec.key}, {"n", d.n}});
-  return {{"effects", effects}, {"domains", domains}};
-}
-
 struct RenderResult {
   GpuRender gpu;
   TwinComparison check;
@@ -142,10 +73,10 @@ struct RenderResult {
 // Renders, checks the twin, compares with the reference (unless null) and writes <stem>.exr, .png, .json (and
 // .npy when `npy`).
 RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& scene, const RenderRequest& r,
-                       const Reference* ref, const fs::path& out, const std::string& stem, bool npy) {
+                       const Reference* ref, const fs::path& out, const std::string& stem, bool npy, int parts = 1) {
   const RenderSetup setup = makeSetup(scene, r);
   RenderResult res;
-  res.gpu = renderer.render(setup);
+  res.gpu = renderInParts(renderer, setup, {0, r.spp}, parts);
   res.check = compareWithTwin(setup, res.gpu.image, 8);
   const Image& img = res.gpu.image;
   nlohmann::json reference = nullptr;
@@ -154,39 +85,18 @@ RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& sce
     reference = {
         {"strategy", kReferenceStrategy}, {"spp", ref->spp}, {"file", ref->file.string()}, {"cached", ref->cached}};
   }
-  writeImageExr(out / (stem + ".exr"), img);
-  writePng(out / (stem + ".png"), img.width, img.height, img.rgb);
-  if (npy) writeNpyFloat32(out / (stem + ".npy"), img.rgb, {img.height, img.width, 3});
-  res.manifest = provenanceJson(&ctx.info, {{"scene",
-                                             {{"file", scene.file},
-                                              {"name", scene.name},
-                                              {"width", img.width},
-                                              {"height", img.height},
-                                              {"light_samples", scene.lightSamples}}},
-                                            {"strategy", parseSamplerKey(r.strategy).key},
-                                            {"spp", r.spp},
-                                            {"seed", r.seed},
-                                            {"sampling", effectsJson(setup)},
-                                            {"render_ms", res.gpu.milliseconds},
-                                            {"render_ms_source", ctx.timestamps ? "device timestamps" : "unavailable"},
-                                            {"reference", reference},
-                                            {"mse", ref ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
-                                            {"check",
-                                             {{"against", "CPU twin (fp64), 8x8 pixels"},
-                                              {"pixels", res.check.pixels},
-                                              {"edge_flips", res.check.flips},
-                                              {"mismatches", res.check.mismatches},
-                                              {"max_abs_diff", res.check.maxDiff},
-                                              {"passed", res.check.passed()}}},
-                                            {"outputs", {stem + ".exr", stem + ".png"}}});
+  writeRenderImages(out, stem, img, npy);
+  nlohmann::json fields = renderFields(setup, r);
+  fields.update({{"render_ms", res.gpu.milliseconds},
+                 {"render_ms_source", ctx.timestamps ? "device timestamps" : "unavailable"},
+                 {"reference", reference},
+                 {"mse", ref ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
+                 {"check", checkJson(res.check, "CPU twin (fp64), 8x8 pixels")},
+                 {"outputs", {stem + ".exr", stem + ".png"}}});
+  if (parts > 1) fields["layout"] = {{"parts", parts}};
+  res.manifest = provenanceJson(&ctx.info, fields);
   writeJsonFile(out / (stem + ".json"), res.manifest);
   return res;
-}
-
-std::string fileStem(const std::string& key) {
-  std::string s;
-  for (char c : key) s += std::isalnum(static_cast<unsigned char>(c)) || c == '.' ? c : '_';
-  return s;
 }
 
 // ---- comparison sheets ----
@@ -194,7 +104,7 @@ std::string fileStem(const std::string& key) {
 int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs::path& outRoot) {
   const fs::path out = outRoot / deviceSlug(ctx.info.name) / sheet.name;
   ensureWritableDir(out / "renders");
-  nlohmann::json rows = nlohmann::json::array();
+  std::vector<SheetRow> rows;
   bool passed = true;
   RenderRequest base;
   base.seed = sheet.seed;
@@ -214,15 +124,11 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
       const std::string stem = fileStem(parseSamplerKey(key).key) + "-" + std::to_string(spp) + "spp";
       const RenderResult res = renderJob(ctx, renderer, scene, r, &ref, out / "renders", stem, true);
       passed = passed && res.check.passed();
-      rows.push_back({{"strategy", res.manifest["strategy"]},
-                      {"spp", spp},
-                      {"render_ms", res.gpu.milliseconds},
-                      {"mse", res.mse},
-                      {"check_passed", res.check.passed()},
-                      {"image", "renders/" + stem + ".npy"}});
+      rows.push_back({res.manifest["strategy"], spp, res.gpu.milliseconds, res.mse, res.check.passed(),
+                      "renders/" + stem + ".npy"});
     }
   // What each effect the scene has costs: the same render with that effect compiled out, at the largest spp.
-  nlohmann::json costs = nlohmann::json::array();
+  std::vector<EffectCost> costs;
   RenderRequest c = base;
   c.strategy = sheet.costStrategy, c.spp = sheet.spps.back();
   // One render's time varies by tens of ms on a shared CPU device: each side is the fastest of three.
@@ -239,46 +145,10 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
     RenderRequest off = c;
     off.forced[Effect(i)] = false;
     const double without = fastest(off);
-    costs.push_back(
-        {{"effect", effectName(Effect(i))}, {"ms_with", all}, {"ms_without", without}, {"cost_ms", all - without}});
+    costs.push_back({effectName(Effect(i)), all, without});
   }
-  const RenderSetup setup = makeSetup(scene, base);
-  nlohmann::json summary = provenanceJson(
-      &ctx.info, {{"sheet", sheet.name},
-                  {"title", sheet.title},
-                  {"scene", scene.file},
-                  {"resolution", {scene.camera.width, scene.camera.height}},
-                  {"light_samples", scene.lightSamples},
-                  {"sampling", effectsJson(setup)},
-                  {"reference",
-                   {{"strategy", kReferenceStrategy}, {"spp", sheet.referenceSpp}, {"image", "renders/reference.npy"}}},
-                  {"renders", rows},
-                  {"effect_costs", {{"strategy", parseSamplerKey(c.strategy).key}, {"spp", c.spp}, {"effects", costs}}},
-                  {"checks_passed", passed}});
-  writeJsonFile(out / "summary.json", summary);
-
-  std::ostringstream md;
-  md << "# " << sheet.title << "\n\nCommand: `" << commandLine() << "` (commit " << kGitCommit << "); device "
-     << ctx.info.name << ". Scene " << scene.file << ", " << scene.camera.width << "×" << scene.camera.height
-     << ", reference " << kReferenceStrategy << " at " << sheet.referenceSpp << " spp.\n\n";
-  md << "| strategy | spp | render ms | MSE |\n|---|---|---|---|\n";
-  for (const auto& row : rows) {
-    char line[160];
-    std::snprintf(line, sizeof line, "| %s | %d | %.2f | %.3e |\n", row["strategy"].get<std::string>().c_str(),
-                  row["spp"].get<int>(), row["render_ms"].get<double>(), row["mse"].get<double>());
-    md << line;
-  }
-  md << "\nWhat each effect costs (" << parseSamplerKey(c.strategy).key << ", " << c.spp
-     << " spp; the same render with the effect compiled out, fastest of three each):\n\n| effect | ms with | ms "
-        "without | cost ms |\n"
-     << "|---|---|---|---|\n";
-  for (const auto& e : costs) {
-    char line[160];
-    std::snprintf(line, sizeof line, "| %s | %.2f | %.2f | %.2f |\n", e["effect"].get<std::string>().c_str(),
-                  e["ms_with"].get<double>(), e["ms_without"].get<double>(), e["cost_ms"].get<double>());
-    md << line;
-  }
-  writeTextFile(out / "table.md", md.str());
+  writeSheetFiles(out, ctx.info, sheet, scene, makeSetup(scene, base), rows, parseSamplerKey(c.strategy).key, c.spp,
+                  costs);
   if (!sheet.plot.empty()) runPlotScript(sheet.plot, {(out / "summary.json").string()});
   return passed ? 0 : int(Exit::checkFailed);
 }
@@ -289,7 +159,37 @@ struct SceneSettings {
   std::vector<std::string> effects, domains;
   int referenceSpp = 1024;
   bool explainOnly = false, noReference = false;
+  std::string shard;  // --shard i/n
+  long long split = 1;
 };
+
+// Shard i of n renders estimates [⌊i·spp/n⌋, ⌊(i+1)·spp/n⌋) of every pixel, in --split parts, checks them against
+// the twin's same estimates and writes their state for `stochspec merge` (render/render_shards.h).
+int renderShard(vk::Context& ctx, const Scene& scene, const RenderRequest& r, const SceneSettings& settings,
+                const ShardSpec& shard, const fs::path& outDir) {
+  const RenderSetup setup = makeSetup(scene, r);
+  const RealizationRange range = partRange(r.spp, shard.index, shard.count);
+  GpuRenderer renderer(ctx);
+  const auto start = std::chrono::steady_clock::now();
+  const GpuRender g = renderInParts(renderer, setup, range, int(settings.split));
+  const TwinComparison check = compareWithTwin(setup, g.image, 8, range);
+  const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json fields = renderFields(setup, r);
+  fields.update(
+      {{"check", checkJson(check, "CPU twin (fp64), 8x8 pixels, this shard's estimates")},
+       {"timings", {{"render_ms", g.milliseconds}, {"wall_ms", wallMs}}},
+       {"devices", {{{"device", deviceJson(ctx.info)}, {"first", range.first}, {"realizations", range.count}}}},
+       {"layout", {{"parts", settings.split}}}});
+  const std::string stem = renderStem(scene, r);
+  writeRenderShard(outDir, stem,
+                   {shard, range, renderConfig(scene, r, settings.noReference ? 0 : settings.referenceSpp),
+                    provenanceJson(&ctx.info, fields)},
+                   g.stats);
+  std::printf("%s: estimates [%d, %d) of %d, %.2f ms%s\n", (outDir / (shardStem(stem, shard) + ".state")).c_str(),
+              range.first, range.first + range.count, r.spp, g.milliseconds,
+              check.passed() ? "" : " (CPU twin check FAILED)");
+  return check.passed() ? 0 : int(Exit::checkFailed);
+}
 
 int renderScene(const GlobalOptions& global, const FileOptions& options, const SceneSettings& settings) {
   if (!options.plotScript.empty()) throw Error(Exit::usage, "--plot-script needs a sheet file (a scene has no plot)");
@@ -309,6 +209,14 @@ int renderScene(const GlobalOptions& global, const FileOptions& options, const S
       throw Error(Exit::usage, "--domain " + d.substr(0, eq) + " is given twice");
   }
   const RenderSetup setup = makeSetup(scene, r);
+  const ShardSpec shard = settings.shard.empty() ? ShardSpec{} : parseShard(settings.shard, "--shard");
+  const RealizationRange range = partRange(r.spp, shard.index, shard.count);
+  if (shard.count > r.spp)
+    throw Error(Exit::usage, "--shard: " + std::to_string(shard.count) + " shards of " + std::to_string(r.spp) +
+                                 " estimates per pixel would leave some empty");
+  if (settings.split < 1 || settings.split > range.count)
+    throw Error(Exit::usage, "--split " + std::to_string(settings.split) + ": needs 1 to " +
+                                 std::to_string(range.count) + " parts (the estimates per pixel it renders)");
   if (settings.explainOnly) {
     std::fputs(explain(setup.effects, setup.domains).c_str(), stdout);
     return 0;
@@ -316,12 +224,13 @@ int renderScene(const GlobalOptions& global, const FileOptions& options, const S
   const fs::path outDir = options.out.empty() ? fs::path(outputRoot()) / "render" : fs::path(options.out);
   ensureWritableDir(outDir);
   return withContext(global, [&](vk::Context& ctx) {
-    const std::string stem =
-        scene.name + "-" + fileStem(parseSamplerKey(r.strategy).key) + "-" + std::to_string(r.spp) + "spp";
+    if (shard.given) return renderShard(ctx, scene, r, settings, shard, outDir);
+    const std::string stem = renderStem(scene, r);
     GpuRenderer renderer(ctx);
     std::optional<Reference> ref;
     if (!settings.noReference) ref = referenceImage(renderer, scene, r, settings.referenceSpp, outDir);
-    const RenderResult res = renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem, false);
+    const RenderResult res =
+        renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem, false, int(settings.split));
     std::printf("%s: %.2f ms", (outDir / (stem + ".exr")).c_str(), res.gpu.milliseconds);
     if (res.mse >= 0) std::printf(", MSE %.3e against %d spp", res.mse, settings.referenceSpp);
     std::printf("%s\n", res.check.passed() ? "" : " (CPU twin check FAILED)");
@@ -344,8 +253,10 @@ int runSheetFile(const GlobalOptions& global, const FileOptions& options) {
   return withContext(global, [&](vk::Context& ctx) { return runSheet(ctx, sheet, scene, outDir); });
 }
 
-int runSceneFile(const GlobalOptions& global, const FileOptions& options) {
-  return renderScene(global, options, SceneSettings{});
+int runSceneFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard) {
+  SceneSettings settings;
+  settings.shard = shard.shard, settings.split = shard.split;
+  return renderScene(global, options, settings);
 }
 
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
@@ -379,16 +290,24 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
   addOutOption(cmd, std::shared_ptr<std::string>(options, &options->out),
                "Output folder (default " + outputRoot() + "/render)");
   addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
-  // Taken so that it says where render's sharding stands, instead of being an unknown option.
-  auto shard = std::make_shared<std::string>();
-  const CLI::Option* shardOption =
-      cmd->add_option("--shard", *shard, "Not yet: render is not sharded (docs/shards.md)");
+  const std::vector<CLI::Option*> shardOptions = {
+      cmd->add_option("--shard", settings->shard,
+                      "Render only shard i of n (i/n, 0-based) of each pixel's estimates and write its state for "
+                      "`stochspec merge`"),
+      cmd->add_option("--split", settings->split,
+                      "Accumulate in this many parts merged in order, bitwise as many shards merged would")
+          ->check(inBound(kShardsBound))
+          ->capture_default_str()};
   return [=, &global] {
-    if (shardOption->count() > 0)
-      throw Error(Exit::usage, "--shard: render is not sharded yet (docs/shards.md, \"Not done\"); render it whole");
     const toml::table root = parseExperimentFile(options->file, "scene");
     requireVerb(options->file, root, "render");
     if (!isSheet(root)) return renderScene(global, *options, *settings);
+    for (const CLI::Option* o : shardOptions)
+      if (o->count() > 0)
+        throw Error(Exit::usage, o->get_name() +
+                                     ": render sheets are not sharded yet (docs/shards.md, \"Not done\"); "
+                                     "shard a scene, or render " +
+                                     options->file + " whole");
     for (const CLI::Option* o : sceneOnly)
       if (o->count() > 0)
         throw Error(Exit::usage, o->get_name() + " does not apply to a render sheet (" + options->file +

@@ -125,17 +125,20 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   const std::vector<CLI::Option*> methodFlags = addMethodOptions(cmd, method);
   return [=, &global] {
     const FileKind kind = classifyFile(options->file, parseExperimentFile(options->file));
-    // An integration file shards and checkpoints its estimates; they are its whole state (no --keep-state).
-    const auto integrationTakes = [&](const CLI::Option* o) {
-      return kind == FileKind::integration && o->get_name() != "--keep-state";
+    // An integration file shards and checkpoints its estimates, which are its whole state (no --keep-state); a
+    // scene shards its estimates per pixel (--shard, --split) and keeps no checkpoint.
+    const auto fileTakes = [&](const CLI::Option* o) {
+      if (kind == FileKind::integration) return o->get_name() != "--keep-state";
+      return kind == FileKind::scene && (o->get_name() == "--shard" || o->get_name() == "--split");
     };
     if (kind != FileKind::spectrumList)
       for (const CLI::Option* o : shardFlags)
-        if (o->count() > 0 && !integrationTakes(o))
-          throw Error(Exit::usage,
-                      o->get_name() + " applies to spectrum lists" +
-                          (kind == FileKind::integration ? " (integration files take all but --keep-state)" : " only") +
-                          "; " + options->file + " is " + fileKindName(kind));
+        if (o->count() > 0 && !fileTakes(o))
+          throw Error(Exit::usage, o->get_name() + " applies to spectrum lists" +
+                                       (kind == FileKind::integration ? " (integration files take all but --keep-state)"
+                                        : kind == FileKind::scene     ? " (scene files take --shard and --split)"
+                                                                      : " only") +
+                                       "; " + options->file + " is " + fileKindName(kind));
     if (kind != FileKind::spectrumList && kind != FileKind::theory)
       for (const CLI::Option* o : methodFlags)
         if (o->count() > 0)
@@ -153,7 +156,7 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
       case FileKind::sheet:
         return runSheetFile(global, *options);
       case FileKind::scene:
-        return runSceneFile(global, *options);
+        return runSceneFile(global, *options, *shard);
     }
     return int(Exit::internal);
   };

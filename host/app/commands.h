@@ -15,7 +15,7 @@
 #include "io/points_file.h"
 #include "io/spectrum_files.h"
 #include "measures/measures.h"
-#include "render/effects.h"
+#include "render/render_files.h"
 #include "samplers/sampler_key.h"
 #include "shard/merge.h"
 #include "shard/shard.h"
@@ -62,18 +62,6 @@ struct FileOptions {
 int runTheoryFile(const GlobalOptions& global, const FileOptions& options, const MethodOptions& method = {},
                   bool methodGiven = false);
 int runSheetFile(const GlobalOptions& global, const FileOptions& options);
-// A scene rendered with the render verb's defaults (random sampling, 16 spp, a 1024 spp reference).
-int runSceneFile(const GlobalOptions& global, const FileOptions& options);
-// What `render SCENE` takes from its flags (-s, --spp, --domain, --effect, --seed), and the setup it renders:
-// makeSetup checks spp and the domains' strategies (Error(Exit::usage)) before any device work.
-struct RenderRequest {
-  std::string strategy = "jitter";
-  int spp = 16;
-  std::map<std::string, std::string> domainStrategies;
-  std::map<Effect, bool> forced;
-  std::uint32_t seed = 1;
-};
-RenderSetup makeSetup(const Scene& scene, const RenderRequest& request);
 Command addViewCommand(CLI::App& app, const GlobalOptions& global);
 
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
@@ -124,6 +112,9 @@ struct ShardOptions {
 std::vector<CLI::Option*> addShardOptions(CLI::App* cmd, const std::shared_ptr<ShardOptions>& options);
 void applyShardOptions(const ShardOptions& options, const GlobalOptions& global, SpectrumJob& job);
 
+// A scene rendered with the render verb's defaults (jitter, 16 spp, a 1024 spp reference), or one shard of it
+// (--shard, --split of `shard`; its other fields do not apply).
+int runSceneFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
 // An integration experiment, whole or (--shard, --split of `shard`; its other fields do not apply) one shard of it.
 int runIntegrationFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
 // `merge` of integrate shards (estimates): writes what the unsharded run writes into `outDir`; returns its plot (the

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <functional>
 #include <map>
 
 #include "common/error.h"
@@ -26,10 +27,23 @@ struct Loaded {
   std::size_t predictedBlocks = 0;
   // Values of a realization of the prediction: its measured estimate and `terms` spectra (re, im).
   std::size_t predictionWidth() const { return 1 + 2 * std::size_t(terms); }
+  int width = 0, height = 0;  // kWelfordImage
 };
 
 [[noreturn]] void refuse(const std::string& file, const std::string& why) {
   throw Error(Exit::input, file + ": " + why);
+}
+
+// A render shard's size: its estimates are [0, spp) of every pixel of a width × height image.
+void loadRender(Loaded& l, const std::function<int(const nlohmann::json&)>& integer) {
+  const nlohmann::json& config = l.state.manifest.at("config");
+  l.total = integer(config.at("spp"));
+  l.width = integer(config.at("width")), l.height = integer(config.at("height"));
+  if (l.total < 1 || l.width < 1 || l.height < 1) refuse(l.file, "spp, width and height must be positive");
+  if (l.state.values != PixelStats::valuesFor(l.width, l.height))
+    refuse(l.file, "holds " + std::to_string(l.state.values) + " values, a " + std::to_string(l.width) + "×" +
+                       std::to_string(l.height) + " image has " +
+                       std::to_string(PixelStats::valuesFor(l.width, l.height)));
 }
 
 Loaded load(const std::filesystem::path& path) {
@@ -68,6 +82,8 @@ Loaded load(const std::filesystem::path& path) {
         l.terms = integer(p.at("terms")), l.predictedBlocks = p.at("blocks").size();
         if (l.predicted < 0 || l.terms < 0) refuse(l.file, "negative prediction count");
       }
+    } else if (l.state.payload == kWelfordImage) {
+      loadRender(l, integer);
     } else {
       l.total = integer(config.at("realizations"));
       (void)integer(config.at("k"));
@@ -86,7 +102,7 @@ Loaded load(const std::filesystem::path& path) {
       refuse(l.file, "holds " + std::to_string(l.state.values) + " estimates, its manifest says " +
                          std::to_string(l.segments) + " series of " + std::to_string(l.realizations) +
                          (l.predicts ? " and " + std::to_string(predicted) + " of the prediction" : ""));
-  } else {
+  } else if (l.state.payload != kWelfordImage) {
     if (l.state.state.count != l.realizations)
       refuse(l.file, "holds " + std::to_string(l.state.state.count) + " realizations, its manifest says " +
                          std::to_string(l.realizations));
@@ -202,6 +218,9 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
     if (estimates) {
       run.estimates.assign(a.segments * std::size_t(a.total), 0.0);
       run.prediction.assign(a.predictedBlocks * std::size_t(a.perInstance) * a.predictionWidth(), 0.0);
+    } else if (run.payload == kWelfordImage) {
+      run.image.width = a.width, run.image.height = a.height;
+      run.image.values.assign(PixelStats::valuesFor(a.width, a.height), 0.0);
     } else {
       run.state.k = a.state.state.k;
       run.state.values.assign(4 * Accumulator::elements(run.state.k), 0.0);
@@ -210,7 +229,9 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
       // One shard's state in memory at a time; a corrupt one still stops the merge before any output.
       const StateFile full = readStateFile(b->path);
       if (full.manifest != b->state.manifest) refuse(b->file, "changed while it was being merged");
-      if (!estimates) {
+      if (run.payload == kWelfordImage) {
+        mergeInto(run.image, {a.width, a.height, b->realizations, full.pixels});
+      } else if (!estimates) {
         mergeInto(run.state, full.state);
       } else {
         // Series s of the shard is realizations [first, first + count) of series s of the run.

@@ -1,6 +1,7 @@
 // Merging shard state files: every manifest is read and checked before anything merges, then each run's shards are
 // folded in shard order, so the answer never depends on the order the files were named in: a spectrum's Welford
-// grids with Chan's update (spectrum/accumulator.h), integrate's estimates concatenated.
+// grids with Chan's update (spectrum/accumulator.h), integrate's estimates concatenated, a render's per-pixel
+// Welford images with Chan's update (render/pixel_stats.h).
 #pragma once
 
 #include <filesystem>
@@ -8,19 +9,21 @@
 #include <string>
 #include <vector>
 
+#include "render/pixel_stats.h"
 #include "spectrum/accumulator.h"
 
 namespace stochspec {
 
 struct MergedRun {
   nlohmann::json manifest;  // shard 0's (stem, label, config, sampler, ...)
-  std::string payload;      // the shards' (state_file.h): kWelfordGrid or kEstimates
+  std::string payload;      // the shards' (state_file.h): kWelfordGrid, kEstimates or kWelfordImage
   Accumulator state;        // kWelfordGrid
   // kEstimates: per block of manifest["estimates"], per integrand, every realization of the run in order
   std::vector<double> estimates;
   // kEstimates with --predict: per (key, N) of the prediction's blocks, the M measured estimates, then the M × terms
   // spectra as (re, im), every realization of [0, M) in order
   std::vector<double> prediction;
+  PixelStats image;                                 // kWelfordImage: every estimate of every pixel
   nlohmann::json shards = nlohmann::json::array();  // per shard: file, index, first, realizations, device, check
   bool shardsPassed = true;                         // every shard's own check passed
 };
