@@ -86,7 +86,7 @@ TEST_F(Newcomer, AFileForAnotherVerbSaysWhatToRunInstead) {
   const fs::path fig4 = fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig4.toml";
   expectFailure("run " + quoted(fig4) + " --shard 0/2" + outArg(), 2, "--shard applies to spectrum lists only");
   expectFailure("run " + quoted(fig6) + " --shard 0/2 --keep-state" + outArg(), 2,
-                "--keep-state applies to spectrum lists (integration files take --shard and --split)");
+                "--keep-state applies to spectrum lists (integration files take all but --keep-state)");
   const fs::path odd = write("odd.toml", "name = \"odd\"\n");
   expectFailure("run " + quoted(odd) + outArg(), 2, "odd.toml:1: cannot tell what this file describes");
   EXPECT_EQ(outputFiles(), 0u);

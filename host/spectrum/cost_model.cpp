@@ -44,8 +44,11 @@ nlohmann::json nufftJson(const NufftCost& c) {
 const CostModel& builtinCostModel() {
   static const CostModel model = [] {
     CostModel m;
-    for (const char* mode : kModes) m.directNs[mode] = 2.8;
-    m.nufft32 = m.nufft64 = {21, 70, 120};
+    // Fitted by `stochspec bench` on lavapipe, 2-core AMD EPYC
+    // (results/bench/llvmpipe-llvm-15.0.6-256-bits-on-amd-epyc).
+    m.directNs = {{"naive32", 0.26}, {"exact32", 0.28}, {"exact32-acc64", 0.27}, {"fp64", 0.55}};
+    m.nufft32 = {0.99, 6.8, 18.8};
+    m.nufft64 = {1.22, 6.3, 13.9};
     m.source = "built in (lavapipe, 2-core AMD EPYC; stochspec bench fits this device's, --cost-model reads them)";
     return m;
   }();

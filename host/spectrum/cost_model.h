@@ -11,8 +11,8 @@
 namespace stochspec {
 
 struct NufftCost {
-  double fftNs = 0;     // per nf²·log2(nf²): the batched 2D FFT of the fine grid
-  double gridNs = 0;    // per fine cell nf²: the conversion from fixed point, the deconvolution and the crop
+  double fftNs = 0;     // per nf²·log2(nf²): the batched, pruned 2D FFT of the fine grid (crop included)
+  double gridNs = 0;    // per fine cell nf²: the conversion from fixed point and the deconvolution
   double spreadNs = 0;  // per kernel cell N·w²: the spreading
 };
 
