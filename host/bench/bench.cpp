@@ -110,9 +110,8 @@ double maxDeviation(vk::Context& ctx, const PointSet& set, const BenchMode& mode
 
 // One run of M, then shards of M/n run one after another on this device and merged on the host: what sharding
 // costs beyond the work itself (inside one process: a shard's process start is not counted). Not --quick, each
-// shard is one whole submission (64 realizations), as the single run's are: below that a shard's smaller
-// submissions cost more per realization on lavapipe (W3 in 5s: +22 % GPU time against 20s), which is the batch
-// size's cost, not sharding's.
+// shard holds 64 realizations, so its submissions are as large as the single run's: smaller ones cost more per
+// realization on lavapipe (W3 in 5s: +22 % GPU time against 20s), which is the batch size's cost, not sharding's.
 nlohmann::json benchSharding(vk::Context& ctx, const BenchOptions& options) {
   constexpr int kShards = 4;
   const BenchWorkload w = options.quick ? benchWorkloads(true).back() : BenchWorkload{"W2", 1024, kShards * 64};
