@@ -57,10 +57,26 @@ def seconds(path):
     return f"{round(load(path)['timings']['wall_ms'] / 1000)} s"
 
 
+BENCH = "results/bench/llvmpipe-llvm-15.0.6-256-bits-on-amd-epyc"
+
+
+def nufft_row(workload, label):
+    """A row of docs/nufft.md's speed table: exact32 and the fp32 NUFFT at 1e-6 (bench.json), FINUFFT (peers.json)."""
+    rows = {(r["workload"], r["mode"]): r for r in load(f"{BENCH}/bench.json")["benchmarks"] if "mode" in r}
+    direct = rows[(workload, "exact32")]["time_per_realization_ms"]
+    nufft = rows[(workload, "nufft32-1e-06")]["time_per_realization_ms"]
+    peer = next(r for r in load(f"{BENCH}/peers.json")["nufft_vs_finufft"]
+                if r["workload"] == workload and r["mode"] == "nufft32-1e-06")
+    return (f"| {label} | {direct:.2f} | {nufft:.2f} | {direct / nufft:.2f}× | {peer['finufft_ms']:.2f} | "
+            f"{peer['ours_over_finufft']:.2f} |")
+
+
 FIG2 = (("random", "random"), ("jitter", "jittered"), ("poisson", "Poisson disk (dart throwing, 0.75 r_max)"),
         ("gjitter_0.1", "Gaussian jitter, σ = 0.1"), ("ujitter", "uniform jitter"), ("grid", "regular grid"))
 
 CLAIMS = [
+    *[("docs/nufft.md", "| workload | exact32 direct |", lambda w=w, l=l: nufft_row(w, l))
+      for w, l in (("W2", "W2 (N = 1024, M = 100)"), ("W3", "W3 (N = 4096, M = 20)"), ("W4", "W4 (N = 65 536, M = 4)"))],
     *[("docs/performance.md", "| strategy | ms per realization", lambda s=s, l=l: fig2_row(s, l)) for s, l in FIG2],
     *[("docs/render.md", "- **Soft shadows (Fig 8", lambda k=k, n=n: short(mse("fig8", k, n)))
       for k, n in (("sobol.owen", 16), ("jitter", 16), ("gjitter:0.25", 16), ("gjitter:0.5", 16), ("ujitter", 16),
