@@ -1,5 +1,6 @@
 #include "render/pixel_stats.h"
 
+#include "common/chan_merge.h"
 #include "common/error.h"
 
 namespace stochspec {
@@ -19,13 +20,9 @@ void mergeInto(PixelStats& into, const PixelStats& b) {
     into.count = b.count;
     return;
   }
-  const double na = double(into.count), nb = double(b.count), n = na + nb;
-  const double wb = nb / n, wab = na * nb / n;
-  for (std::size_t i = 0; i < into.values.size(); i += 2) {
-    const double d = b.values[i] - into.values[i];
-    into.values[i] += d * wb;
-    into.values[i + 1] += b.values[i + 1] + d * d * wab;
-  }
+  const ChanStep step(double(into.count), double(b.count));
+  for (std::size_t i = 0; i < into.values.size(); i += 2)
+    step(into.values[i], into.values[i + 1], b.values[i], b.values[i + 1]);  // (mean, M2) per channel
   into.count += b.count;
 }
 

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "common/chan_merge.h"
 #include "common/error.h"
 
 namespace stochspec {
@@ -15,16 +16,11 @@ void mergeInto(Accumulator& into, const Accumulator& b) {
     into.count = b.count;
     return;
   }
-  const double na = double(into.count), nb = double(b.count), n = na + nb;
-  const double wb = nb / n, wab = na * nb / n;
+  const ChanStep step(double(into.count), double(b.count));
   for (std::size_t i = 0; i < into.values.size(); i += 4) {
     double* a = &into.values[i];
     const double* c = &b.values[i];
-    for (int j = 0; j < 2; ++j) {
-      const double d = c[j] - a[j];
-      a[j] += d * wb;
-      a[2 + j] += c[2 + j] + d * d * wab;
-    }
+    for (int j = 0; j < 2; ++j) step(a[j], a[2 + j], c[j], c[2 + j]);  // (re, im): means then M2s
   }
   into.count += b.count;
 }
