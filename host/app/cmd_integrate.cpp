@@ -335,8 +335,10 @@ int runIntegration(const GlobalOptions& global, const Config& c, const std::file
     std::vector<EstimateKey> order;                // the finished ones, in that order
     auto lastCheckpoint = start;
     const EstimateSource source = [&](const std::string& key, int n) -> const EstimateSet& {
-      const auto [at, fresh] = estimates.try_emplace({key, n});
-      if (fresh) {
+      // Not a structured binding: clang 14 (the sanitizer build) refuses to capture one in the lambda below.
+      const auto emplaced = estimates.try_emplace({key, n});
+      const auto at = emplaced.first;
+      if (emplaced.second) {
         progress.update(int(estimates.size()) - 1, int(keys.size()));
         const CheckpointHook save = [&](const std::function<EstimateSet()>& soFar) {
           const auto now = std::chrono::steady_clock::now();
