@@ -38,11 +38,17 @@ bench() {
 }
 
 groups=("$@")
+caps() {
+  # Not in the default groups: the direct modes as llvmpipe compiles them for this CPU and without AVX-512
+  # (GALLIUM_OVERRIDE_CPU_CAPS=avx), back to back, so that their ratios compare (docs/performance.md).
+  $s bench --method direct --repetitions 1 --out results/bench/without-avx512/native
+  GALLIUM_OVERRIDE_CPU_CAPS=avx $s bench --method direct --repetitions 1 --out results/bench/without-avx512/caps-avx
+}
 [ ${#groups[@]} -gt 0 ] || groups=(fig2 samplers theory integration render)
 for g in "${groups[@]}"; do
   case "$g" in
-    fig2 | samplers | theory | integration | render | bench) echo "stochspec: regenerating $g" >&2 && "$g" ;;
-    *) echo "stochspec: unknown group '$g' (fig2, samplers, theory, integration, render, bench)" >&2 && exit 2 ;;
+    fig2 | samplers | theory | integration | render | bench | caps) echo "stochspec: regenerating $g" >&2 && "$g" ;;
+    *) echo "stochspec: unknown group '$g' (fig2, samplers, theory, integration, render, bench, caps)" >&2 && exit 2 ;;
   esac
 done
 git status --short results/
