@@ -238,7 +238,7 @@ TEST_F(RenderGpu, ARangeIsItsEstimatesFoldedInOrder) {
     ASSERT_EQ(one.stats.count, 1);
     for (std::size_t i = 0; i < one.stats.values.size(); i += 2) {
       EXPECT_EQ(one.stats.values[i + 1], 0.0);  // one estimate has no spread
-      welfordAdd(&folded.values[i], one.stats.values[i], double(e - 1));
+      addEstimate(&folded.values[i], one.stats.values[i], double(e - 1));
     }
   }
   EXPECT_TRUE(bitwiseEqual(folded, range.stats));

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "common/error.h"
+#include "common/welford.h"
 
 namespace stochspec {
 namespace {
@@ -58,12 +59,8 @@ Spread spreadOf(const std::vector<double>& values) {
   if (values.empty()) return s;
   s.min = *std::min_element(values.begin(), values.end());
   s.max = *std::max_element(values.begin(), values.end());
-  double mean = 0, m2 = 0;  // Welford, in realization order
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const double d = values[i] - mean;
-    mean += d / double(i + 1);
-    m2 += d * (values[i] - mean);
-  }
+  double mean = 0, m2 = 0;  // in realization order
+  for (std::size_t i = 0; i < values.size(); ++i) welfordAdd(mean, m2, values[i], double(i + 1));
   s.mean = mean;
   s.sd = values.size() > 1 ? std::sqrt(m2 / double(values.size() - 1)) : 0;
   return s;

@@ -190,7 +190,7 @@ std::array<double, 6> renderPixelStatsOnCpu(const RenderSetup& setup, int x, int
     }
     const double dt = c.motion ? shutter * sample(c, gpu::kDomainTime, pixel, e)[0] : 0;
     const Vec3 v = radiance(c, origin, glm::normalize(dir), dt, pixel * std::uint32_t(setup.spp) + e);
-    for (int k = 0; k < 3; ++k) welfordAdd(&stats[2 * std::size_t(k)], v[k], double(i + 1));
+    for (int k = 0; k < 3; ++k) addEstimate(&stats[2 * std::size_t(k)], v[k], double(i + 1));
   }
   return stats;
 }

@@ -190,7 +190,7 @@ GpuRender GpuRenderer::render(const RenderSetup& setup, RealizationRange estimat
       for (std::uint32_t s = 0; s < count; ++s) {
         const double n = double(done + s + 1);
         const float* v = data + s * bandValues;
-        for (std::size_t i = 0; i < bandValues; ++i) welfordAdd(state + 2 * i, double(v[i]), n);
+        for (std::size_t i = 0; i < bandValues; ++i) addEstimate(state + 2 * i, double(v[i]), n);
       }
       done += int(count);
     }

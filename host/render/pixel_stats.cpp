@@ -1,7 +1,7 @@
 #include "render/pixel_stats.h"
 
-#include "common/chan_merge.h"
 #include "common/error.h"
+#include "common/welford.h"
 
 namespace stochspec {
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/welford.h"
 #include "io/image_files.h"
 
 namespace stochspec {
@@ -20,13 +21,9 @@ struct PixelStats {
   Image image() const;
 };
 
-// Welford's update of one channel's (mean, m2) with estimate v, the n-th (n ≥ 1) it has seen: the device's
-// estimates (gpu_render.cpp) and the CPU twin's (cpu_render.cpp) are accumulated by the same arithmetic.
-inline void welfordAdd(double* meanM2, double v, double n) {
-  const double d = v - meanM2[0];
-  meanM2[0] += d / n;
-  meanM2[1] += d * (v - meanM2[0]);
-}
+// One channel's (mean, m2) at meanM2 takes estimate v, the n-th: the device's estimates (gpu_render.cpp) and the
+// CPU twin's (cpu_render.cpp) are accumulated by the same arithmetic (common/welford.h).
+inline void addEstimate(double* meanM2, double v, double n) { welfordAdd(meanM2[0], meanM2[1], v, n); }
 
 // Chan et al.'s pairwise update, per pixel and channel, as spectrum/accumulator.h does for a spectrum's grid:
 // `into` becomes the state of its estimates followed by those of `b`. An empty `into` becomes `b` exactly, so a

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "common/chan_merge.h"
 #include "common/error.h"
+#include "common/welford.h"
 
 namespace stochspec {
 

@@ -5,19 +5,14 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/welford.h"
 
 namespace stochspec {
 
 void Welford::add(double re, double im) {
-  // Classic Welford: the update of m2 is a product of two same-signed terms, so it never goes negative
-  // (E[x²] − E[x]² would, at every zero-variance alias of a grid).
   count += 1;
-  const double dRe = re - meanRe;
-  meanRe += dRe / count;
-  m2Re += dRe * (re - meanRe);
-  const double dIm = im - meanIm;
-  meanIm += dIm / count;
-  m2Im += dIm * (im - meanIm);
+  welfordAdd(meanRe, m2Re, re, count);
+  welfordAdd(meanIm, m2Im, im, count);
 }
 
 SpectrumStats finalize(int k, int n, const std::vector<Welford>& states) {
