@@ -23,4 +23,15 @@ struct ChanStep {
   }
 };
 
+// A merge's trivial cases, for any state with `count` and `values`: `b` empty adds nothing, and an empty `into`
+// becomes `b` exactly (so a merge of one shard is that shard). False when both hold values.
+template <class State>
+bool mergedTrivially(State& into, const State& b) {
+  if (b.count == 0) return true;
+  if (into.count != 0) return false;
+  into.values = b.values;
+  into.count = b.count;
+  return true;
+}
+
 }  // namespace stochspec

@@ -14,12 +14,7 @@ Image PixelStats::image() const {
 void mergeInto(PixelStats& into, const PixelStats& b) {
   if (into.width != b.width || into.height != b.height || into.values.size() != b.values.size())
     throw Error(Exit::internal, "mergeInto: pixel states of different images");
-  if (b.count == 0) return;
-  if (into.count == 0) {
-    into.values = b.values;
-    into.count = b.count;
-    return;
-  }
+  if (mergedTrivially(into, b)) return;
   const ChanStep step(double(into.count), double(b.count));
   for (std::size_t i = 0; i < into.values.size(); i += 2)
     step(into.values[i], into.values[i + 1], b.values[i], b.values[i + 1]);  // (mean, M2) per channel

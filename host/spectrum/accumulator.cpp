@@ -10,12 +10,7 @@ namespace stochspec {
 void mergeInto(Accumulator& into, const Accumulator& b) {
   if (into.k != b.k || into.values.size() != b.values.size())
     throw Error(Exit::internal, "mergeInto: accumulators of different grids");
-  if (b.count == 0) return;
-  if (into.count == 0) {
-    into.values = b.values;
-    into.count = b.count;
-    return;
-  }
+  if (mergedTrivially(into, b)) return;
   const ChanStep step(double(into.count), double(b.count));
   for (std::size_t i = 0; i < into.values.size(); i += 4) {
     double* a = &into.values[i];
