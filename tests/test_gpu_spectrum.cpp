@@ -20,6 +20,7 @@
 #include "samplers/gpu_samplers.h"
 #include "spectrum/check.h"
 #include "spectrum/gpu_spectrum.h"
+#include "spectrum/nufft.h"
 #include "spectrum/reference.h"
 #include "vk/context.h"
 
@@ -454,6 +455,37 @@ TEST_F(Gpu, OuterProductSplitBeyond65535WorkgroupsGivesTheSameBits) {
   const SpectrumResult unsplit = computeSpectrum(*ctx_, run, o);
   expectWellFormed(split.stats, k, n, m);
   expectBitwiseEqual(split.stats, unsplit.stats);
+}
+
+// A grid whose state, spectra or NUFFT fine grids exceed the device's storage-buffer range (K = 4096 on lavapipe)
+// is computed in bands of frequency rows, and the NUFFT's fine grid in bands of rows and column segments
+// (VkFFT's multi-buffer layout). With a small storageLimit K = 64 takes every such path: the same bits as one band,
+// in every precision mode, direct and NUFFT.
+TEST_F(Gpu, BandsOfRowsAndSegmentedFineGridsGiveTheSameBits) {
+  const int n = 40, k = 64, m = 3;
+  const SamplerRun run = makeRun("random", n, 141);
+  for (const Precision precision : {Precision::exact32, Precision::exact32acc64, Precision::fp64})
+    for (const Method method : {Method::direct, Method::nufft}) {
+      SCOPED_TRACE(std::string(precisionName(precision)) + " " + methodName(method));
+      SpectrumOptions o;
+      o.k = k;
+      o.realizations = m;
+      o.precision = precision;
+      o.method = method;
+      o.tolerance = precision == Precision::fp64 ? 1e-12 : 1e-6;
+      const SpectrumResult whole = computeSpectrum(*ctx_, run, o);
+      o.storageLimit = 32 << 10;  // state 33 rows × 65 × 16 or 32 B: 2 or 3 bands; fine grid 128²: 4 or 8 bands
+      const SpectrumResult banded = computeSpectrum(*ctx_, run, o);
+      EXPECT_EQ(whole.bands, 1);
+      EXPECT_GT(banded.bands, 1);
+      if (method == Method::nufft) {
+        EXPECT_EQ(banded.batch, 1);
+        EXPECT_EQ(banded.nufftLayout.bandRows, precision == Precision::fp64 ? 16 : 32);
+        EXPECT_EQ(banded.nufftLayout.segments, precision == Precision::fp64 ? 4 : 2);
+      }
+      EXPECT_TRUE(whole.state.values == banded.state.values) << "the fp64 Welford state differs";
+      expectBitwiseEqual(whole.stats, banded.stats);
+    }
 }
 
 TEST_F(Gpu, MoreRealizationsThanOneBatchHolds) {

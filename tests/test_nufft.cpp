@@ -141,7 +141,7 @@ TEST_F(GpuTest, NufftSpreadingIsTheCpuTwinsBitForBit) {
   std::memcpy(points.mapped, xy.data(), xy.size() * sizeof(std::uint32_t));
   for (const bool fp64 : {false, true}) {
     const NufftPlan plan = makeNufftPlan(fp64 ? 1e-12 : 1e-6, 64, n, fp64);
-    NufftSpectrum nufft(*ctx_, plan, n, realizations, fp64);
+    NufftSpectrum nufft(*ctx_, plan, NufftLayout{plan.fine, 1}, n, realizations, fp64);
     const std::vector<std::int64_t> device = nufft.spreadGrids(points, realizations);
     const std::size_t cells = std::size_t(plan.fine) * plan.fine;
     for (std::size_t r = 0; r < realizations; ++r) {

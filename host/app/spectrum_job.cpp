@@ -57,7 +57,9 @@ nlohmann::json methodJson(const SpectrumOptions& options, const SpectrumResult& 
                   {"fine_grid", p.fine},
                   {"upsampling", double(p.fine) / p.k},
                   {"fixed_point_bits", p.scaleBits},
-                  {"fft", p.fp64 ? "VkFFT fp64" : "VkFFT fp32"}};
+                  {"fft", p.fp64 ? "VkFFT fp64" : "VkFFT fp32"},
+                  {"fine_grid_bands", p.fine / result.nufftLayout.bandRows},
+                  {"column_segments", result.nufftLayout.segments}};
   }
   return j;
 }
@@ -172,6 +174,7 @@ nlohmann::json writeSpectrumOutputs(const std::vector<vk::DeviceInfo>& devices, 
                             {{"k", options.k},
                              {"realizations", m},
                              {"batch", result.batch},
+                             {"frequency_bands", result.bands},
                              {"precision", precisionName(options.precision)},
                              {"method", methodJson(options, result)},
                              {"rings", ringBinningName(out.rings)}}},
@@ -277,7 +280,8 @@ nlohmann::json runSpectrumJob(const std::vector<vk::Context*>& devices, const Sp
   whole.pointsFirst = results.front().pointsFirst;
   whole.batch = results.front().batch;
   whole.method = results.front().method, whole.methodWhy = results.front().methodWhy;
-  whole.nufft = results.front().nufft;
+  whole.nufft = results.front().nufft, whole.nufftLayout = results.front().nufftLayout;
+  whole.bands = results.front().bands;
   nlohmann::json partsJson = nlohmann::json::array();
   std::vector<vk::DeviceInfo> infos;
   for (int p = 0; p < parts; ++p) {

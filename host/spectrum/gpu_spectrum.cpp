@@ -72,9 +72,11 @@ struct SpectrumAccumulator::Impl {
   std::function<void()> release;  // of the points' source (the sampler stage)
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   ModeShaders mode;
-  std::uint32_t k, n, half, rows, cols, width, elements, tiles, lanes, chunk, batch;
+  std::uint32_t k, n, half, rows, cols, width, lanes, chunk, batch;
+  std::uint32_t bandRows, bands;  // the grid's rows [b·bandRows, …) are computed as band b, each with its state
   Stage st;
-  Buffer points, tableX, tableY, spectrum, state, readback;
+  Buffer points, tableX, tableY, spectrum, readback;
+  std::vector<Buffer> states;
   Method method = Method::direct;
   std::string methodWhy;
   NufftPlan plan;
@@ -106,34 +108,46 @@ struct SpectrumAccumulator::Impl {
     // padded to whole packs of the outer product's loads; everything else is the mirror S(−ω) = conj S(ω).
     half = k / 2, rows = half + 1, cols = 2 * half + 1;
     width = (half + gpu::kOpAlign) / gpu::kOpAlign * gpu::kOpAlign;
-    elements = rows * cols;
-    tiles = ceilDiv(rows, gpu::kOpRows) * ceilDiv(half + 1, gpu::kOpCols);
     lanes = options.lanes > 0 ? std::uint32_t(options.lanes) : gpu::kOpLanes;
     chunk = std::min(n, gpu::kSampleChunk);
     static_assert(gpu::kSampleChunk % gpu::kOpBlock == 0 && gpu::kOpBlock % gpu::kOpUnroll == 0);
 
-    // Realizations per submission: every buffer must fit the device's storage-buffer range (capped at 64 MiB),
-    // and the tables its texel-buffer limit (16-byte texels; Vulkan guarantees only 65 536 of them).
-    const std::uint64_t limit = std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange, 1ull << 26);
+    // Realizations per submission: every buffer must fit the device's storage-buffer range (capped at 64 MiB for
+    // the direct path), and the tables its texel-buffer limit (16-byte texels; Vulkan guarantees only 65 536).
+    // The NUFFT's fine grids and the state may use the whole range (K = 2048 needs 67 MB of fp64 state).
+    const bool direct = method == Method::direct;
+    const std::uint64_t range =
+        std::min<std::uint64_t>(ctx.properties.limits.maxStorageBufferRange,
+                                options.storageLimit > 0 ? options.storageLimit : ~std::uint64_t(0));
+    const std::uint64_t limit = direct ? std::min<std::uint64_t>(range, 1ull << 26) : range;
     const std::uint64_t texelLimit = 16 * std::uint64_t(ctx.properties.limits.maxTexelBufferElements);
     const std::uint64_t tableBytes = std::uint64_t(wholeBlocks(chunk)) * width * mode.tableElement,
                         pointBytes = std::uint64_t(n) * 8;
-    const std::uint64_t spectrumBytes = std::uint64_t(elements) * mode.spectrumElement;
-    const std::uint64_t stateBytes = std::uint64_t(elements) * mode.stateElement;  // one per run
-    std::uint64_t fit = stateBytes > limit ? 0
-                                           : std::min(limit / std::max({tableBytes, pointBytes, spectrumBytes}),
-                                                      texelLimit / tableBytes);
+    // Bands of rows: one, unless the state or one realization's spectra would exceed the limit (K = 4096).
+    const std::uint64_t rowBytes = std::uint64_t(cols) * std::max(mode.stateElement, mode.spectrumElement);
+    const std::uint64_t maxRows = limit / rowBytes / gpu::kOpAlign * gpu::kOpAlign;
+    bands = maxRows == 0 ? 0 : ceilDiv(rows, std::uint32_t(std::min<std::uint64_t>(maxRows, rows)));
+    bandRows = bands == 0 ? 0 : (ceilDiv(rows, bands) + gpu::kOpAlign - 1) / gpu::kOpAlign * gpu::kOpAlign;
+    if (bands == 1) bandRows = rows;
+    if (bands > 0) bands = ceilDiv(rows, bandRows);
+    const std::uint64_t spectrumBytes = std::uint64_t(bandRows) * cols * mode.spectrumElement;
+    std::uint64_t fit = bands == 0 ? 0 : limit / std::max({tableBytes, pointBytes, spectrumBytes});
+    if (direct) fit = std::min(fit, texelLimit / tableBytes);
+    NufftLayout layout;
     if (method == Method::nufft) {
-      // The fine grids (int64 fixed point, the FFT's) and the state may use the device's whole storage-buffer
-      // range (K = 2048 needs 67 MB of fp64 state).
-      const std::uint64_t range = ctx.properties.limits.maxStorageBufferRange;
       const std::uint64_t fineBytes = NufftSpectrum::bytesPerRealization(plan);
-      fit = stateBytes > range ? 0 : std::min(range / std::max(pointBytes, spectrumBytes), range / fineBytes);
-      // On a CPU device (lavapipe) the FFT passes run fastest while a submission's grids stay in the caches:
-      // 20 realizations of a 1024² grid per submission took 1.6× the FFT time of 4 on the 2-core EPYC
-      // (docs/nufft.md). A GPU keeps the largest batch that fits.
-      if (ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU)
-        fit = std::min<std::uint64_t>(fit, std::max<std::uint64_t>(1, kCpuNufftBatchBytes / fineBytes));
+      if (fineBytes <= range) {
+        layout = {plan.fine, 1};
+        fit = std::min(fit, range / fineBytes);
+        // On a CPU device (lavapipe) the FFT passes run fastest while a submission's grids stay in the caches:
+        // 20 realizations of a 1024² grid per submission took 1.6× the FFT time of 4 on the 2-core EPYC
+        // (docs/nufft.md). A GPU keeps the largest batch that fits.
+        if (ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU)
+          fit = std::min<std::uint64_t>(fit, std::max<std::uint64_t>(1, kCpuNufftBatchBytes / fineBytes));
+      } else {
+        layout = NufftSpectrum::bandedLayout(plan, range);
+        fit = std::min<std::uint64_t>(fit, 1);
+      }
     }
     batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
     if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
@@ -142,7 +156,6 @@ struct SpectrumAccumulator::Impl {
                   "N = " + std::to_string(n) + ", K = " + std::to_string(k) +
                       " needs buffers larger than the device's storage- or texel-buffer limits for one realization");
 
-    const bool direct = method == Method::direct;
     st = {vk::createProgram(ctx, mode.phasors, 3, sizeof(gpu::PhasorPush), {gpu::kPhasorGroup}),
           vk::createProgram(ctx, mode.outerProduct,
                             {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER,
@@ -153,23 +166,25 @@ struct SpectrumAccumulator::Impl {
     // The NUFFT path has no tables (one pack each keeps the warm-up's bindings valid).
     tableX = vk::createBuffer(ctx, direct ? batch * tableBytes : 16 * gpu::kOpAlign, Memory::device);
     tableY = vk::createBuffer(ctx, direct ? batch * tableBytes : 16 * gpu::kOpAlign, Memory::device);
-    spectrum = vk::createBuffer(ctx, std::uint64_t(batch) * elements * mode.spectrumElement, Memory::device);
-    state = vk::createBuffer(ctx, stateBytes, Memory::device);
-    readback = vk::createBuffer(ctx, stateBytes, Memory::host);
-    timer = std::make_unique<vk::GpuTimer>(ctx, direct ? 4 + 2 * ceilDiv(n, chunk) : 8);
-    if (!direct) nufft = std::make_unique<NufftSpectrum>(ctx, plan, pointCount, int(batch), mode.spectrumElement == 16);
+    spectrum = vk::createBuffer(ctx, batch * spectrumBytes, Memory::device);
+    for (std::uint32_t b = 0; b < bands; ++b) states.push_back(vk::createBuffer(ctx, bandBytes(b), Memory::device));
+    readback = vk::createBuffer(ctx, bandBytes(0), Memory::host);
+    if (!direct)
+      nufft = std::make_unique<NufftSpectrum>(ctx, plan, layout, pointCount, int(batch), mode.spectrumElement == 16);
+    timer = std::make_unique<vk::GpuTimer>(
+        ctx, 4 + (direct ? bands * (1 + 2 * ceilDiv(n, chunk)) : nufft->marks() + 2 * bands));
     kept.n = pointCount;
     // The outer product reads the tables as texels (see shaders/spectrum/outer_product.comp).
     vk::createTexelView(ctx, tableX), vk::createTexelView(ctx, tableY);
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
-      vkCmdFillBuffer(cmd, state.buffer, 0, VK_WHOLE_SIZE, 0);
+      for (const Buffer& state : states) vkCmdFillBuffer(cmd, state.buffer, 0, VK_WHOLE_SIZE, 0);
       warmUp(cmd, points);
       gpu::PhasorPush phasorPush{};
       gpu::OuterProductPush opPush{};
       gpu::AccumulatePush accPush{};
       vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, 1);
       vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &opPush, 1);
-      vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &accPush, 1);
+      vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &states[0]}, &accPush, 1);
       if (nufft) nufft->warmUp(cmd, points, spectrum);
       vk::computeBarrier(cmd);
     });
@@ -181,8 +196,10 @@ struct SpectrumAccumulator::Impl {
   void destroy() {
     nufft.reset();
     timer.reset();
-    for (Buffer* b : {&spectrum, &state, &points, &tableX, &tableY, &readback})
+    for (Buffer* b : {&spectrum, &points, &tableX, &tableY, &readback})
       if (b->buffer) vk::destroyBuffer(ctx, *b);
+    for (Buffer& b : states) vk::destroyBuffer(ctx, b);
+    states.clear();
     for (vk::Program* p : {&st.phasors, &st.outerProduct, &st.accumulate})
       if (p->pipeline) vk::destroyProgram(ctx, *p);
     if (release) release();
@@ -198,28 +215,33 @@ struct SpectrumAccumulator::Impl {
       vk::computeBarrier(cmd);
       timer->mark(cmd, "sampler");
 
-      // One pass per sample chunk: phasor tables of the chunk, then its outer product added into S (fp32 or fp64
-      // by mode).
-      if (nufft) nufft->record(cmd, points, count, spectrum, *timer);
-      for (std::uint32_t sample0 = 0; sample0 < n && !nufft; sample0 += chunk) {
-        const std::uint32_t chunkPoints = std::min(chunk, n - sample0), samples = wholeBlocks(chunkPoints);
-        gpu::PhasorPush phasorPush{n, sample0, samples, chunkPoints, width, -int(k / 2), count};
-        const Groups phasorGroups = splitGroups(ceilDiv(count * samples * width / 2, gpu::kPhasorGroup));
-        vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, phasorGroups.x, phasorGroups.y, 1);
+      if (nufft) nufft->record(cmd, points, count, *timer);
+      for (std::uint32_t b = 0; b < bands; ++b) {
+        const std::uint32_t row0 = b * bandRows, bandElements = rowsOf(b) * cols;
+        if (nufft) nufft->recordDeconvolve(cmd, count, row0, rowsOf(b), spectrum, *timer);
+        // One pass per sample chunk: phasor tables of the chunk, then its outer product added into S (fp32 or
+        // fp64 by mode). A band recomputes the tables: O(N·K) against the outer product's O(N·K·rows).
+        for (std::uint32_t sample0 = 0; sample0 < n && !nufft; sample0 += chunk) {
+          const std::uint32_t chunkPoints = std::min(chunk, n - sample0), samples = wholeBlocks(chunkPoints);
+          gpu::PhasorPush phasorPush{n, sample0, samples, chunkPoints, width, -int(k / 2), count};
+          const Groups phasorGroups = splitGroups(ceilDiv(count * samples * width / 2, gpu::kPhasorGroup));
+          vk::dispatch(ctx, cmd, st.phasors, {&points, &tableX, &tableY}, &phasorPush, phasorGroups.x, phasorGroups.y,
+                       1);
+          vk::computeBarrier(cmd);
+          timer->mark(cmd, "phasors");
+          gpu::OuterProductPush push{samples, sample0 > 0 ? 1u : 0u, width, rowsOf(b), half + 1, count, n, row0};
+          const std::uint32_t tiles = ceilDiv(rowsOf(b), gpu::kOpRows) * ceilDiv(half + 1, gpu::kOpCols);
+          const Groups groups = splitGroups(ceilDiv(count * tiles, lanes));
+          vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &push, groups.x, groups.y, 1);
+          vk::computeBarrier(cmd);
+          timer->mark(cmd, "outer_product");
+        }
+        gpu::AccumulatePush push{std::uint32_t(done), bandElements, count};
+        const Groups groups = splitGroups(ceilDiv(bandElements, gpu::kAccumulateGroup));
+        vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &states[b]}, &push, groups.x, groups.y, 1);
         vk::computeBarrier(cmd);
-        timer->mark(cmd, "phasors");
-        gpu::OuterProductPush push{samples, sample0 > 0 ? 1u : 0u, width, rows, half + 1, count, n};
-        const Groups groups = splitGroups(ceilDiv(count * tiles, lanes));
-        vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &push, groups.x, groups.y, 1);
-        vk::computeBarrier(cmd);
-        timer->mark(cmd, "outer_product");
+        timer->mark(cmd, "accumulate");
       }
-
-      gpu::AccumulatePush push{std::uint32_t(done), elements, count};
-      const Groups groups = splitGroups(ceilDiv(elements, gpu::kAccumulateGroup));
-      vk::dispatch(ctx, cmd, st.accumulate, {&spectrum, &state}, &push, groups.x, groups.y, 1);
-      vk::computeBarrier(cmd);
-      timer->mark(cmd, "accumulate");
     });
     timer->collect();
     const auto* words = static_cast<const std::uint32_t*>(points.mapped);
@@ -230,40 +252,56 @@ struct SpectrumAccumulator::Impl {
     return int(count);
   }
 
-  // The Welford state (mean.re, mean.im, m2.re, m2.im) per element, fp32 or fp64 by mode; fp32 widens exactly.
-  Accumulator readState() {
+  std::uint32_t rowsOf(std::uint32_t band) const { return std::min(bandRows, rows - band * bandRows); }
+  std::uint64_t bandBytes(std::uint32_t band) const { return std::uint64_t(rowsOf(band)) * cols * mode.stateElement; }
+  // Values (4 per element) before band b's in the whole grid's state.
+  std::size_t bandOffset(std::uint32_t band) const { return 4 * std::size_t(band) * bandRows * cols; }
+
+  void copyState(std::uint32_t band, bool toDevice) {
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
-      VkBufferCopy copy{0, 0, state.size};
-      vkCmdCopyBuffer(cmd, state.buffer, readback.buffer, 1, &copy);
+      VkBufferCopy copy{0, 0, bandBytes(band)};
+      if (toDevice)
+        vkCmdCopyBuffer(cmd, readback.buffer, states[band].buffer, 1, &copy);
+      else
+        vkCmdCopyBuffer(cmd, states[band].buffer, readback.buffer, 1, &copy);
       vk::computeBarrier(cmd);
     });
-    Accumulator a{options.k, done, std::vector<double>(4 * std::size_t(elements))};
-    for (std::size_t i = 0; i < a.values.size(); ++i)
-      a.values[i] = mode.stateElement == 32 ? static_cast<const double*>(readback.mapped)[i]
-                                            : double(static_cast<const float*>(readback.mapped)[i]);
+  }
+
+  // The Welford state (mean.re, mean.im, m2.re, m2.im) per element, fp32 or fp64 by mode; fp32 widens exactly.
+  Accumulator readState() {
+    Accumulator a{options.k, done, std::vector<double>(4 * std::size_t(rows) * cols)};
+    for (std::uint32_t b = 0; b < bands; ++b) {
+      copyState(b, false);
+      double* out = a.values.data() + bandOffset(b);
+      for (std::size_t i = 0; i < 4 * std::size_t(rowsOf(b)) * cols; ++i)
+        out[i] = mode.stateElement == 32 ? static_cast<const double*>(readback.mapped)[i]
+                                         : double(static_cast<const float*>(readback.mapped)[i]);
+    }
     return a;
   }
 
   // Uploads a checkpoint's state: accumulation continues after its realizations.
   void restore(const Accumulator& r) {
-    if (r.k != options.k || r.values.size() != 4 * std::size_t(elements) || r.count > options.realizations)
+    if (r.k != options.k || r.values.size() != 4 * std::size_t(rows) * cols || r.count > options.realizations)
       throw Error(Exit::internal, "computeSpectrum: the checkpoint does not fit the run");
-    for (std::size_t i = 0; i < r.values.size(); ++i)
-      if (mode.stateElement == 32)
-        static_cast<double*>(readback.mapped)[i] = r.values[i];
-      else
-        static_cast<float*>(readback.mapped)[i] = float(r.values[i]);  // written from fp32: exact
-    vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
-      VkBufferCopy copy{0, 0, state.size};
-      vkCmdCopyBuffer(cmd, readback.buffer, state.buffer, 1, &copy);
-      vk::computeBarrier(cmd);
-    });
+    for (std::uint32_t b = 0; b < bands; ++b) {
+      const double* in = r.values.data() + bandOffset(b);
+      for (std::size_t i = 0; i < 4 * std::size_t(rowsOf(b)) * cols; ++i)
+        if (mode.stateElement == 32)
+          static_cast<double*>(readback.mapped)[i] = in[i];
+        else
+          static_cast<float*>(readback.mapped)[i] = float(in[i]);  // written from fp32: exact
+      copyState(b, true);
+    }
     done = resumed = int(r.count);
   }
 
   SpectrumResult result() {
     SpectrumResult result;
     result.batch = int(batch);
+    result.bands = int(bands);
+    if (nufft) result.nufftLayout = nufft->layout();
     result.method = method;
     result.methodWhy = methodWhy;
     if (method == Method::nufft) result.nufft = plan;

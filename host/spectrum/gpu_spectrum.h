@@ -39,7 +39,10 @@ struct SpectrumOptions {
   Method method = Method::direct;
   double tolerance = 1e-6;
   std::shared_ptr<const CostModel> costModel;  // automatic's model; null: builtinCostModel()
-  int lanes = 0;               // outer-product workgroup size; 0 = kOpLanes (results do not depend on it)
+  int lanes = 0;  // outer-product workgroup size; 0 = kOpLanes (results do not depend on it)
+  // Bytes per storage buffer; 0: the device's range. Grids whose buffers exceed it are computed in bands of rows
+  // (results do not depend on it; tests set less to exercise the bands).
+  std::uint64_t storageLimit = 0;
   bool keepAllPoints = false;  // keep every realization's points (for --dump-points); realization 0 is always kept
   std::function<void(int done, int total)> progress;
   // Resuming: the state after the first resume->count realizations (a checkpoint), uploaded before the rest.
@@ -63,6 +66,8 @@ struct SpectrumResult {
   int pointsFirst = 0;                  // which realization points starts at (after options.first; > 0 on resume)
   std::map<std::string, double> gpuMs;  // per stage, summed over batches (timestamps)
   int batch = 0;
+  int bands = 1;            // bands of frequency rows the grid was computed in (the storage-buffer range)
+  NufftLayout nufftLayout;  // its fine grid's bands and column segments, when method is nufft
   double wallMs = 0;
   Method method = Method::direct;  // what ran (automatic resolved)
   std::string methodWhy;           // why: asked for, or auto's cost model

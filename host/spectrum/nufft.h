@@ -33,6 +33,15 @@ struct NufftPlan {
   std::vector<double> correction;  // 1/(N·φ̂(ω)), ω = 0 … K/2 (both axes)
 };
 
+// How one batch's fine grids are laid out in storage buffers. A grid within the device's storage-buffer range is
+// one band of nf rows in one column segment. A larger one (K = 4096: an 8192² int64 grid is 512 MiB, lavapipe's
+// range is 128 MiB) is spread, converted and transformed along x band by band of `bandRows` rows through the same
+// buffers, and its columns lie in `segments` buffers of equal size; the batch is then one realization.
+struct NufftLayout {
+  int bandRows = 0;  // a divisor of nf; nf: no bands
+  int segments = 1;  // ≤ gpu::kNufftSegments
+};
+
 // Tolerances the modes are tested at (docs/nufft.md): fp32 down to 1e-6, fp64 down to 1e-12.
 inline constexpr double kNufftMinTolerance32 = 1e-6, kNufftMinTolerance64 = 1e-12;
 

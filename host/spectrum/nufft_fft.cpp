@@ -10,8 +10,8 @@ namespace stochspec {
 namespace {
 
 struct Plan {
-  VkBuffer buffer;
-  std::uint64_t bytes;
+  std::vector<VkBuffer> buffers;  // VkFFT keeps pointers to these two: they must not move after planning
+  std::vector<std::uint64_t> bytes;
   VkFFTApplication app{};
   bool planned = false;
 };
@@ -32,8 +32,9 @@ void plan(vk::Context& ctx, VkFence& fence, Plan& p, std::uint64_t sizeX, std::u
   config.queue = &ctx.queue;
   config.commandPool = &ctx.commandPool;
   config.fence = &fence;
-  config.buffer = &p.buffer;
-  config.bufferSize = &p.bytes;
+  config.bufferNum = p.buffers.size();
+  config.buffer = p.buffers.data();
+  config.bufferSize = p.bytes.data();
   const VkFFTResult result = initializeVkFFT(&p.app, config);
   if (result != VKFFT_SUCCESS)
     throw Error(Exit::noDevice, "VkFFT could not plan the " + std::string(r2c ? "row" : "column") + " pass of a " +
@@ -56,8 +57,7 @@ struct FineFft::Impl {
   vk::Context& ctx;
   VkFence fence = VK_NULL_HANDLE;
   Plan rows, columns;
-  Impl(vk::Context& c, VkBuffer r, std::uint64_t rb, VkBuffer cl, std::uint64_t cb)
-      : ctx(c), rows{r, rb}, columns{cl, cb} {}
+  explicit Impl(vk::Context& c) : ctx(c) {}
   ~Impl() {
     for (Plan* p : {&rows, &columns})
       if (p->planned) deleteVkFFT(&p->app);
@@ -65,16 +65,18 @@ struct FineFft::Impl {
   }
 };
 
-FineFft::FineFft(vk::Context& ctx, VkBuffer rows, std::uint64_t rowBytes, VkBuffer columns, std::uint64_t columnBytes,
-                 int fine, int halfK, int batch, bool fp64)
-    : impl_(std::make_unique<Impl>(ctx, rows, rowBytes, columns, columnBytes)) {
+FineFft::FineFft(vk::Context& ctx, VkBuffer rows, std::uint64_t rowBytes, const std::vector<VkBuffer>& columns,
+                 std::uint64_t columnSegmentBytes, int fine, int bandRows, int halfK, int batch, bool fp64)
+    : impl_(std::make_unique<Impl>(ctx)) {
   VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   vk::check(vkCreateFence(ctx.device, &fenceInfo, nullptr, &impl_->fence), "vkCreateFence");
-  const auto nf = std::uint64_t(fine);
+  impl_->rows.buffers = {rows}, impl_->rows.bytes = {rowBytes};
+  impl_->columns.buffers = columns, impl_->columns.bytes.assign(columns.size(), columnSegmentBytes);
   // Rows: real to complex along x (VkFFT's R2C is along its first axis), y omitted.
-  plan(ctx, impl_->fence, impl_->rows, nf, nf, true, 1, batch, fp64);
+  plan(ctx, impl_->fence, impl_->rows, std::uint64_t(fine), std::uint64_t(bandRows), true, 1, batch, fp64);
   // Columns: complex along y of the kept columns, x omitted.
-  plan(ctx, impl_->fence, impl_->columns, std::uint64_t(columnPitch(halfK)), nf, false, 0, batch, fp64);
+  plan(ctx, impl_->fence, impl_->columns, std::uint64_t(columnPitch(halfK)), std::uint64_t(fine), false, 0, batch,
+       fp64);
 }
 
 FineFft::~FineFft() = default;
@@ -82,8 +84,8 @@ FineFft::~FineFft() = default;
 void FineFft::recordRows(VkCommandBuffer cmd) { append(impl_->rows, cmd); }
 void FineFft::recordColumns(VkCommandBuffer cmd) { append(impl_->columns, cmd); }
 
-std::uint64_t FineFft::rowBytes(int fine, bool fp64) {
-  return std::uint64_t(fine) * std::uint64_t(fine + 2) * (fp64 ? 8 : 4);
+std::uint64_t FineFft::rowBytes(int fine, int rows, bool fp64) {
+  return std::uint64_t(rows) * std::uint64_t(fine + 2) * (fp64 ? 8 : 4);
 }
 
 int FineFft::columnPitch(int halfK) {

@@ -7,22 +7,25 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "vk/context.h"
 
 namespace stochspec {
 
 // Two passes, so that the second transforms only the columns the crop keeps:
-//   rows:    in place on `rows`, per realization nf rows of nf + 2 reals holding the real grid → nf rows of
-//            nf/2 + 1 complex values F(ωx ∈ [0, nf/2], y) (real to complex along x);
+//   rows:    in place on `rows`, per realization `bandRows` rows of nf + 2 reals holding the real grid → as
+//            many rows of nf/2 + 1 complex values F(ωx ∈ [0, nf/2], y) (real to complex along x); a grid over the
+//            storage-buffer range is transformed band by band (bandRows < nf), all bands through this buffer;
 //   columns: in place on `columns`, per realization nf rows of columnPitch(K/2) complex values (ωx ∈ [0, K/2],
 //            copied from `rows` by nufft_crop.comp, then zeros) → F(ωx, ωy), ωy ∈ [0, nf) (complex along y).
+//            The columns may lie in several storage buffers of equal size (VkFFT's multi-buffer sequence).
 // At nf = 2K that is about 3/8 of a whole complex 2D FFT's work.
 class FineFft {
  public:
   // Plans both passes (VkFFT compiles its shaders with glslang here). Throws Error(Exit::noDevice) on failure.
-  FineFft(vk::Context& ctx, VkBuffer rows, std::uint64_t rowBytes, VkBuffer columns, std::uint64_t columnBytes,
-          int fine, int halfK, int batch, bool fp64);
+  FineFft(vk::Context& ctx, VkBuffer rows, std::uint64_t rowBytes, const std::vector<VkBuffer>& columns,
+          std::uint64_t columnSegmentBytes, int fine, int bandRows, int halfK, int batch, bool fp64);
   ~FineFft();
   FineFft(const FineFft&) = delete;
   FineFft& operator=(const FineFft&) = delete;
@@ -34,8 +37,8 @@ class FineFft {
   // factor above 13 with Bluestein's algorithm even when the axis is omitted, and then binds a buffer it never
   // made (K/2 + 1 = 257 at K = 512).
   static int columnPitch(int halfK);
-  // Bytes per realization of the two buffers.
-  static std::uint64_t rowBytes(int fine, bool fp64);
+  // Bytes per realization of the two buffers (rows: of `rows` rows).
+  static std::uint64_t rowBytes(int fine, int rows, bool fp64);
   static std::uint64_t columnBytes(int fine, int halfK, bool fp64);
 
  private:

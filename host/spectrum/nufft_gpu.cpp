@@ -34,18 +34,22 @@ void dispatchRows(vk::Context& ctx, VkCommandBuffer cmd, const vk::Program& prog
 struct NufftSpectrum::Impl {
   vk::Context& ctx;
   NufftPlan plan;
-  std::uint32_t n, batch, nf, half, pitch;
-  std::uint64_t cells;  // nf² per realization
+  NufftLayout layout;
+  std::uint32_t n, batch, nf, half, pitch, bands, segmentRows;
   vk::Program spread, convert, crop, deconvolve;
-  vk::Buffer coef, correction, grid, rows, columns;
+  vk::Buffer coef, correction, grid, rows;
+  std::vector<vk::Buffer> columns;  // layout.segments storage segments
   std::unique_ptr<FineFft> fft;
 
-  Impl(vk::Context& c, const NufftPlan& p, int points, int b, bool spectrum64)
-      : ctx(c), plan(p), n(std::uint32_t(points)), batch(std::uint32_t(b)) {
+  Impl(vk::Context& c, const NufftPlan& p, const NufftLayout& l, int points, int b, bool spectrum64)
+      : ctx(c), plan(p), layout(l), n(std::uint32_t(points)), batch(std::uint32_t(b)) {
     ScopeExit undo([&] { destroy(); });
     nf = std::uint32_t(plan.fine), half = std::uint32_t(plan.k / 2),
     pitch = std::uint32_t(FineFft::columnPitch(plan.k / 2));
-    cells = std::uint64_t(nf) * nf;
+    bands = nf / std::uint32_t(layout.bandRows);
+    segmentRows = batch * nf / std::uint32_t(layout.segments);
+    if ((layout.segments > 1 || bands > 1) && batch != 1)
+      throw Error(Exit::internal, "NufftSpectrum: a banded fine grid holds one realization per batch");
     const std::uint64_t real = plan.fp64 ? 8 : 4;
     if (plan.fp64 && !ctx.info.float64)
       throw Error(Exit::noDevice, "device lacks shaderFloat64, needed by the fp64 NUFFT");
@@ -58,7 +62,7 @@ struct NufftSpectrum::Impl {
     crop = vk::createProgram(ctx, "nufft_crop_" + precision, 2, sizeof(gpu::NufftCropPush), {gpu::kNufftGroup});
     deconvolve =
         vk::createProgram(ctx, std::string("nufft_deconvolve_") + (plan.fp64 ? "fp64" : (spectrum64 ? "s64" : "s32")),
-                          3, sizeof(gpu::NufftDeconvolvePush), {gpu::kNufftGroup});
+                          gpu::kNufftSegments + 2, sizeof(gpu::NufftDeconvolvePush), {gpu::kNufftGroup});
     coef = vk::createBuffer(ctx, plan.coef.size() * real, vk::Memory::host);
     correction = vk::createBuffer(ctx, plan.correction.size() * real, vk::Memory::host);
     for (std::size_t i = 0; i < plan.coef.size(); ++i)
@@ -71,97 +75,158 @@ struct NufftSpectrum::Impl {
         static_cast<double*>(correction.mapped)[i] = plan.correction[i];
       else
         static_cast<float*>(correction.mapped)[i] = float(plan.correction[i]);
-    grid = vk::createBuffer(ctx, batch * cells * 8, vk::Memory::device);
-    rows = vk::createBuffer(ctx, batch * FineFft::rowBytes(plan.fine, plan.fp64), vk::Memory::device);
-    columns = vk::createBuffer(ctx, batch * FineFft::columnBytes(plan.fine, plan.k / 2, plan.fp64), vk::Memory::device);
+    const auto bandRows = std::uint64_t(layout.bandRows);
+    grid = vk::createBuffer(ctx, batch * bandRows * nf * 8, vk::Memory::device);
+    rows = vk::createBuffer(ctx, batch * FineFft::rowBytes(plan.fine, layout.bandRows, plan.fp64), vk::Memory::device);
+    const std::uint64_t segmentBytes =
+        batch * FineFft::columnBytes(plan.fine, plan.k / 2, plan.fp64) / std::uint64_t(layout.segments);
+    std::vector<VkBuffer> handles;
+    for (int i = 0; i < layout.segments; ++i) {
+      columns.push_back(vk::createBuffer(ctx, segmentBytes, vk::Memory::device));
+      handles.push_back(columns.back().buffer);
+    }
     vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) { vkCmdFillBuffer(cmd, grid.buffer, 0, VK_WHOLE_SIZE, 0); });
-    fft = std::make_unique<FineFft>(ctx, rows.buffer, rows.size, columns.buffer, columns.size, int(nf), int(half),
-                                    int(batch), plan.fp64);
+    fft = std::make_unique<FineFft>(ctx, rows.buffer, rows.size, handles, segmentBytes, int(nf), layout.bandRows,
+                                    int(half), int(batch), plan.fp64);
     undo.dismiss();
   }
   ~Impl() { destroy(); }
 
   void destroy() {
     fft.reset();
-    for (vk::Buffer* b : {&coef, &correction, &grid, &rows, &columns})
+    for (vk::Buffer* b : {&coef, &correction, &grid, &rows})
       if (b->buffer) vk::destroyBuffer(ctx, *b);
+    for (vk::Buffer& b : columns) vk::destroyBuffer(ctx, b);
+    columns.clear();
     for (vk::Program* p : {&spread, &convert, &crop, &deconvolve})
       if (p->pipeline) vk::destroyProgram(ctx, *p);
   }
 
-  void recordSpread(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count) {
-    gpu::NufftSpreadPush sp{n, nf, std::uint32_t(plan.width), std::uint32_t(plan.degree), count, plan.scaleBits};
+  void recordSpread(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count, std::uint32_t row0) {
+    gpu::NufftSpreadPush sp{n,
+                            nf,
+                            std::uint32_t(plan.width),
+                            std::uint32_t(plan.degree),
+                            count,
+                            plan.scaleBits,
+                            row0,
+                            std::uint32_t(layout.bandRows)};
     dispatchLinear(ctx, cmd, spread, {&points, &coef, &grid}, &sp, std::uint64_t(count) * n);
   }
 
-  void record(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count, const vk::Buffer& spectrum,
-              vk::GpuTimer* timer) {
-    recordSpread(cmd, points, count);
-    vk::computeBarrier(cmd);
-    if (timer) timer->mark(cmd, "spread");
-    gpu::NufftConvertPush cp{nf, plan.scaleBits};
-    dispatchRows(ctx, cmd, convert, {&grid, &rows}, &cp, nf, nf, count);
-    vk::computeBarrier(cmd);
-    if (timer) timer->mark(cmd, "convert");
-    // VkFFT transforms the whole batch; realizations past `count` hold the previous batch's (unused) values.
-    // The crop between its passes counts as the FFT's: it is what makes the second pass a quarter.
-    fft->recordRows(cmd);
-    vk::computeBarrier(cmd);
-    gpu::NufftCropPush crp{nf, half, pitch};
-    dispatchRows(ctx, cmd, crop, {&rows, &columns}, &crp, pitch, nf, count);
-    vk::computeBarrier(cmd);
+  // Segment i in the deconvolution's bindings, the first in place of absent ones.
+  const vk::Buffer* segment(std::size_t i) const { return &columns[i < columns.size() ? i : 0]; }
+
+  void record(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count, vk::GpuTimer& timer) {
+    const auto bandRows = std::uint32_t(layout.bandRows);
+    for (std::uint32_t band = 0; band < bands; ++band) {
+      const std::uint32_t row0 = band * bandRows;
+      recordSpread(cmd, points, count, row0);
+      vk::computeBarrier(cmd);
+      timer.mark(cmd, "spread");
+      gpu::NufftConvertPush cp{nf, plan.scaleBits};
+      dispatchRows(ctx, cmd, convert, {&grid, &rows}, &cp, nf, bandRows, count);
+      vk::computeBarrier(cmd);
+      timer.mark(cmd, "convert");
+      // VkFFT transforms the whole batch; realizations past `count` hold the previous batch's (unused) values.
+      // The crop between its passes counts as the FFT's: it is what makes the second pass a quarter.
+      fft->recordRows(cmd);
+      vk::computeBarrier(cmd);
+      // A band lies in one segment (bandRows divides segmentRows, or the batch is one segment).
+      const std::uint32_t seg = row0 / segmentRows;
+      gpu::NufftCropPush crp{nf, half, pitch, row0 - seg * segmentRows};
+      dispatchRows(ctx, cmd, crop, {&rows, &columns[seg]}, &crp, pitch, bandRows, count);
+      vk::computeBarrier(cmd);
+      timer.mark(cmd, "fft");
+    }
     fft->recordColumns(cmd);
     vk::computeBarrier(cmd);
-    if (timer) timer->mark(cmd, "fft");
-    gpu::NufftDeconvolvePush dp{nf, half, pitch};
-    dispatchRows(ctx, cmd, deconvolve, {&columns, &correction, &spectrum}, &dp, 2 * half + 1, half + 1, count);
+    timer.mark(cmd, "fft");
+  }
+
+  void recordDeconvolve(VkCommandBuffer cmd, std::uint32_t count, std::uint32_t row0, std::uint32_t outRows,
+                        const vk::Buffer& spectrum, vk::GpuTimer* timer) {
+    gpu::NufftDeconvolvePush dp{nf, half, pitch, row0, segmentRows};
+    dispatchRows(ctx, cmd, deconvolve, {segment(0), segment(1), segment(2), segment(3), &correction, &spectrum}, &dp,
+                 2 * half + 1, outRows, count);
     vk::computeBarrier(cmd);
     if (timer) timer->mark(cmd, "deconvolve");
   }
 };
 
-NufftSpectrum::NufftSpectrum(vk::Context& ctx, const NufftPlan& plan, int n, int batch, bool spectrum64)
-    : impl_(std::make_unique<Impl>(ctx, plan, n, batch, spectrum64)) {}
+NufftSpectrum::NufftSpectrum(vk::Context& ctx, const NufftPlan& plan, const NufftLayout& layout, int n, int batch,
+                             bool spectrum64)
+    : impl_(std::make_unique<Impl>(ctx, plan, layout, n, batch, spectrum64)) {}
 NufftSpectrum::~NufftSpectrum() = default;
 
 std::uint64_t NufftSpectrum::bytesPerRealization(const NufftPlan& plan) {
   const std::uint64_t fixedPoint = std::uint64_t(plan.fine) * std::uint64_t(plan.fine) * 8;
-  return std::max(
-      {fixedPoint, FineFft::rowBytes(plan.fine, plan.fp64), FineFft::columnBytes(plan.fine, plan.k / 2, plan.fp64)});
+  return std::max({fixedPoint, FineFft::rowBytes(plan.fine, plan.fine, plan.fp64),
+                   FineFft::columnBytes(plan.fine, plan.k / 2, plan.fp64)});
 }
 
-void NufftSpectrum::record(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count,
-                           const vk::Buffer& spectrum, vk::GpuTimer& timer) {
-  impl_->record(cmd, points, count, spectrum, &timer);
+NufftLayout NufftSpectrum::bandedLayout(const NufftPlan& plan, std::uint64_t range) {
+  NufftLayout layout{plan.fine, 1};
+  const std::uint64_t columnBytes = FineFft::columnBytes(plan.fine, plan.k / 2, plan.fp64);
+  // Powers of two divide nf = σK (K even) as far as they go; a band lies in one segment when it is no taller.
+  while (columnBytes / std::uint64_t(layout.segments) > range && layout.segments < int(gpu::kNufftSegments) &&
+         plan.fine % (2 * layout.segments) == 0)
+    layout.segments *= 2;
+  const auto bandFits = [&](int bandRows) {
+    return std::uint64_t(bandRows) * std::uint64_t(plan.fine) * 8 <= range &&
+           FineFft::rowBytes(plan.fine, bandRows, plan.fp64) <= range;
+  };
+  layout.bandRows = plan.fine / layout.segments;
+  while (!bandFits(layout.bandRows) && layout.bandRows % 2 == 0) layout.bandRows /= 2;
+  if (columnBytes / std::uint64_t(layout.segments) > range || !bandFits(layout.bandRows))
+    throw Error(Exit::usage, "K = " + std::to_string(plan.k) + ": the NUFFT's " + std::to_string(plan.fine) +
+                                 "² fine grid does not fit the device's storage buffers (" + std::to_string(range) +
+                                 " bytes each) in " + std::to_string(gpu::kNufftSegments) + " segments");
+  return layout;
 }
+
+void NufftSpectrum::record(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count, vk::GpuTimer& timer) {
+  impl_->record(cmd, points, count, timer);
+}
+
+void NufftSpectrum::recordDeconvolve(VkCommandBuffer cmd, std::uint32_t count, std::uint32_t row0, std::uint32_t rows,
+                                     const vk::Buffer& spectrum, vk::GpuTimer& timer) {
+  impl_->recordDeconvolve(cmd, count, row0, rows, spectrum, &timer);
+}
+
+const NufftLayout& NufftSpectrum::layout() const { return impl_->layout; }
+std::uint32_t NufftSpectrum::marks() const { return 3 * impl_->bands + 1; }
 
 void NufftSpectrum::warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const vk::Buffer& spectrum) {
+  Impl& s = *impl_;
   // Zero points spread nothing; the grid stays 0.
   gpu::NufftSpreadPush sp{};
-  vk::dispatch(impl_->ctx, cmd, impl_->spread, {&points, &impl_->coef, &impl_->grid}, &sp, 1);
+  vk::dispatch(s.ctx, cmd, s.spread, {&points, &s.coef, &s.grid}, &sp, 1);
   gpu::NufftConvertPush cp{};
-  vk::dispatch(impl_->ctx, cmd, impl_->convert, {&impl_->grid, &impl_->rows}, &cp, 1);
+  vk::dispatch(s.ctx, cmd, s.convert, {&s.grid, &s.rows}, &cp, 1);
   // llvmpipe compiles a pipeline at its first dispatch: VkFFT's take seconds, which are not the spectrum's time.
   vk::computeBarrier(cmd);
-  impl_->fft->recordRows(cmd);
+  s.fft->recordRows(cmd);
   vk::computeBarrier(cmd);
   gpu::NufftCropPush crp{};
-  vk::dispatch(impl_->ctx, cmd, impl_->crop, {&impl_->rows, &impl_->columns}, &crp, 1);
+  vk::dispatch(s.ctx, cmd, s.crop, {&s.rows, &s.columns[0]}, &crp, 1);
   vk::computeBarrier(cmd);
-  impl_->fft->recordColumns(cmd);
+  s.fft->recordColumns(cmd);
   vk::computeBarrier(cmd);
   gpu::NufftDeconvolvePush dp{};
-  vk::dispatch(impl_->ctx, cmd, impl_->deconvolve, {&impl_->columns, &impl_->correction, &spectrum}, &dp, 1);
+  vk::dispatch(s.ctx, cmd, s.deconvolve,
+               {s.segment(0), s.segment(1), s.segment(2), s.segment(3), &s.correction, &spectrum}, &dp, 1);
   vk::computeBarrier(cmd);
 }
 
 std::vector<std::int64_t> NufftSpectrum::spreadGrids(const vk::Buffer& points, std::uint32_t count) {
   Impl& s = *impl_;
-  const VkDeviceSize bytes = count * s.cells * sizeof(std::int64_t);
+  if (s.bands != 1) throw Error(Exit::internal, "NufftSpectrum::spreadGrids: the grid is banded");
+  const VkDeviceSize bytes = count * std::uint64_t(s.nf) * s.nf * sizeof(std::int64_t);
   vk::Buffer host = vk::createBuffer(s.ctx, bytes, vk::Memory::host);
   ScopeExit release([&] { vk::destroyBuffer(s.ctx, host); });
   vk::submitAndWait(s.ctx, [&](VkCommandBuffer cmd) {
-    s.recordSpread(cmd, points, count);
+    s.recordSpread(cmd, points, count, 0);
     vk::computeBarrier(cmd);
     const VkBufferCopy region{0, 0, bytes};
     vkCmdCopyBuffer(cmd, s.grid.buffer, host.buffer, 1, &region);
@@ -170,7 +235,7 @@ std::vector<std::int64_t> NufftSpectrum::spreadGrids(const vk::Buffer& points, s
     vk::computeBarrier(cmd);
   });
   const auto* cells = static_cast<const std::int64_t*>(host.mapped);
-  return {cells, cells + count * s.cells};
+  return {cells, cells + count * std::uint64_t(s.nf) * s.nf};
 }
 
 }  // namespace stochspec

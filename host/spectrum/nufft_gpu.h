@@ -17,22 +17,31 @@ namespace stochspec {
 class NufftSpectrum {
  public:
   // spectrum64: the per-realization spectra are fp64 (the accurate statistics modes).
-  NufftSpectrum(vk::Context& ctx, const NufftPlan& plan, int n, int batch, bool spectrum64);
+  NufftSpectrum(vk::Context& ctx, const NufftPlan& plan, const NufftLayout& layout, int n, int batch, bool spectrum64);
   ~NufftSpectrum();
   NufftSpectrum(const NufftSpectrum&) = delete;
   NufftSpectrum& operator=(const NufftSpectrum&) = delete;
 
-  // Bytes of the largest device buffer one realization needs (one of the fine grids: fixed point or the FFT's).
+  // Bytes of the largest device buffer one realization needs without bands (a fine grid: fixed point or the FFT's).
   static std::uint64_t bytesPerRealization(const NufftPlan& plan);
+  // The fewest bands and segments whose buffers each fit `range` bytes for one realization; throws
+  // Error(Exit::usage) if none does.
+  static NufftLayout bandedLayout(const NufftPlan& plan, std::uint64_t range);
 
-  // Records the spectra of `count` ≤ batch realizations (points: count·n fixed-point pairs) into `spectrum`,
-  // marking the stages spread, convert, fft, deconvolve.
-  void record(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count, const vk::Buffer& spectrum,
-              vk::GpuTimer& timer);
+  // Records the spreading and the FFT of `count` ≤ batch realizations (points: count·n fixed-point pairs), marking
+  // the stages spread, convert, fft.
+  void record(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count, vk::GpuTimer& timer);
+  // Then the spectra of rows [row0, row0 + rows) of the K/2 + 1 (a band of the grid, as the direct path's) into
+  // `spectrum`, marking the stage deconvolve.
+  void recordDeconvolve(VkCommandBuffer cmd, std::uint32_t count, std::uint32_t row0, std::uint32_t rows,
+                        const vk::Buffer& spectrum, vk::GpuTimer& timer);
+  const NufftLayout& layout() const;
+  // Timer marks one record() writes (recordDeconvolve: one).
+  std::uint32_t marks() const;
   // One dispatch of each of our programs (JIT before the timed batches).
   void warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const vk::Buffer& spectrum);
   // Only the spreading of `count` ≤ batch realizations: their fixed-point fine grids, count·nf² cells, read back
-  // (for the tests against the CPU twin, spreadCpu).
+  // (for the tests against the CPU twin, spreadCpu). Without bands only.
   std::vector<std::int64_t> spreadGrids(const vk::Buffer& points, std::uint32_t count);
 
  private:

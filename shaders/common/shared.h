@@ -116,17 +116,19 @@ struct PhasorPush {
   uint realizations;
 };
 
-// S for ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2] for every realization of the batch (outer_product.comp), from tables
-// of ω ∈ [−K/2, 0]: S[r][row][c] with ωy = row − K/2, ωx = c − K/2 (2·cols − 1 columns). Chunk 0 stores, later
-// chunks add.
+// S for one band of rows ωy ∈ [−K/2 + row0, −K/2 + row0 + rows) × ωx ∈ [−K/2, K/2] for every realization of
+// the batch (outer_product.comp), from tables of ω ∈ [−K/2, 0]: S[r][row][c] with ωy = row0 + row − K/2,
+// ωx = c − K/2 (2·cols − 1 columns). Chunk 0 stores, later chunks add. A grid whose state or spectra exceed the
+// device's storage-buffer range is computed band by band (host/spectrum/gpu_spectrum.cpp); else one band.
 struct OuterProductPush {
   uint samples;     // table rows per realization, a multiple of kOpBlock
   uint accumulate;  // 0: S = chunk sum / N; 1: S += chunk sum / N
   uint width;       // phasor table row width (≥ cols, a multiple of kOpAlign)
-  uint rows;        // ωy ∈ [−K/2, 0]: K/2 + 1
+  uint rows;        // rows of the band (all: K/2 + 1)
   uint cols;        // ωx ∈ [−K/2, 0]: K/2 + 1
   uint realizations;
-  uint n;  // points per realization: S is normalized by 1/N
+  uint n;     // points per realization: S is normalized by 1/N
+  uint row0;  // the band's first row, a multiple of kOpAlign
 };
 
 // Welford update of the per-frequency state with `realizations` new spectra, in order.
@@ -145,6 +147,8 @@ SS_CONST uint kNufftMaxDegree = 24u;  // degree of the kernel's piecewise polyno
 
 // Kernel piece j (cell i1 + j, j < width) at offset s ∈ [0, 1) of the point from cell i1 = ceil(t − w/2):
 // Σₘ coef[j·(degree + 1) + m]·(2s − 1)^m, Horner from m = degree.
+// A fine grid over the storage-buffer range is spread band by band: only the cells of rows [row0, row0 + rows),
+// stored from row 0 of the band's grid.
 struct NufftSpreadPush {
   uint n;     // points per realization (stride of the points buffer)
   uint fine;  // nf
@@ -152,10 +156,13 @@ struct NufftSpreadPush {
   uint degree;
   uint realizations;
   int scaleBits;
+  uint row0;  // the band's first fine-grid row
+  uint rows;  // rows of the band (all: nf)
 };
 
 // Convert, crop and deconvolve run one row per workgroup row: workgroup (x, y, z) covers kNufftGroup elements from
-// x·kNufftGroup of row y of realization z, so no lane divides by a run-time size (llvmpipe divides lane by lane).
+// x·kNufftGroup of row y (of the band: gl_NumWorkGroups.y rows) of realization z, so no lane divides by a
+// run-time size (llvmpipe divides lane by lane).
 // Fixed-point grid → the real fine grid the FFT's first pass (real to complex along x) reads, rows padded to
 // nf + 2 reals for its nf/2 + 1 complex outputs; zeroes the fixed-point grid for the next batch.
 struct NufftConvertPush {
@@ -165,21 +172,27 @@ struct NufftConvertPush {
 
 // The FFT's rows (nf/2 + 1 complex each, ωx ∈ [0, nf/2]) → the columns ωx ∈ [0, K/2] the deconvolution needs,
 // `pitch` ≥ K/2 + 1 per row (zeros after ωx = K/2): the FFT's second pass (along y) transforms only those
-// (host/spectrum/nufft_fft.cpp).
+// (host/spectrum/nufft_fft.cpp). Row y of realization z of a band lands in row z·nf + row0 + y of the columns'
+// storage segment.
 struct NufftCropPush {
   uint fine;  // nf
   uint halfK;
   uint pitch;
+  uint row0;
 };
 
 // S[r][row][c] = F[r][ωy mod nf][ωx] · corr[|ωx|] · corr[|ωy|] for ωy = row − K/2 ∈ [−K/2, 0],
 // ωx = c − K/2 ∈ [−K/2, K/2], from the cropped columns ωx ∈ [0, K/2] (F of a real grid: F(−ωx, ωy) is
 // conj F(ωx, −ωy)); corr[0 … K/2] = 1/(N·φ̂(ω)) for x, corr[K/2 + 1 …] = 1/φ̂(ω) for y, from the host (fp64, or
-// rounded to fp32).
+// rounded to fp32). Output rows from row0 (a band of the grid, as OuterProductPush); the columns lie in up to
+// kNufftSegments storage buffers of `segmentRows` rows each (VkFFT's multi-buffer layout).
+SS_CONST uint kNufftSegments = 4u;
 struct NufftDeconvolvePush {
   uint fine;
   uint halfK;  // K/2
   uint pitch;  // complex values per row of the columns (NufftCropPush)
+  uint row0;
+  uint segmentRows;
 };
 
 // bench/fma_peak.comp: flops per invocation = 64 · iterations.
@@ -221,12 +234,12 @@ struct MeasurePush {
   static_assert(sizeof(type) <= 128, #type ": larger than the guaranteed push-constant range")
 SS_ASSERT_PUSH(SamplerPush, 10, flags);
 SS_ASSERT_PUSH(PhasorPush, 7, realizations);
-SS_ASSERT_PUSH(OuterProductPush, 7, n);
+SS_ASSERT_PUSH(OuterProductPush, 8, row0);
 SS_ASSERT_PUSH(AccumulatePush, 3, realizations);
-SS_ASSERT_PUSH(NufftSpreadPush, 6, scaleBits);
+SS_ASSERT_PUSH(NufftSpreadPush, 8, rows);
 SS_ASSERT_PUSH(NufftConvertPush, 2, scaleBits);
-SS_ASSERT_PUSH(NufftCropPush, 3, pitch);
-SS_ASSERT_PUSH(NufftDeconvolvePush, 3, pitch);
+SS_ASSERT_PUSH(NufftCropPush, 4, row0);
+SS_ASSERT_PUSH(NufftDeconvolvePush, 5, segmentRows);
 SS_ASSERT_PUSH(PeakPush, 1, iterations);
 SS_ASSERT_PUSH(MeasurePush, 6, bins);
 }  // namespace stochspec::gpu

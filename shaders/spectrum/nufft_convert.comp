@@ -22,7 +22,7 @@ layout(std430, binding = 1) writeonly buffer Fine { real fine[]; };
 void main() {
   uint x = gl_WorkGroupID.x * kGroup + gl_LocalInvocationID.x;
   if (x >= p.fine) return;
-  uint row = gl_WorkGroupID.z * p.fine + gl_WorkGroupID.y, e = row * p.fine + x;
+  uint row = gl_WorkGroupID.z * gl_NumWorkGroups.y + gl_WorkGroupID.y, e = row * p.fine + x;  // of the band
   // int64 → fp64 rounds once (cells hold below 2⁶³); the power-of-two scale is exact.
   fine[row * (p.fine + 2u) + x] = real(ldexp(double(grid[e]), -p.scaleBits));
   grid[e] = 0L;

@@ -21,6 +21,7 @@ layout(std430, binding = 1) writeonly buffer Columns { real2 columns[]; };
 void main() {
   uint c = gl_WorkGroupID.x * kGroup + gl_LocalInvocationID.x;
   if (c >= p.pitch) return;
-  uint row = gl_WorkGroupID.z * p.fine + gl_WorkGroupID.y;
-  columns[row * p.pitch + c] = c <= p.halfK ? rows[row * (p.fine / 2u + 1u) + c] : real2(0);
+  uint row = gl_WorkGroupID.z * gl_NumWorkGroups.y + gl_WorkGroupID.y;  // of the band
+  uint column = gl_WorkGroupID.z * p.fine + p.row0 + gl_WorkGroupID.y;
+  columns[column * p.pitch + c] = c <= p.halfK ? rows[row * (p.fine / 2u + 1u) + c] : real2(0);
 }

@@ -52,10 +52,16 @@ void main() {
   uint r = e / p.n;
   uvec2 u = points[e];
   real kx[kNufftMaxWidth], ky[kNufftMaxWidth];
-  uint x1 = kernelValues(u.x, kx), y1 = kernelValues(u.y, ky);
-  uint base = r * p.fine * p.fine;  // the grid buffer stays below 2³² cells (the host checks)
+  uint y1 = kernelValues(u.y, ky);
+  // Rows of the point's support relative to the band (mod nf): the band's are [0, rows).
+  uint first = (y1 + p.fine - p.row0) % p.fine;
+  if (first >= p.rows && first + p.width <= p.fine) return;  // none in the band
+  uint x1 = kernelValues(u.x, kx);
+  uint base = r * p.rows * p.fine;  // the grid buffer stays below 2³² cells (the host checks)
   for (uint jy = 0u; jy < p.width; ++jy) {
-    uint row = base + ((y1 + jy) % p.fine) * p.fine;
+    uint bandRow = (first + jy) % p.fine;
+    if (bandRow >= p.rows) continue;
+    uint row = base + bandRow * p.fine;
     for (uint jx = 0u; jx < p.width; ++jx) {
       precise real v = ky[jy] * kx[jx];
       int64_t q = roundToFixed(ldexp(v, p.scaleBits));

@@ -6,8 +6,8 @@
 //   S(ω, ωy) = Σ X·Y = P + iQ   and   S(−ω, ωy) = Σ conj(X)·Y = P − iQ,   P = Σ a·Y, Q = Σ b·Y.
 // Two real × complex multiply–adds (8 flops) give two frequencies where a complex one (8 flops) gives one, and
 // the tables are half as long.
-// Each lane owns a tile of kOpRows rows (ωy) × kOpCols columns (ωx ≤ 0); tiles of all realizations of the
-// batch are numbered consecutively, so only the workgroups past the last tile idle.
+// Each lane owns a tile of kOpRows rows (ωy) × kOpCols columns (ωx ≤ 0) of the band; tiles of all realizations
+// of the batch are numbered consecutively, so only the workgroups past the last tile idle.
 //
 // The tables are read as storage texel buffers (rgba32ui: 2 fp32 or 1 fp64 phasor per texel), in packs of 32
 // bytes (2 texels: 4 fp32 or 2 fp64 phasors). lavapipe (Mesa 22.3) turns every storage-buffer load inside a loop
@@ -65,7 +65,7 @@ void main() {
       [[unroll]] for (uint u = 0u; u < kOpUnroll; ++u) {
         uint base = (r * p.samples + j + u) * packs;
         table2 y[kOpRows], x[kOpCols];
-        loadPhasors(y, kOpRows, yTable, base, row0 / kTablePack);
+        loadPhasors(y, kOpRows, yTable, base, (p.row0 + row0) / kTablePack);
         loadPhasors(x, kOpCols, xTable, base, col0 / kTablePack);
         for (uint s = 0u; s < kOpRows; ++s)
           for (uint t = 0u; t < kOpCols; ++t) {
