@@ -131,9 +131,10 @@ TEST_F(Cli, BadCommandLinesAreUsageErrors) {
   expectFailure("", 2);                      // no verb
   expectFailure("frobnicate", 2);
   EXPECT_FALSE(fs::exists(out_));
-  // Checked against the device's limits once it is open (the output folder exists by then, empty): at K = 4000
-  // the Welford state alone (2001 × 4001 × 16 bytes) exceeds the 64 MiB storage range.
-  expectFailure("spectrum -s random -n 4 -m 1 -r 4000 --precision exact32" + out, 2, "limits");
+  // Checked against the device's limits once it is open (the output folder exists by then, empty): the direct
+  // sum holds one realization's points in one buffer, and 9·10⁶ points (72 MB) exceed its 64 MiB. (Large grids
+  // are computed in bands of rows instead, docs/nufft.md.)
+  expectFailure("spectrum -s random -n 9000000 -m 1 -r 8 --method direct" + out, 2, "limits");
 }
 
 TEST_F(Cli, UnwritableOutputFolderIsAnOutputError) {

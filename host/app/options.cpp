@@ -1,6 +1,7 @@
 #include "app/options.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -57,12 +58,11 @@ std::vector<CLI::Option*> addMethodOptions(CLI::App* cmd, const std::shared_ptr<
   CLI::Option* method =
       cmd->add_option("--method", options->method,
                       "Spectrum algorithm: direct (exact sum), nufft (type-1 NUFFT within --tolerance), auto (the "
-                      "cheaper on this device's cost model)")
+                      "cheaper of the two that meets --tolerance, by the cost model)")
           ->capture_default_str();
-  CLI::Option* tolerance =
-      cmd->add_option("--tolerance", options->tolerance,
-                      "NUFFT accuracy eps: |S - S_direct| <= 10 eps (fp32 down to 1e-6, fp64 down to 1e-12)")
-          ->capture_default_str();
+  CLI::Option* tolerance = cmd->add_option("--tolerance", options->tolerance,
+                                           "NUFFT accuracy eps: |S - S_direct| <= 10 eps (fp32 down to 1e-6, fp64 "
+                                           "down to 1e-12; default: that finest one)");
   CLI::Option* costModel =
       cmd->add_option("--cost-model", options->costModel,
                       "bench.json of this device (stochspec bench) whose fitted constants --method auto uses "
@@ -73,14 +73,18 @@ std::vector<CLI::Option*> addMethodOptions(CLI::App* cmd, const std::shared_ptr<
 
 void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum) {
   spectrum.method = parseMethod(options.method);
-  spectrum.tolerance = options.tolerance;
+  const bool fp64 = spectrum.precision == Precision::fp64;
+  spectrum.tolerance =
+      std::isnan(options.tolerance) ? (fp64 ? kNufftMinTolerance64 : kNufftMinTolerance32) : options.tolerance;
   if (!options.costModel.empty())
     spectrum.costModel = std::make_shared<const CostModel>(readCostModel(options.costModel));
   if (spectrum.method == Method::direct) return;
-  if (spectrum.precision == Precision::naive32)
-    throw Error(Exit::usage,
-                "--method " + options.method + " has no naive32 variant (use exact32, exact32-acc64 or fp64)");
-  makeNufftPlan(options.tolerance, 2, 1, spectrum.precision == Precision::fp64);  // validates ε only
+  if (spectrum.precision == Precision::naive32) {
+    if (spectrum.method == Method::nufft)
+      throw Error(Exit::usage, "--method nufft has no naive32 variant (use exact32, exact32-acc64 or fp64)");
+    return;  // auto: the direct sum (chooseMethod)
+  }
+  makeNufftPlan(spectrum.tolerance, 2, 1, fp64);  // validates ε only
 }
 
 }  // namespace stochspec

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -37,16 +38,17 @@ CLI::Option* addPlotScriptOption(CLI::App* cmd, const std::shared_ptr<std::strin
 
 // --method direct|nufft|auto and --tolerance ε (docs/nufft.md), for every verb that computes spectra.
 struct MethodOptions {
-  std::string method = "direct";
-  double tolerance = 1e-6;
+  std::string method = "auto";
+  double tolerance = std::numeric_limits<double>::quiet_NaN();  // not given: the precision's finest (below)
   std::string costModel;  // --cost-model FILE: auto's constants from a bench.json; empty: the built-in ones
 };
 // Returns the options (--method, --tolerance, --cost-model), so that a verb can refuse them for inputs that compute no
 // spectrum.
 std::vector<CLI::Option*> addMethodOptions(CLI::App* cmd, const std::shared_ptr<MethodOptions>& options);
-// Copies them into `spectrum`; throws Error(Exit::usage) for an unknown method, or, where the NUFFT may run, a
-// tolerance its precision does not reach or a naive32 mode (set spectrum.precision first), and reads the cost
-// model (Error(Exit::input) for a file it cannot use).
+// Copies them into `spectrum` (set spectrum.precision first): a tolerance not given is the finest the precision's
+// NUFFT reaches, 1e-6 in fp32 and 1e-12 in fp64, so that auto (the default) keeps each mode's accuracy class.
+// Throws Error(Exit::usage) for an unknown method, a tolerance the precision does not reach, or nufft with
+// naive32 (auto then takes the direct sum); reads the cost model (Error(Exit::input) for a file it cannot use).
 void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum);
 
 }  // namespace stochspec

@@ -358,6 +358,8 @@ Precision parsePrecision(const std::string& name) {
 }
 
 MethodChoice chooseMethod(const SpectrumOptions& options, int n) {
+  if (options.method == Method::automatic && options.precision == Precision::naive32)
+    return {Method::direct, "auto: the direct sum, naive32 has no NUFFT variant"};
   return chooseMethod(options.method, n, options.k, options.tolerance, precisionName(options.precision),
                       options.costModel ? *options.costModel : builtinCostModel());
 }
