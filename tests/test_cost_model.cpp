@@ -17,22 +17,53 @@ TEST(CostModel, CrossoverIsWhereTheNufftBecomesCheaper) {
   const CostModel& m = builtinCostModel();
   for (const char* mode : {"exact32", "fp64"})
     for (int k : {64, 512, 2048})
-      for (double eps : {1e-2, 1e-6, 1e-12}) {
-        const int w = nufftWidth(eps);
-        const long long n = crossoverN(m, mode, mode == std::string("fp64"), k, w);
-        if (n == 0) {  // never: the direct sum's per-point cost is the smaller
-          EXPECT_LE(directCostMs(m, mode, 1 << 20, k), nufftCostMs(m, mode == std::string("fp64"), 1 << 20, k, w));
-          continue;
+      for (double eps : {1e-2, 1e-4, 1e-6, 1e-12})
+        for (const Upsampling sigma : {Upsampling::two, Upsampling::fiveFourths}) {
+          const bool fp64 = mode == std::string("fp64");
+          if (!upsamplingReaches(sigma, eps, fp64)) continue;
+          const int w = nufftWidth(eps, sigma), nf = nufftFineGrid(k, w, sigma);
+          const long long n = crossoverN(m, mode, fp64, k, nf, w);
+          if (n == 0) {  // never: the direct sum's per-point cost is the smaller
+            EXPECT_LE(directCostMs(m, mode, 1 << 20, k), nufftCostMs(m, fp64, 1 << 20, nf, w));
+            continue;
+          }
+          EXPECT_LT(nufftCostMs(m, fp64, int(n), nf, w), directCostMs(m, mode, int(n), k)) << mode << k << eps;
+          EXPECT_GE(nufftCostMs(m, fp64, int(n - 1), nf, w), directCostMs(m, mode, int(n - 1), k)) << mode << k << eps;
+          EXPECT_EQ(chooseMethod(Method::automatic, int(n), k, eps, mode, m, sigma).method, Method::nufft);
+          EXPECT_EQ(chooseMethod(Method::automatic, int(n - 1), k, eps, mode, m, sigma).method, Method::direct);
         }
-        const bool fp64 = mode == std::string("fp64");
-        EXPECT_LT(nufftCostMs(m, fp64, int(n), k, w), directCostMs(m, mode, int(n), k)) << mode << k << eps;
-        EXPECT_GE(nufftCostMs(m, fp64, int(n - 1), k, w), directCostMs(m, mode, int(n - 1), k)) << mode << k << eps;
-        EXPECT_EQ(chooseMethod(Method::automatic, int(n), k, eps, mode, m).method, Method::nufft);
-        EXPECT_EQ(chooseMethod(Method::automatic, int(n - 1), k, eps, mode, m).method, Method::direct);
-      }
 }
 
-// Rows as runBench writes them, timed by a known model: the fit must give it back.
+// auto σ: the cheaper of the two by the model, at every N, the choice and both estimates in `why`; a σ asked for
+// is kept (and refused where it does not reach ε).
+TEST(CostModel, UpsamplingIsTheCheaperByTheModel) {
+  const CostModel& m = builtinCostModel();
+  for (int k : {64, 512})
+    for (int n : {1, 1024, 4096, 65536, 1 << 20}) {
+      const int w2 = nufftWidth(1e-4, Upsampling::two), w125 = nufftWidth(1e-4, Upsampling::fiveFourths);
+      const double two = nufftCostMs(m, false, n, nufftFineGrid(k, w2, Upsampling::two), w2),
+                   fiveFourths = nufftCostMs(m, false, n, nufftFineGrid(k, w125, Upsampling::fiveFourths), w125);
+      const UpsamplingChoice c = chooseUpsampling(Upsampling::automatic, 1e-4, k, n, false, m);
+      EXPECT_EQ(c.upsampling, fiveFourths < two ? Upsampling::fiveFourths : Upsampling::two) << k << " " << n;
+      EXPECT_NE(c.why.find("sigma = 2 (nf = " + std::to_string(2 * k)), std::string::npos) << c.why;
+      EXPECT_NE(c.why.find("sigma = 1.25 (nf = "), std::string::npos) << c.why;
+    }
+  // The built-in model: at K = 512, σ = 1.25 at W2 and W3 (the FFT dominates), σ = 2 at N = 10⁶ (the spreading).
+  EXPECT_EQ(chooseUpsampling(Upsampling::automatic, 1e-4, 512, 1024, false, m).upsampling, Upsampling::fiveFourths);
+  EXPECT_EQ(chooseUpsampling(Upsampling::automatic, 1e-4, 512, 4096, false, m).upsampling, Upsampling::fiveFourths);
+  EXPECT_EQ(chooseUpsampling(Upsampling::automatic, 1e-4, 512, 1000000, false, m).upsampling, Upsampling::two);
+  // ε = 1e-6 in fp32: σ = 1.25 does not reach it, so auto keeps 2 and says why.
+  const UpsamplingChoice fp32 = chooseUpsampling(Upsampling::automatic, 1e-6, 512, 1024, false, m);
+  EXPECT_EQ(fp32.upsampling, Upsampling::two);
+  EXPECT_NE(fp32.why.find("sigma = 1.25 does not reach eps"), std::string::npos) << fp32.why;
+  EXPECT_EQ(chooseUpsampling(Upsampling::two, 1e-4, 512, 1024, false, m).upsampling, Upsampling::two);
+  EXPECT_THROW(chooseUpsampling(Upsampling::fiveFourths, 1e-6, 512, 1024, false, m), Error);
+  // --method nufft's why names σ too.
+  EXPECT_NE(chooseMethod(Method::nufft, 1024, 512, 1e-4, "exact32", m).why.find("sigma = 1.25"), std::string::npos);
+}
+
+// Rows as runBench writes them, at both σ, timed by a known model: the fit must give it back (its constants are per
+// nf² and N·w², so rows of either fine grid measure the same ones).
 TEST(CostModel, BenchFitRecoversTheConstantsThatTimedItsRows) {
   CostModel truth = builtinCostModel();
   truth.directNs["exact32"] = 3.5;
@@ -49,10 +80,19 @@ TEST(CostModel, BenchFitRecoversTheConstantsThatTimedItsRows) {
                     {"k", k},
                     {"realizations", m},
                     {"time_per_realization_ms", directCostMs(truth, "exact32", n, k)}});
-    for (const auto& [mode, eps] : {std::pair{"nufft32-1e-06", 1e-6}, std::pair{"nufft64-1e-12", 1e-12}}) {
-      const NufftCost& c = eps < 1e-6 ? truth.nufft64 : truth.nufft32;
-      const int w = nufftWidth(eps);
-      const double nf2 = 4.0 * k * k;
+    const struct {
+      const char* mode;
+      double eps;
+      Upsampling sigma;
+      bool fp64;
+    } nufftRows[] = {{"nufft32-1e-06", 1e-6, Upsampling::two, false},
+                     {"nufft32-1e-04-s1.25", 1e-4, Upsampling::fiveFourths, false},
+                     {"nufft64-1e-12", 1e-12, Upsampling::two, true},
+                     {"nufft64-1e-06-s1.25", 1e-6, Upsampling::fiveFourths, true}};
+    for (const auto& [mode, eps, sigma, fp64] : nufftRows) {
+      const NufftCost& c = fp64 ? truth.nufft64 : truth.nufft32;
+      const int w = nufftWidth(eps, sigma), nf = nufftFineGrid(k, w, sigma);
+      const double nf2 = double(nf) * nf;
       rows.push_back({{"status", "ok"},
                       {"method", "nufft"},
                       {"mode", mode},
@@ -60,6 +100,7 @@ TEST(CostModel, BenchFitRecoversTheConstantsThatTimedItsRows) {
                       {"k", k},
                       {"realizations", m},
                       {"nufft_width", w},
+                      {"nufft_fine_grid", nf},
                       {"time_per_realization_ms", 1.0},
                       {"stage_ms",
                        {{"spread", c.spreadNs * n * w * w * m * 1e-6},

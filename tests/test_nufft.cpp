@@ -1,11 +1,12 @@
 // The NUFFT path (docs/nufft.md) against the fp64 direct sum over every frequency of the grid: max |S − S_ref|
-// ≤ 10ε for fp32 (ε ≥ 1e-6) and fp64 (ε ≥ 1e-12), on random and jittered points and the hard cases (a point at
-// 1 − 2⁻³², every point on one spot, points on fine-grid nodes, a regular grid's aliases; the outermost
-// frequencies ±K/2 are part of every comparison); its statistics against the direct path's; reruns and
-// batching bit for bit. Labels gpu and hard.
+// ≤ 10ε for fp32 (ε ≥ 1e-6) and fp64 (ε ≥ 1e-12) at upsampling σ = 2, and at σ = 1.25 where it reaches ε, on random and
+// jittered points and the hard cases (a point at 1 − 2⁻³², every point on one spot, points on fine-grid nodes, a
+// regular grid's aliases; the outermost frequencies ±K/2 are part of every comparison); its statistics against the
+// direct path's; reruns and batching bit for bit. Labels gpu and hard.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <complex>
 #include <cstring>
@@ -26,11 +27,14 @@ namespace {
 struct Mode {
   Precision precision;
   double tolerance;
+  Upsampling upsampling;
+  bool batchingAndRerun;  // also check batching and a rerun bit for bit (the tightest ε of each precision and σ)
 };
 
 std::string modeName(const ::testing::TestParamInfo<Mode>& info) {
   const int digits = int(std::lround(-std::log10(info.param.tolerance)));
-  return std::string(info.param.precision == Precision::fp64 ? "fp64" : "fp32") + "_eps1e" + std::to_string(digits);
+  return std::string(info.param.precision == Precision::fp64 ? "fp64" : "fp32") + "_eps1e" + std::to_string(digits) +
+         (info.param.upsampling == Upsampling::two ? "_sigma2" : "_sigma1p25");
 }
 
 PointSet randomPoints(int n, std::uint32_t seed) {
@@ -52,13 +56,14 @@ class Nufft : public GpuTest, public ::testing::WithParamInterface<Mode> {
   SpectrumOptions options(int k, int m) const {
     SpectrumOptions o;
     o.k = k, o.realizations = m, o.precision = GetParam().precision;
-    o.method = Method::nufft, o.tolerance = GetParam().tolerance;
+    o.method = Method::nufft, o.tolerance = GetParam().tolerance, o.upsampling = GetParam().upsampling;
     return o;
   }
   // max |S − S_ref| over the whole K×K grid of realization 0 (M = 1: the mean is S).
   double maxError(const PointSet& set, int k) const {
     const SpectrumResult r = computeSpectrumOfPoints(*ctx_, set, options(k, 1));
     EXPECT_EQ(r.method, Method::nufft);
+    EXPECT_EQ(r.nufft.upsampling, GetParam().upsampling);
     const std::vector<std::complex<double>> ref = referenceSpectrum(set, 0, k);
     double worst = 0;
     const int half = k / 2;
@@ -84,9 +89,13 @@ TEST_P(Nufft, HardCases) {
   EXPECT_LE(maxError(pointsOf({0xffffffffu, 0u, 0u, 0xffffffffu, 0u, 0u}), 64), bound()) << "wrap";
   // Every point on one spot: |S| = 1 everywhere, the largest grid values.
   EXPECT_LE(maxError(pointsOf(std::vector<std::uint32_t>(2000, 0x9e3779b9u)), 64), bound()) << "one spot";
-  // Points exactly on fine-grid nodes (nf = 2K = 128: multiples of 2³²/128), s = 0 in the kernel.
+  // Points exactly on fine-grid nodes, s = 0 in the kernel: multiples of 2³²/nf where that is an integer (nf = 128
+  // at σ = 2), else of 2³² over nf's largest power-of-two factor (nf = 80 at σ = 1.25: every fifth node).
+  const Upsampling sigma = GetParam().upsampling;
+  const int fine = nufftFineGrid(64, nufftWidth(GetParam().tolerance, sigma), sigma);
+  const std::uint32_t node = 1u << (32 - std::countr_zero(unsigned(fine)));
   std::vector<std::uint32_t> nodes;
-  for (std::uint32_t i = 0; i < 40; ++i) nodes.insert(nodes.end(), {i * 3u << 25, (i * 7u + 5u) << 25});
+  for (std::uint32_t i = 0; i < 40; ++i) nodes.insert(nodes.end(), {i * 3u * node, (i * 7u + 5u) * node});
   EXPECT_LE(maxError(pointsOf(nodes), 64), bound()) << "fine-grid nodes";
   // A regular 16×16 grid: |S| = 1 at its aliases (±16, ±32 on K = 64), 0 between.
   EXPECT_LE(maxError(generatePoints(makeRun("grid", 256, 1), 0, 1), 64), bound()) << "grid aliases";
@@ -113,8 +122,8 @@ TEST_P(Nufft, StatisticsMatchDirectRerunsBitwise) {
   // The in-run check passes with the NUFFT's tolerances.
   EXPECT_TRUE(checkAgainstCpu(run, options(k, m), a).passed);
   // Batching (one realization per submission) and a rerun change nothing, bit for bit (the tightest fp32 and
-  // fp64 modes; each batch size is a VkFFT plan of its own, seconds to compile on lavapipe).
-  if (GetParam().tolerance != 1e-6 && GetParam().tolerance != 1e-12) return;
+  // fp64 modes of each σ; each batch size is a VkFFT plan of its own, seconds to compile on lavapipe).
+  if (!GetParam().batchingAndRerun) return;
   SpectrumOptions one = options(k, m);
   one.batch = 1;
   EXPECT_EQ(a.state.values, computeSpectrum(*ctx_, run, one).state.values);
@@ -122,14 +131,20 @@ TEST_P(Nufft, StatisticsMatchDirectRerunsBitwise) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, Nufft,
-                         // ε = 1e-4 (fp32) runs in stochspec bench, not here: each mode costs CI about 10 s.
-                         ::testing::Values(Mode{Precision::exact32acc64, 1e-2}, Mode{Precision::exact32acc64, 1e-6},
-                                           Mode{Precision::fp64, 1e-9}, Mode{Precision::fp64, 1e-12}),
+                         // σ = 2: ε = 1e-4 (fp32) runs in stochspec bench, not here: each mode costs CI about 10 s.
+                         // σ = 1.25 reaches fp32 down to 1e-4 and fp64 down to 1e-8 (w = 16; nufft.h).
+                         ::testing::Values(Mode{Precision::exact32acc64, 1e-2, Upsampling::two, false},
+                                           Mode{Precision::exact32acc64, 1e-6, Upsampling::two, true},
+                                           Mode{Precision::fp64, 1e-9, Upsampling::two, false},
+                                           Mode{Precision::fp64, 1e-12, Upsampling::two, true},
+                                           Mode{Precision::exact32acc64, 1e-2, Upsampling::fiveFourths, false},
+                                           Mode{Precision::exact32acc64, 1e-4, Upsampling::fiveFourths, true},
+                                           Mode{Precision::fp64, 1e-8, Upsampling::fiveFourths, true}),
                          modeName);
 
 // The device's fixed-point fine grids are the CPU twin's bit for bit (nufft_spread.comp, spreadCpu), fp32 and
-// fp64 kernels, on every llvmpipe code path (the SSE4.1 rerun runs this test too): random points, the wrap at
-// 1 − 2⁻³², fine-grid nodes and 100 copies of one point, three realizations in one batch.
+// fp64 kernels at σ = 2 and 1.25, on every llvmpipe code path (the SSE4.1 rerun runs this test too): random points,
+// the wrap at 1 − 2⁻³², fine-grid nodes and 100 copies of one point, three realizations in one batch.
 TEST_F(GpuTest, NufftSpreadingIsTheCpuTwinsBitForBit) {
   std::vector<std::uint32_t> xy = randomPoints(300, 11).xy;
   xy.insert(xy.end(), {0xffffffffu, 0u, 0u, 0xffffffffu, 1u << 25, 3u << 25});
@@ -139,15 +154,23 @@ TEST_F(GpuTest, NufftSpreadingIsTheCpuTwinsBitForBit) {
     for (int i = 0; i < 2 * n; ++i) xy.push_back(xy[std::size_t(i)] + std::uint32_t(r) * 0x01234567u);
   vk::Buffer points = vk::createBuffer(*ctx_, xy.size() * sizeof(std::uint32_t), vk::Memory::host);
   std::memcpy(points.mapped, xy.data(), xy.size() * sizeof(std::uint32_t));
-  for (const bool fp64 : {false, true}) {
-    const NufftPlan plan = makeNufftPlan(fp64 ? 1e-12 : 1e-6, 64, n, fp64);
+  const struct {
+    bool fp64;
+    double tolerance;
+    Upsampling sigma;
+  } plans[] = {{false, 1e-6, Upsampling::two},
+               {true, 1e-12, Upsampling::two},
+               {false, 1e-4, Upsampling::fiveFourths},
+               {true, 1e-8, Upsampling::fiveFourths}};
+  for (const auto& [fp64, tolerance, sigma] : plans) {
+    const NufftPlan plan = makeNufftPlan(tolerance, 64, n, fp64, sigma);
     NufftSpectrum nufft(*ctx_, plan, n, realizations, fp64);
     const std::vector<std::int64_t> device = nufft.spreadGrids(points, realizations);
     const std::size_t cells = std::size_t(plan.fine) * plan.fine;
     for (std::size_t r = 0; r < realizations; ++r) {
       const std::vector<std::int64_t> twin = spreadCpu(plan, xy.data() + r * 2 * std::size_t(n), n);
       EXPECT_TRUE(std::equal(twin.begin(), twin.end(), device.begin() + std::ptrdiff_t(r * cells)))
-          << (fp64 ? "fp64" : "fp32") << " kernel, realization " << r;
+          << (fp64 ? "fp64" : "fp32") << " kernel, sigma " << upsamplingName(sigma) << ", realization " << r;
     }
   }
   vk::destroyBuffer(*ctx_, points);

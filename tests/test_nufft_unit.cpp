@@ -1,9 +1,10 @@
-// The NUFFT's host numerics (docs/nufft.md): kernel parameters from ε as FINUFFT chooses them, the piecewise
-// polynomial against the kernel, φ̂ by quadrature against a fine Riemann sum, the tolerance bounds, the cost
-// model's choice, and the CPU twin (spreading, DFT of the fine grid, deconvolution) against the fp64 direct sum
-// over every frequency. Label unit.
+// The NUFFT's host numerics (docs/nufft.md): kernel parameters and fine grid from ε and σ as FINUFFT chooses
+// them (plus the cells the hard cases need), where σ = 1.25 reaches ε, the piecewise polynomial against the kernel, φ̂
+// by quadrature against a fine Riemann sum, the tolerance bounds, the cost model's choice, and the CPU twin (spreading,
+// DFT of the fine grid, deconvolution) against the fp64 direct sum over every frequency. Label unit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -17,14 +18,59 @@ namespace stochspec {
 namespace {
 
 TEST(NufftPlan, WidthShapeAndGridFromTolerance) {
-  const NufftPlan p = makeNufftPlan(1e-6, 64, 100, false);
+  const NufftPlan p = makeNufftPlan(1e-6, 64, 100, false, Upsampling::two);
   EXPECT_EQ(p.width, 8);  // FINUFFT's 7, plus one (nufft.h)
   EXPECT_DOUBLE_EQ(p.beta, 2.30 * 8);
   EXPECT_EQ(p.fine, 128);
-  EXPECT_EQ(makeNufftPlan(1e-12, 64, 100, true).width, 14);
-  EXPECT_EQ(makeNufftPlan(1e-2, 64, 100, false).width, 4);
+  EXPECT_EQ(makeNufftPlan(1e-12, 64, 100, true, Upsampling::two).width, 14);
+  EXPECT_EQ(makeNufftPlan(1e-2, 64, 100, false, Upsampling::two).width, 4);
   EXPECT_EQ(p.scaleBits, 61 - 7);  // N = 100 < 2⁷
-  EXPECT_EQ(makeNufftPlan(1e-6, 64, 1, false).scaleBits, 61);
+  EXPECT_EQ(makeNufftPlan(1e-6, 64, 1, false, Upsampling::two).scaleBits, 61);
+  // σ = 1.25: FINUFFT's ⌈ln(1/ε)/(π√(1 − 1/σ))⌉ = 10 at 1e-6, plus 2; β = 0.97·π·(1 − 1/2.5)·w.
+  const NufftPlan q = makeNufftPlan(1e-6, 64, 100, true, Upsampling::fiveFourths);
+  EXPECT_EQ(q.upsampling, Upsampling::fiveFourths);
+  EXPECT_EQ(q.width, 12);
+  EXPECT_DOUBLE_EQ(q.beta, 0.97 * std::numbers::pi * 0.6 * 12);
+  EXPECT_EQ(q.fine, 80);
+  EXPECT_EQ(makeNufftPlan(1e-2, 64, 100, false, Upsampling::fiveFourths).width, 6);
+  EXPECT_EQ(makeNufftPlan(1e-8, 64, 100, true, Upsampling::fiveFourths).width, 16);
+  EXPECT_EQ(nufftWidth(1e-9, Upsampling::fiveFourths), 0) << "17 cells: over kNufftMaxWidth";
+  EXPECT_EQ(makeNufftPlan(1e-6, 64, 100, false, Upsampling::two).upsampling, Upsampling::two);
+}
+
+bool sevenSmooth(int v) {
+  for (int p : {2, 3, 5, 7})
+    while (v % p == 0) v /= p;
+  return v == 1;
+}
+
+// σ = 2: nf = 2K. σ = 1.25: the smallest even 7-smooth nf ≥ 1.25·K (VkFFT needs no Bluestein), at least 2w.
+TEST(NufftPlan, FineGridPerUpsampling) {
+  for (int k = 2; k <= 4096; k += 2) {
+    EXPECT_EQ(nufftFineGrid(k, 8, Upsampling::two), std::max(2 * k, 16)) << k;
+    const int nf = nufftFineGrid(k, 12, Upsampling::fiveFourths);
+    EXPECT_TRUE(nf % 2 == 0 && sevenSmooth(nf) && 4 * nf >= 5 * k && nf >= 24) << k;
+    for (int smaller = std::max((5 * k + 3) / 4, 24); smaller < nf; ++smaller)
+      EXPECT_FALSE(smaller % 2 == 0 && sevenSmooth(smaller)) << k << " " << smaller;
+  }
+  EXPECT_EQ(nufftFineGrid(512, 12, Upsampling::fiveFourths), 640);
+  EXPECT_EQ(nufftFineGrid(100, 12, Upsampling::fiveFourths), 126);
+  EXPECT_EQ(nufftFineGrid(2048, 12, Upsampling::fiveFourths), 2560);
+}
+
+TEST(NufftPlan, WhereFiveFourthsReaches) {
+  EXPECT_TRUE(upsamplingReaches(Upsampling::fiveFourths, 1e-4, false));
+  EXPECT_FALSE(upsamplingReaches(Upsampling::fiveFourths, 9e-5, false)) << "fp32 stops at 1e-4";
+  EXPECT_TRUE(upsamplingReaches(Upsampling::fiveFourths, 1e-8, true));
+  EXPECT_FALSE(upsamplingReaches(Upsampling::fiveFourths, 1e-9, true)) << "w = 17";
+  for (double eps : {0.1, 1e-6, 1e-12}) EXPECT_TRUE(upsamplingReaches(Upsampling::two, eps, eps < 1e-6));
+  EXPECT_THROW(makeNufftPlan(1e-6, 64, 1, false, Upsampling::fiveFourths), Error);
+  EXPECT_THROW(makeNufftPlan(1e-9, 64, 1, true, Upsampling::fiveFourths), Error);
+  // auto never takes a σ that does not reach ε, whatever the model says.
+  CostModel fftBound = builtinCostModel();
+  fftBound.nufft32.fftNs = fftBound.nufft64.fftNs = 1e6;
+  EXPECT_EQ(makeNufftPlan(1e-6, 64, 1, false, Upsampling::automatic, fftBound).upsampling, Upsampling::two);
+  EXPECT_EQ(makeNufftPlan(1e-4, 64, 1, false, Upsampling::automatic, fftBound).upsampling, Upsampling::fiveFourths);
 }
 
 TEST(NufftPlan, ToleranceBounds) {
@@ -36,11 +82,20 @@ TEST(NufftPlan, ToleranceBounds) {
   EXPECT_THROW(makeNufftPlan(1e-3, 63, 1, true), Error);
   EXPECT_THROW(parseMethod("fast"), Error);
   EXPECT_EQ(parseMethod("auto"), Method::automatic);
+  EXPECT_THROW(parseUpsampling("1.5"), Error);
+  EXPECT_THROW(parseUpsampling("2.0"), Error);
+  EXPECT_EQ(parseUpsampling("1.25"), Upsampling::fiveFourths);
+  EXPECT_EQ(parseUpsampling("auto"), Upsampling::automatic);
 }
 
 TEST(NufftPlan, PolynomialFollowsTheKernel) {
-  for (double eps : {1e-2, 1e-6, 1e-12}) {
-    const NufftPlan p = makeNufftPlan(eps, 64, 1, true);
+  for (const auto& [eps, sigma] : {std::pair{1e-2, Upsampling::two},
+                                   {1e-6, Upsampling::two},
+                                   {1e-12, Upsampling::two},
+                                   {1e-2, Upsampling::fiveFourths},
+                                   {1e-6, Upsampling::fiveFourths},
+                                   {1e-8, Upsampling::fiveFourths}}) {
+    const NufftPlan p = makeNufftPlan(eps, 64, 1, true, sigma);
     double worst = 0;
     for (int j = 0; j < p.width; ++j)
       for (int i = 0; i < 1000; ++i) {
@@ -49,7 +104,7 @@ TEST(NufftPlan, PolynomialFollowsTheKernel) {
         for (int m = p.degree; m >= 0; --m) v = v * x + p.coef[std::size_t(j * (p.degree + 1) + m)];
         worst = std::max(worst, std::abs(v - esKernel((2 * j + 2 * s - p.width) / p.width, p.beta)));
       }
-    EXPECT_LE(worst, eps / 10) << eps;
+    EXPECT_LE(worst, eps / 10) << eps << " sigma " << upsamplingName(sigma);
   }
 }
 
@@ -75,7 +130,7 @@ TEST(NufftMethod, AutoPicksDirectForFewPointsAndNufftForMany) {
             std::string::npos);
 }
 
-// The CPU twin alone is a NUFFT: within 10ε of the direct sum over every frequency, also at the wrap.
+// The CPU twin alone is a NUFFT at either σ: within 10ε of the direct sum over every frequency, also at the wrap.
 TEST(NufftCpuTwin, MatchesDirectSum) {
   std::mt19937 rng(7);
   PointSet set;
@@ -84,8 +139,14 @@ TEST(NufftCpuTwin, MatchesDirectSum) {
   set.xy[0] = 0xffffffffu;
   const int k = 32, half = k / 2, cols = k + 1;
   const auto ref = referenceSpectrum(set, 0, k);
-  for (double eps : {1e-3, 1e-6, 1e-10}) {
-    const NufftPlan plan = makeNufftPlan(eps, k, set.n, true);
+  for (const auto& [eps, sigma] : {std::pair{1e-3, Upsampling::two},
+                                   {1e-6, Upsampling::two},
+                                   {1e-10, Upsampling::two},
+                                   {1e-3, Upsampling::fiveFourths},
+                                   {1e-6, Upsampling::fiveFourths},
+                                   {1e-8, Upsampling::fiveFourths}}) {
+    const NufftPlan plan = makeNufftPlan(eps, k, set.n, true, sigma);
+    EXPECT_EQ(plan.fine, sigma == Upsampling::two ? 64 : 40);
     const std::vector<double> s = nufftSpectrumCpu(plan, set.xy.data(), set.n);
     double worst = 0;
     for (int row = 0; row <= half; ++row)
@@ -93,7 +154,7 @@ TEST(NufftCpuTwin, MatchesDirectSum) {
         const std::complex<double> v(s[2 * std::size_t(row * cols + c)], s[2 * std::size_t(row * cols + c) + 1]);
         worst = std::max(worst, std::abs(v - ref[std::size_t(row) * k + c]));
       }
-    EXPECT_LE(worst, 10 * eps) << eps;
+    EXPECT_LE(worst, 10 * eps) << eps << " sigma " << upsamplingName(sigma);
   }
 }
 

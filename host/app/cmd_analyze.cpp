@@ -150,6 +150,7 @@ Command addAnalyzeCommand(CLI::App& app, const GlobalOptions& global) {
       job.options.k = int(*k);
       job.options.realizations = s.points.realizations;
       job.options.method = methodOnly.method, job.options.tolerance = methodOnly.tolerance;
+      job.options.upsampling = methodOnly.upsampling, job.options.costModel = methodOnly.costModel;
       applyShardOptions(*shard, global, job);
       // The report's inputs: realization 0's points and the three spectra as arrays (plot_gallery.py's files).
       job.gallery = !*noPlot && !job.shard.given;

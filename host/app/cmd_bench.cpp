@@ -31,12 +31,21 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
                   "and 1e-9,1e-12, none with --quick)")
       ->delimiter(',')
       ->check(CLI::Range(kNufftMinTolerance64, 0.1));
+  auto upsamplings = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--upsampling", *upsamplings,
+                  "The NUFFT rows' fine grid nf/K, comma separated: 2, 1.25, auto (default auto, the built-in cost "
+                  "model's choice; a row whose sigma does not reach its eps is listed as unsupported)")
+      ->delimiter(',');
   cmd->add_option("--repetitions", *reps, "Timed repetitions per row (median)")
       ->check(inBound({"the number of repetitions", 1, 1000}))
       ->capture_default_str();
   return [=, &global] {
     if (*method == "direct" && !tolerances->empty())
       throw Error(Exit::usage, "--tolerance sets the NUFFT rows, which --method direct leaves out");
+    if (*method == "direct" && !upsamplings->empty())
+      throw Error(Exit::usage, "--upsampling sets the NUFFT rows, which --method direct leaves out");
+    std::vector<Upsampling> sigmas;
+    for (const std::string& u : *upsamplings) sigmas.push_back(parseUpsampling(u));
     if (*method == "nufft" && *quick && tolerances->empty())
       throw Error(Exit::usage, "--quick has no NUFFT rows unless --tolerance names them (e.g. --tolerance 1e-6)");
     return withContext(global, [&](vk::Context& ctx) {
@@ -56,6 +65,7 @@ Command addBenchCommand(CLI::App& app, const GlobalOptions& global) {
       options.direct = *method != "nufft";
       options.nufft = *method != "direct";
       options.tolerances = *tolerances;
+      if (!sigmas.empty()) options.upsamplings = sigmas;
       const nlohmann::json result = runBench(ctx, options);
       writeJsonFile(dir / "bench.json", result);
       if (!json->empty()) writeJsonFile(*json, result);

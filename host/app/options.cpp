@@ -63,24 +63,31 @@ std::vector<CLI::Option*> addMethodOptions(CLI::App* cmd, const std::shared_ptr<
       cmd->add_option("--tolerance", options->tolerance,
                       "NUFFT accuracy eps: |S - S_direct| <= 10 eps (fp32 down to 1e-6, fp64 down to 1e-12)")
           ->capture_default_str();
+  CLI::Option* upsampling =
+      cmd->add_option("--upsampling", options->upsampling,
+                      "NUFFT fine grid nf/K: 2, 1.25 (a smaller grid, a wider kernel; fp32 down to eps 1e-4) or auto "
+                      "(the cheaper by the cost model)")
+          ->capture_default_str();
   CLI::Option* costModel =
       cmd->add_option("--cost-model", options->costModel,
                       "bench.json of this device (stochspec bench) whose fitted constants --method auto uses "
                       "(default: the built-in lavapipe ones)")
           ->check(CLI::ExistingFile);
-  return {method, tolerance, costModel};
+  return {method, tolerance, upsampling, costModel};
 }
 
 void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum) {
   spectrum.method = parseMethod(options.method);
   spectrum.tolerance = options.tolerance;
+  spectrum.upsampling = parseUpsampling(options.upsampling);
   if (!options.costModel.empty())
     spectrum.costModel = std::make_shared<const CostModel>(readCostModel(options.costModel));
   if (spectrum.method == Method::direct) return;
   if (spectrum.precision == Precision::naive32)
     throw Error(Exit::usage,
                 "--method " + options.method + " has no naive32 variant (use exact32, exact32-acc64 or fp64)");
-  makeNufftPlan(options.tolerance, 2, 1, spectrum.precision == Precision::fp64);  // validates ε only
+  // Validates ε and the σ asked for only.
+  makeNufftPlan(options.tolerance, 2, 1, spectrum.precision == Precision::fp64, spectrum.upsampling);
 }
 
 }  // namespace stochspec

@@ -39,14 +39,15 @@ CLI::Option* addPlotScriptOption(CLI::App* cmd, const std::shared_ptr<std::strin
 struct MethodOptions {
   std::string method = "direct";
   double tolerance = 1e-6;
-  std::string costModel;  // --cost-model FILE: auto's constants from a bench.json; empty: the built-in ones
+  std::string upsampling = "auto";  // --upsampling 2|1.25|auto: the NUFFT's σ
+  std::string costModel;            // --cost-model FILE: auto's constants from a bench.json; empty: the built-in ones
 };
-// Returns the options (--method, --tolerance, --cost-model), so that a verb can refuse them for inputs that compute no
-// spectrum.
+// Returns the options (--method, --tolerance, --upsampling, --cost-model), so that a verb can refuse them for inputs
+// that compute no spectrum.
 std::vector<CLI::Option*> addMethodOptions(CLI::App* cmd, const std::shared_ptr<MethodOptions>& options);
-// Copies them into `spectrum`; throws Error(Exit::usage) for an unknown method, or, where the NUFFT may run, a
-// tolerance its precision does not reach or a naive32 mode (set spectrum.precision first), and reads the cost
-// model (Error(Exit::input) for a file it cannot use).
+// Copies them into `spectrum`; throws Error(Exit::usage) for an unknown method or σ, or, where the NUFFT may run,
+// a tolerance its precision (or the σ asked for) does not reach or a naive32 mode (set spectrum.precision first), and
+// reads the cost model (Error(Exit::input) for a file it cannot use).
 void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum);
 
 }  // namespace stochspec

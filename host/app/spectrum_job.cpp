@@ -39,6 +39,8 @@ nlohmann::json configJson(const SpectrumJob& job) {
   // Only where it is not the direct sum, so that earlier state files still match.
   if (job.options.method != Method::direct)
     config["method"] = methodName(job.options.method), config["tolerance"] = job.options.tolerance;
+  if (job.options.method != Method::direct && job.options.upsampling != Upsampling::automatic)
+    config["upsampling"] = upsamplingName(job.options.upsampling);
   return config;
 }
 
@@ -55,7 +57,8 @@ nlohmann::json methodJson(const SpectrumOptions& options, const SpectrumResult& 
                   {"beta", p.beta},
                   {"degree", p.degree},
                   {"fine_grid", p.fine},
-                  {"upsampling", double(p.fine) / p.k},
+                  {"upsampling", p.upsampling == Upsampling::fiveFourths ? 1.25 : 2.0},
+                  {"upsampling_why", p.upsamplingWhy},
                   {"fixed_point_bits", p.scaleBits},
                   {"fft", p.fp64 ? "VkFFT fp64" : "VkFFT fp32"}};
   }

@@ -85,7 +85,8 @@ std::string BenchMode::name() const {
   if (method == Method::direct) return precisionName(precision);
   char t[16];
   std::snprintf(t, sizeof t, "%.0e", tolerance);
-  return std::string(precision == Precision::fp64 ? "nufft64-" : "nufft32-") + t;
+  return std::string(precision == Precision::fp64 ? "nufft64-" : "nufft32-") + t +
+         (upsampling == Upsampling::automatic ? "" : std::string("-s") + upsamplingName(upsampling));
 }
 
 namespace {
@@ -97,6 +98,7 @@ double maxDeviation(vk::Context& ctx, const PointSet& set, const BenchMode& mode
   o.precision = mode.precision;
   o.method = mode.method;
   o.tolerance = mode.tolerance;
+  o.upsampling = mode.upsampling;
   const SpectrumStats s = computeSpectrumOfPoints(ctx, set, o).stats;
   double worst = 0;
   for (int wy = -k / 2; wy < k / 2; ++wy)
@@ -253,8 +255,16 @@ std::vector<BenchMode> benchModes(const BenchOptions& options) {
     for (Precision p : kPrecisions) modes.push_back({p});
   if (!options.nufft) return modes;
   for (double eps : nufftTolerances(options))
-    modes.push_back({eps >= kNufftMinTolerance32 ? Precision::exact32acc64 : Precision::fp64, Method::nufft, eps});
+    for (Upsampling sigma : options.upsamplings)
+      modes.push_back(
+          {eps >= kNufftMinTolerance32 ? Precision::exact32acc64 : Precision::fp64, Method::nufft, eps, sigma});
   return modes;
+}
+
+// A NUFFT row at a σ that does not reach its ε is listed as unsupported (nufft.h, upsamplingReaches).
+bool reaches(const BenchMode& mode) {
+  return mode.method != Method::nufft ||
+         upsamplingReaches(mode.upsampling, mode.tolerance, mode.precision == Precision::fp64);
 }
 }  // namespace
 
@@ -281,7 +291,7 @@ CostModel fitCostModel(const nlohmann::json& rows, const std::string& device) {
     }
     // Stage times are summed over the realizations of the last repetition.
     const auto stage = [&](const char* name) { return r["stage_ms"].value(name, 0.0) * 1e6 / m; };
-    const double nf2 = 4.0 * k * k, w = r["nufft_width"].get<int>();
+    const double nf = r["nufft_fine_grid"].get<int>(), nf2 = nf * nf, w = r["nufft_width"].get<int>();
     perRow[r["mode"].get<std::string>().rfind("nufft64", 0) == 0].push_back(
         {stage("fft") / (nf2 * std::log2(nf2)), (stage("convert") + stage("deconvolve")) / nf2,
          stage("spread") / (double(n) * w * w)});
@@ -326,6 +336,12 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
                         {"reason", "device lacks shaderFloat64"}});
         continue;
       }
+      if (!reaches(bm)) {
+        rows.push_back({{"name", "spectrum/" + modeName + "/" + w.name},
+                        {"status", "unsupported"},
+                        {"reason", std::string("sigma = ") + upsamplingName(bm.upsampling) + " does not reach eps"}});
+        continue;
+      }
       if (w.name == "W4" && bm.method == Method::direct && precision != Precision::exact32) {
         rows.push_back({{"name", "spectrum/" + modeName + "/" + w.name},
                         {"status", "skipped"},
@@ -338,6 +354,7 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
       o.precision = precision;
       o.method = bm.method;
       o.tolerance = bm.tolerance;
+      o.upsampling = bm.upsampling;
       o.keepAllPoints = !ref;
       {  // warm-up: pipelines compiled, caches filled
         SpectrumOptions warm = o;
@@ -384,6 +401,7 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
                       {"tolerance", nufft ? bm.tolerance : 0.0},
                       {"nufft_width", nufft ? last.nufft.width : 0},
                       {"nufft_fine_grid", nufft ? last.nufft.fine : 0},
+                      {"nufft_upsampling", nufft ? upsamplingName(last.nufft.upsampling) : ""},
                       {"stage_ms", last.gpuMs},
                       {"workload", w.name},
                       {"n", w.n},
@@ -415,7 +433,7 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
   const nlohmann::json sharding = benchSharding(ctx, options);
   nlohmann::json hard = nlohmann::json::array();
   for (const BenchMode& bm : benchModes(options)) {
-    if (needsFloat64(bm.precision) && !ctx.info.float64) continue;
+    if ((needsFloat64(bm.precision) && !ctx.info.float64) || !reaches(bm)) continue;
     for (const HardCaseResult& h : benchHardCases(ctx, bm))
       hard.push_back({{"mode", bm.name()},
                       {"case", h.name},
@@ -473,7 +491,11 @@ std::string costModelMarkdown(const nlohmann::json& bench) {
                   name, c.fftNs, name, c.gridNs, name, c.spreadNs);
     md += line;
   }
-  std::map<std::string, std::pair<bool, int>> nufftModes;  // name → (fp64, width)
+  struct NufftRow {
+    bool fp64;
+    int fine, width;
+  };
+  std::map<std::string, NufftRow> nufftModes;
   std::set<std::string> directModes;
   int k = 0;
   for (const auto& r : bench["benchmarks"]) {
@@ -483,7 +505,7 @@ std::string costModelMarkdown(const nlohmann::json& bench) {
       directModes.insert(r["mode"].get<std::string>());
     else
       nufftModes[r["mode"].get<std::string>()] = {r["mode"].get<std::string>().rfind("nufft64", 0) == 0,
-                                                  r["nufft_width"].get<int>()};
+                                                  r["nufft_fine_grid"].get<int>(), r["nufft_width"].get<int>()};
   }
   if (nufftModes.empty() || directModes.empty()) return md;
   std::snprintf(line, sizeof line,
@@ -493,10 +515,11 @@ std::string costModelMarkdown(const nlohmann::json& bench) {
   md += "\n|---|";
   for (std::size_t i = 0; i < directModes.size(); ++i) md += "---|";
   md += "\n";
-  for (const auto& [name, fw] : nufftModes) {
-    md += "| " + name + " |";
+  for (const auto& entry : nufftModes) {
+    const NufftRow& row = entry.second;  // a named variable: clang 14 cannot capture a binding
+    md += "| " + entry.first + " |";
     for (const std::string& d : directModes) {
-      const long long n = crossoverN(model, d, fw.first, k, fw.second);
+      const long long n = crossoverN(model, d, row.fp64, k, row.fine, row.width);
       md += n == 0 ? std::string(" never |") : " " + std::to_string(n) + " |";
     }
     md += "\n";
@@ -546,15 +569,20 @@ std::string benchMarkdown(const nlohmann::json& bench) {
     const std::string w = r["workload"].get<std::string>();
     if (!exact32.count(w)) continue;
     const double ms = r["time_per_realization_ms"].get<double>();
-    std::snprintf(line, sizeof line, "| %s | %s | %d | %d | %.2f | %.2f | %.2f× |\n", w.c_str(),
-                  r["mode"].get<std::string>().c_str(), r["nufft_width"].get<int>(), r["nufft_fine_grid"].get<int>(),
-                  ms, exact32[w], exact32[w] / ms);
+    const nlohmann::json& st = r["stage_ms"];
+    const double m = r["realizations"].get<double>();
+    const auto stage = [&](const char* name) { return st.value(name, 0.0) / m; };
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %d | %.2f | %.2f / %.2f / %.2f / %.2f | %.2f | %.2f× |\n",
+                  w.c_str(), r["mode"].get<std::string>().c_str(), r.value("nufft_upsampling", "").c_str(),
+                  r["nufft_width"].get<int>(), r["nufft_fine_grid"].get<int>(), ms, stage("spread"), stage("convert"),
+                  stage("fft"), stage("deconvolve"), exact32[w], exact32[w] / ms);
     nufftRows += line;
   }
   if (!nufftRows.empty())
     md +=
-        "\n## NUFFT against exact32 direct (same run; docs/nufft.md)\n\n| workload | mode | kernel width | fine "
-        "grid | ms / realization | exact32 ms | exact32 / NUFFT |\n|---|---|---|---|---|---|---|\n" +
+        "\n## NUFFT against exact32 direct (same run; docs/nufft.md)\n\n| workload | mode | σ | kernel width | "
+        "fine grid | ms / realization | spread / convert / fft / deconvolve ms | exact32 ms | exact32 / NUFFT "
+        "|\n|---|---|---|---|---|---|---|---|---|\n" +
         nufftRows;
   if (bench.contains("cost_model")) md += costModelMarkdown(bench);
   const auto& sh = bench["sharding"];

@@ -24,12 +24,13 @@ std::vector<BenchWorkload> benchWorkloads(bool quick);
 double measurePeakGflops(vk::Context& ctx);
 
 // One bench row's configuration: a direct precision mode, or a NUFFT at a tolerance (fp32 kernel and FFT with
-// exact32-acc64 statistics, or everything fp64).
+// exact32-acc64 statistics, or everything fp64) and upsampling σ (automatic: the built-in cost model's).
 struct BenchMode {
   Precision precision = Precision::exact32acc64;
   Method method = Method::direct;
   double tolerance = 0;
-  std::string name() const;  // the precision mode, or nufft32-EPS / nufft64-EPS
+  Upsampling upsampling = Upsampling::automatic;
+  std::string name() const;  // the precision mode, or nufft32-EPS / nufft64-EPS, with -sSIGMA where σ is asked for
 };
 
 // Hard cases that separate the modes (one point at (½, ½), x = 1 − 2⁻²⁴, a 64×64 grid's aliases,
@@ -46,6 +47,7 @@ struct BenchOptions {
   bool quick = false;
   bool direct = true, nufft = true;  // the families benched (--method direct|nufft|both)
   std::vector<double> tolerances;    // the NUFFT rows' ε (--tolerance); empty: the default ladder, none with quick
+  std::vector<Upsampling> upsamplings = {Upsampling::automatic};  // each NUFFT ε at each of these σ (--upsampling)
   int k = 512;
   int repetitions = 3;
   std::uint32_t seed = 1;

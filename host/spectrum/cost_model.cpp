@@ -12,8 +12,6 @@ namespace {
 // The precision modes by name (gpu_spectrum.h's precisionName); a model names each, so none falls back silently.
 constexpr const char* kModes[] = {"naive32", "exact32", "exact32-acc64", "fp64"};
 
-double fineCells(int k) { return 4.0 * k * k; }  // nf = 2K
-
 double positive(const nlohmann::json& object, const char* key, const std::string& where) {
   const auto it = object.find(key);
   if (it == object.end() || !it->is_number()) throw Error(Exit::input, where + ": '" + key + "' must be a number");
@@ -60,18 +58,18 @@ double directCostMs(const CostModel& model, const std::string& precision, int n,
   return model.directNs.at(precision) * n * half * half * 1e-6;
 }
 
-double nufftCostMs(const CostModel& model, bool fp64, int n, int k, int width) {
+double nufftCostMs(const CostModel& model, bool fp64, int n, int fine, int width) {
   const NufftCost& c = fp64 ? model.nufft64 : model.nufft32;
-  const double nf2 = fineCells(k);
+  const double nf2 = double(fine) * fine;
   return (c.fftNs * nf2 * std::log2(nf2) + c.gridNs * nf2 + c.spreadNs * double(n) * width * width) * 1e-6;
 }
 
-long long crossoverN(const CostModel& model, const std::string& precision, bool nufftFp64, int k, int width) {
+long long crossoverN(const CostModel& model, const std::string& precision, bool nufftFp64, int k, int fine, int width) {
   const double half = k / 2 + 1;
   const double perPoint =
       model.directNs.at(precision) * half * half - (nufftFp64 ? model.nufft64 : model.nufft32).spreadNs * width * width;
   if (perPoint <= 0) return 0;
-  const double fixedNs = nufftCostMs(model, nufftFp64, 0, k, width) * 1e6;
+  const double fixedNs = nufftCostMs(model, nufftFp64, 0, fine, width) * 1e6;
   return static_cast<long long>(std::floor(fixedNs / perPoint)) + 1;
 }
 

@@ -27,10 +27,11 @@ const CostModel& builtinCostModel();
 
 // Estimated ms per realization; `precision` is a precision mode's name (gpu_spectrum.h), fp64 picks nufft64.
 double directCostMs(const CostModel& model, const std::string& precision, int n, int k);
-double nufftCostMs(const CostModel& model, bool fp64, int n, int k, int width);
-// The smallest N at which the NUFFT (fp64 or fp32) at `width` is estimated to be cheaper than the direct sum in
-// mode `precision`, or 0 if it never is (its per-point cost is the larger).
-long long crossoverN(const CostModel& model, const std::string& precision, bool nufftFp64, int k, int width);
+// The NUFFT on a fine grid of nf = `fine` cells a side with a kernel of `width` cells (either upsampling).
+double nufftCostMs(const CostModel& model, bool fp64, int n, int fine, int width);
+// The smallest N at which the NUFFT (fp64 or fp32) with that fine grid and width is estimated to be cheaper than
+// the direct sum on grid K in mode `precision`, or 0 if it never is (its per-point cost is the larger).
+long long crossoverN(const CostModel& model, const std::string& precision, bool nufftFp64, int k, int fine, int width);
 
 // {"source", "direct_ns_per_term": {mode: ns}, "nufft32"/"nufft64": {"fft_ns", "grid_ns", "spread_ns"}}.
 nlohmann::json costModelJson(const CostModel& model);

@@ -38,7 +38,8 @@ struct SpectrumOptions {
   // precision fp64, else fp32; docs/nufft.md); automatic: the cheaper by chooseMethod.
   Method method = Method::direct;
   double tolerance = 1e-6;
-  std::shared_ptr<const CostModel> costModel;  // automatic's model; null: builtinCostModel()
+  Upsampling upsampling = Upsampling::automatic;  // the NUFFT's σ; automatic: the cheaper by the cost model
+  std::shared_ptr<const CostModel> costModel;     // automatic's model; null: builtinCostModel()
   int lanes = 0;               // outer-product workgroup size; 0 = kOpLanes (results do not depend on it)
   bool keepAllPoints = false;  // keep every realization's points (for --dump-points); realization 0 is always kept
   std::function<void(int done, int total)> progress;
@@ -49,7 +50,7 @@ struct SpectrumOptions {
   double checkpointSeconds = 5;
 };
 
-// What `options` computes N points with: --method, or auto's choice by its cost model.
+// What `options` computes N points with: --method, or auto's choice by its cost model (and σ, by the same).
 MethodChoice chooseMethod(const SpectrumOptions& options, int n);
 
 // Stages that make up the spectrum computation proper (the per-realization time reported everywhere).

@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "common/quadrature.h"
+#include "shared.h"
 
 namespace stochspec {
 namespace {
@@ -68,7 +69,7 @@ std::vector<std::int64_t> spread(const NufftPlan& plan, const std::uint32_t* xy,
   const std::vector<Real> coef(plan.coef.begin(), plan.coef.end());
   const std::size_t nf = std::size_t(plan.fine);
   std::vector<std::int64_t> grid(nf * nf, 0);
-  Real kx[16], ky[16];
+  Real kx[gpu::kNufftMaxWidth], ky[gpu::kNufftMaxWidth];
   for (int j = 0; j < n; ++j) {
     const std::uint32_t x1 = kernelValues(plan, coef, xy[2 * j], kx), y1 = kernelValues(plan, coef, xy[2 * j + 1], ky);
     for (int jy = 0; jy < plan.width; ++jy)
@@ -97,6 +98,15 @@ double polynomialKernelFourier(const NufftPlan& plan, double omega) {
   return sum;
 }
 
+// The cells σ = 1.25 needs beyond FINUFFT's width to hold 10ε on the hard cases (nufft.h).
+constexpr int kExtraCells125 = 2;
+
+bool sevenSmooth(int v) {
+  for (const int p : {2, 3, 5, 7})
+    while (v % p == 0) v /= p;
+  return v == 1;
+}
+
 std::string shortNumber(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
@@ -105,7 +115,46 @@ std::string shortNumber(double v) {
 
 }  // namespace
 
-int nufftWidth(double tolerance) { return std::min(16, int(std::ceil(std::log10(1 / tolerance))) + 2); }
+int nufftWidth(double tolerance, Upsampling sigma) {
+  const int w =
+      sigma == Upsampling::fiveFourths
+          ? int(std::ceil(std::log(1 / tolerance) / (std::numbers::pi * std::sqrt(1 - 1 / 1.25)))) + kExtraCells125
+          : int(std::ceil(std::log10(1 / tolerance))) + 2;
+  return w <= int(gpu::kNufftMaxWidth) ? w : 0;
+}
+
+double nufftBeta(int width, Upsampling sigma) {
+  return (sigma == Upsampling::fiveFourths ? 0.97 * std::numbers::pi * (1 - 1 / (2 * 1.25)) : 2.30) * width;
+}
+
+int nufftFineGrid(int k, int width, Upsampling sigma) {
+  if (sigma == Upsampling::two) return std::max(2 * k, 2 * width);
+  int nf = std::max((5 * k + 3) / 4, 2 * width);
+  while (nf % 2 || !sevenSmooth(nf)) ++nf;
+  return nf;
+}
+
+bool upsamplingReaches(Upsampling sigma, double tolerance, bool fp64) {
+  return nufftWidth(tolerance, sigma) > 0 &&
+         (fp64 || sigma != Upsampling::fiveFourths || tolerance >= kNufftMinTolerance125x32);
+}
+
+const char* upsamplingName(Upsampling u) {
+  switch (u) {
+    case Upsampling::two:
+      return "2";
+    case Upsampling::fiveFourths:
+      return "1.25";
+    default:
+      return "auto";
+  }
+}
+
+Upsampling parseUpsampling(const std::string& name) {
+  for (Upsampling u : {Upsampling::automatic, Upsampling::two, Upsampling::fiveFourths})
+    if (name == upsamplingName(u)) return u;
+  throw Error(Exit::usage, "unknown upsampling '" + name + "' (known: 2, 1.25, auto)");
+}
 
 const char* methodName(Method m) {
   switch (m) {
@@ -138,7 +187,41 @@ double esKernelFourier(double omega, int width, double beta, int fine) {
   return sum * width / 2;
 }
 
-NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64) {
+UpsamplingChoice chooseUpsampling(Upsampling asked, double tolerance, int k, int n, bool fp64, const CostModel& model) {
+  if (asked != Upsampling::automatic) {
+    if (!upsamplingReaches(asked, tolerance, fp64)) {
+      const std::string why = fp64 ? "its kernel would be wider than " + std::to_string(gpu::kNufftMaxWidth) + " cells"
+                                   : "in fp32 it stops at 1e-4";
+      throw Error(Exit::usage, std::string("--upsampling ") + upsamplingName(asked) + " does not reach --tolerance " +
+                                   shortNumber(tolerance) + " (" + why + "); use --upsampling 2 or auto");
+    }
+    return {asked, std::string("sigma = ") + upsamplingName(asked) + " asked for (--upsampling " +
+                       upsamplingName(asked) + ")"};
+  }
+  UpsamplingChoice best;
+  double bestMs = 0;
+  bool found = false;  // σ = 2 reaches every tolerance allowed
+  std::string estimates;
+  for (const Upsampling sigma : {Upsampling::two, Upsampling::fiveFourths}) {
+    if (!upsamplingReaches(sigma, tolerance, fp64)) {
+      estimates += std::string(", sigma = ") + upsamplingName(sigma) + " does not reach eps";
+      continue;
+    }
+    const int width = nufftWidth(tolerance, sigma);
+    const int fine = nufftFineGrid(k, width, sigma);
+    const double ms = nufftCostMs(model, fp64, n, fine, width);
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "%ssigma = %s (nf = %d, w = %d) %.3g ms", estimates.empty() ? "" : ", ",
+                  upsamplingName(sigma), fine, width, ms);
+    estimates += buf;
+    if (!found || ms < bestMs) best.upsampling = sigma, bestMs = ms, found = true;
+  }
+  best.why = std::string("sigma = ") + upsamplingName(best.upsampling) + ", the cheaper by the cost model (" +
+             estimates + " per realization)";
+  return best;
+}
+
+NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64, Upsampling upsampling, const CostModel& model) {
   const double lowest = fp64 ? kNufftMinTolerance64 : kNufftMinTolerance32;
   if (!(tolerance >= lowest && tolerance <= 0.1))
     throw Error(Exit::usage, "--tolerance " + shortNumber(tolerance) + " is outside [" +
@@ -147,10 +230,11 @@ NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64) {
   if (k < 2 || k % 2) throw Error(Exit::usage, "the NUFFT needs an even grid K");
   NufftPlan plan;
   plan.tolerance = tolerance, plan.fp64 = fp64, plan.k = k;
-  plan.width = nufftWidth(tolerance);
-  plan.beta = 2.30 * plan.width;
-  plan.fine = std::max(2 * k, 2 * plan.width);
-  plan.fine += plan.fine % 2;
+  const UpsamplingChoice sigma = chooseUpsampling(upsampling, tolerance, k, n, fp64, model);
+  plan.upsampling = sigma.upsampling, plan.upsamplingWhy = sigma.why;
+  plan.width = nufftWidth(tolerance, plan.upsampling);
+  plan.beta = nufftBeta(plan.width, plan.upsampling);
+  plan.fine = nufftFineGrid(k, plan.width, plan.upsampling);
   // Each cell sums at most N kernel products of at most 1 (plus the fit's error): below 2⁶³ with room.
   plan.scaleBits = 61 - int(std::bit_width(std::uint32_t(std::max(n, 1) - 1)));
   // The lowest degree whose piecewise fit stays within ε/20 of the kernel (checked on a fine sample).
@@ -214,14 +298,17 @@ std::vector<double> nufftSpectrumCpu(const NufftPlan& plan, const std::uint32_t*
 }
 
 MethodChoice chooseMethod(Method asked, int n, int k, double tolerance, const std::string& precision,
-                          const CostModel& model) {
-  if (asked != Method::automatic) return {asked, std::string("asked for (--method ") + methodName(asked) + ")"};
+                          const CostModel& model, Upsampling upsampling) {
+  if (asked == Method::direct) return {asked, "asked for (--method direct)"};
   const bool fp64 = precision == "fp64";
-  const int width = nufftWidth(tolerance);
-  const double direct = directCostMs(model, precision, n, k), nufft = nufftCostMs(model, fp64, n, k, width);
+  const UpsamplingChoice sigma = chooseUpsampling(upsampling, tolerance, k, n, fp64, model);
+  if (asked == Method::nufft) return {asked, "asked for (--method nufft); " + sigma.why};
+  const int width = nufftWidth(tolerance, sigma.upsampling);
+  const double direct = directCostMs(model, precision, n, k),
+               nufft = nufftCostMs(model, fp64, n, nufftFineGrid(k, width, sigma.upsampling), width);
   char buf[200];
-  std::snprintf(buf, sizeof buf, "cost model: direct %.3g ms, nufft (w = %d, %s) %.3g ms per realization; ", direct,
-                width, fp64 ? "fp64" : "fp32", nufft);
+  std::snprintf(buf, sizeof buf, "cost model: direct %.3g ms, nufft (sigma = %s, w = %d, %s) %.3g ms per realization; ",
+                direct, upsamplingName(sigma.upsampling), width, fp64 ? "fp64" : "fp32", nufft);
   return {nufft < direct ? Method::nufft : Method::direct, buf + model.source};
 }
 

@@ -17,15 +17,29 @@ enum class Method { direct, nufft, automatic };
 const char* methodName(Method m);
 Method parseMethod(const std::string& name);  // throws Error(Exit::usage)
 
-// The kernel and grids for one tolerance ε and grid K, as FINUFFT chooses them for upsampling σ = 2 but one
-// cell wider: FINUFFT's w = ⌈log10(1/ε)⌉ + 1 is accurate to about ε in the relative ℓ2 norm, and on sets with
-// |S| = 1 everywhere (one spot, a grid's aliases) its largest error over the grid reached 15ε (fp64, ε = 1e-9,
-// tests/test_nufft.cpp), over the 10ε this path promises. So w = ⌈log10(1/ε)⌉ + 2 (at most 16), β = 2.30·w,
-// fine grid nf = 2K (at least 2w).
-int nufftWidth(double tolerance);
+// The fine grid's upsampling σ ≈ nf/K: 2 (nf = 2K), or 1.25 (a grid of 0.39× the cells for a wider kernel, as
+// FINUFFT uses where the FFT dominates); auto: the cheaper by the cost model (chooseUpsampling).
+enum class Upsampling { automatic, two, fiveFourths };
+const char* upsamplingName(Upsampling u);             // "auto", "2", "1.25"
+Upsampling parseUpsampling(const std::string& name);  // throws Error(Exit::usage)
+
+// The kernel width w for ε at σ, 0 where σ does not reach ε within kNufftMaxWidth (shaders/common/shared.h).
+// σ = 2: FINUFFT's w = ⌈log10(1/ε)⌉ + 1 is accurate to about ε in the relative ℓ2 norm, and on sets with |S| = 1
+// everywhere (one spot, a grid's aliases) its largest error over the grid reached 15ε (fp64, ε = 1e-9,
+// tests/test_nufft.cpp), over the 10ε this path promises: so one cell more, w = ⌈log10(1/ε)⌉ + 2. σ = 1.25:
+// FINUFFT's w = ⌈ln(1/ε)/(π√(1 − 1/σ))⌉ plus the cells the same tests need (docs/nufft.md).
+int nufftWidth(double tolerance, Upsampling sigma);
+// The kernel's shape β: FINUFFT's 2.30·w at σ = 2, γ·π·(1 − 1/(2σ))·w with γ = 0.97 at σ = 1.25.
+double nufftBeta(int width, Upsampling sigma);
+// The fine grid nf: 2K at σ = 2; at σ = 1.25 the smallest even 7-smooth integer ≥ 1.25·K (VkFFT plans a prime
+// factor above 13 by Bluestein, see nufft_fft.cpp); both at least 2w.
+int nufftFineGrid(int k, int width, Upsampling sigma);
+
 struct NufftPlan {
   double tolerance = 1e-6;
-  bool fp64 = false;  // kernel, fine grid and FFT in fp64 (else fp32)
+  bool fp64 = false;                        // kernel, fine grid and FFT in fp64 (else fp32)
+  Upsampling upsampling = Upsampling::two;  // σ as chosen (never automatic)
+  std::string upsamplingWhy;                // asked for, or the cost model's estimates
   int k = 0, fine = 0, width = 0, degree = 0;
   double beta = 0;
   int scaleBits = 0;               // the fixed-point grid holds value·2^scaleBits (int64)
@@ -33,11 +47,27 @@ struct NufftPlan {
   std::vector<double> correction;  // 1/(N·φ̂(ω)), ω = 0 … K/2 (both axes)
 };
 
-// Tolerances the modes are tested at (docs/nufft.md): fp32 down to 1e-6, fp64 down to 1e-12.
-inline constexpr double kNufftMinTolerance32 = 1e-6, kNufftMinTolerance64 = 1e-12;
+// Tolerances the modes are tested at (docs/nufft.md): fp32 down to 1e-6, fp64 down to 1e-12. σ = 1.25 in fp32
+// stops at 1e-4: the deconvolution divides by φ̂(K/2)², about e^{w/2}² times smaller than at σ = 2, and that
+// magnifies the fp32 roundings of the kernel, grid and FFT past 10ε below it (docs/nufft.md).
+inline constexpr double kNufftMinTolerance32 = 1e-6, kNufftMinTolerance64 = 1e-12, kNufftMinTolerance125x32 = 1e-4;
 
-// Throws Error(Exit::usage) for a tolerance outside [min, 0.1] of the precision, or a grid that is not even.
-NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64);
+// Whether σ reaches ε in that precision (a tolerance the precision allows is assumed): σ = 2 always; σ = 1.25 in
+// fp32 down to kNufftMinTolerance125x32, in fp64 while its width fits kNufftMaxWidth.
+bool upsamplingReaches(Upsampling sigma, double tolerance, bool fp64);
+
+// σ for N points on grid K at ε: `asked`, or with automatic the cheaper of those that reach ε by `model`
+// (nufftCostMs; a tie keeps 2). Throws Error(Exit::usage) for a σ asked for that does not reach ε.
+struct UpsamplingChoice {
+  Upsampling upsampling = Upsampling::two;
+  std::string why;
+};
+UpsamplingChoice chooseUpsampling(Upsampling asked, double tolerance, int k, int n, bool fp64, const CostModel& model);
+
+// Throws Error(Exit::usage) for a tolerance outside [min, 0.1] of the precision, a grid that is not even, or a
+// σ that does not reach the tolerance.
+NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64, Upsampling upsampling = Upsampling::automatic,
+                        const CostModel& model = builtinCostModel());
 
 // φ(z) = exp(β(√(1 − z²) − 1)) for |z| ≤ 1, else 0.
 double esKernel(double z, double beta);
@@ -54,12 +84,13 @@ std::vector<std::int64_t> spreadCpu(const NufftPlan& plan, const std::uint32_t* 
 std::vector<double> nufftSpectrumCpu(const NufftPlan& plan, const std::uint32_t* xy, int n);
 
 // auto: the cheaper of the two by `model` (cost_model.h; `precision` is the mode's name): direct a·N·(K/2 + 1)²,
-// NUFFT b·nf² log2(nf²) + c·nf² + d·N·w². `why` states both estimates and the model's source.
+// NUFFT b·nf² log2(nf²) + c·nf² + d·N·w² at the σ chooseUpsampling takes. `why` states both estimates, σ and the
+// model's source.
 struct MethodChoice {
   Method method = Method::direct;
   std::string why;
 };
 MethodChoice chooseMethod(Method asked, int n, int k, double tolerance, const std::string& precision,
-                          const CostModel& model);
+                          const CostModel& model, Upsampling upsampling = Upsampling::automatic);
 
 }  // namespace stochspec
