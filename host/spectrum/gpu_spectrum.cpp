@@ -99,7 +99,8 @@ struct SpectrumAccumulator::Impl {
     if (method == Method::nufft) {
       if (options.precision == Precision::naive32)
         throw Error(Exit::usage, "--method nufft has no naive32 variant (use exact32, exact32-acc64 or fp64)");
-      plan = makeNufftPlan(options.tolerance, options.k, pointCount, options.precision == Precision::fp64);
+      plan = makeNufftPlan(options.tolerance, options.k, pointCount, options.precision == Precision::fp64,
+                           options.upsampling, options.costModel ? *options.costModel : builtinCostModel());
     }
     static_assert(gpu::kOpRows % gpu::kOpAlign == 0 && gpu::kOpCols % gpu::kOpAlign == 0);
     // The device computes ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2] (outer_product.comp) from tables of ω ∈ [−K/2, 0],
@@ -321,7 +322,7 @@ Precision parsePrecision(const std::string& name) {
 
 MethodChoice chooseMethod(const SpectrumOptions& options, int n) {
   return chooseMethod(options.method, n, options.k, options.tolerance, precisionName(options.precision),
-                      options.costModel ? *options.costModel : builtinCostModel());
+                      options.costModel ? *options.costModel : builtinCostModel(), options.upsampling);
 }
 
 double SpectrumResult::spectrumMs() const {
