@@ -83,6 +83,25 @@ TEST_F(BenchCli, QuickBenchReportsEveryModeWithConsistentCountsAndErrors) {
   EXPECT_NE(table.find("executed % of peak"), std::string::npos);
 }
 
+// --upsampling names the NUFFT rows' σ (validated before any work): each row says which ran, its fine grid and
+// hard cases follow.
+TEST_F(BenchCli, NufftRowsAtTheAskedUpsampling) {
+  expectFailure("bench --method direct --upsampling 2" + outArg(), 2, "--upsampling sets the NUFFT rows");
+  expectFailure("bench --quick --method nufft --tolerance 1e-2 --upsampling 3" + outArg(), 2, "unknown upsampling");
+  const Outcome r = run("bench --quick --repetitions 1 --method nufft --tolerance 1e-2 --upsampling 1.25" + outArg());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto bench = nlohmann::json::parse(readAll(out_ / "bench.json"));
+  for (const auto& row : bench.at("benchmarks")) {
+    ASSERT_EQ(row.at("status"), "ok") << row.dump();
+    EXPECT_EQ(row.at("mode"), "nufft32-1e-02-s1.25");
+    EXPECT_EQ(row.at("nufft_upsampling"), "1.25");
+    EXPECT_EQ(row.at("nufft_fine_grid").get<int>(), 640) << "K = 512";
+    EXPECT_LE(row.at("max_error").get<double>(), 10 * 1e-2);
+  }
+  for (const auto& h : bench.at("hard_cases")) EXPECT_TRUE(h.at("passed").get<bool>()) << h.dump();
+  EXPECT_NE(readAll(out_ / "bench.md").find("| W1 | nufft32-1e-02-s1.25 |"), std::string::npos);
+}
+
 // --method nufft benches only NUFFT rows at the --tolerance asked, lists each row's hard cases against 10ε, and
 // fits a cost model that --cost-model hands to --method auto.
 TEST_F(BenchCli, NufftRowsAtTheAskedToleranceAndTheirFittedCostModel) {

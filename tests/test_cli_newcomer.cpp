@@ -74,6 +74,22 @@ TEST_F(Newcomer, RunPassesTheSpectrumMethodOnAndRefusesItWhereNoSpectrumIsComput
   EXPECT_EQ(manifest.at("config").at("method").at("tolerance").get<double>(), 1e-3);
 }
 
+// --upsampling (docs/nufft.md): validated before any work, the σ asked for is what runs and the manifest says so.
+TEST_F(Newcomer, UpsamplingIsValidatedAndRecorded) {
+  expectFailure("spectrum -s jitter -n 36 -m 2 -r 16 --method nufft --upsampling 1.5" + outArg("a"), 2,
+                "unknown upsampling '1.5'");
+  expectFailure("spectrum -s jitter -n 36 -m 2 -r 16 --method nufft --tolerance 1e-6 --upsampling 1.25" + outArg("b"),
+                2, "--upsampling 1.25 does not reach --tolerance 1e-06");
+  EXPECT_FALSE(fs::exists(out_ / "b" / "jitter.json"));
+  const Outcome r =
+      run("spectrum -s jitter -n 36 -m 2 -r 16 --method nufft --tolerance 1e-3 --upsampling 1.25" + outArg("c"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto method = nlohmann::json::parse(readAll(out_ / "c" / "jitter.json")).at("config").at("method");
+  EXPECT_EQ(method.at("nufft").at("upsampling").get<double>(), 1.25) << method.dump();
+  EXPECT_EQ(method.at("nufft").at("fine_grid").get<int>(), 20) << "1.25 * 16, 7-smooth";
+  EXPECT_NE(method.at("why").get<std::string>().find("sigma = 1.25 asked for"), std::string::npos) << method.dump();
+}
+
 TEST_F(Newcomer, AFileForAnotherVerbSaysWhatToRunInstead) {
   const fs::path fig2 = fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig2.toml";
   const fs::path fig6 = fs::path(STOCHSPEC_SOURCE_DIR) / "experiments" / "fig6.toml";
