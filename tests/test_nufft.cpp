@@ -31,6 +31,10 @@ struct Mode {
   bool batchingAndRerun;  // also check batching and a rerun bit for bit (the tightest ε of each precision and σ)
 };
 
+void PrintTo(const Mode& m, std::ostream* os) {  // instead of gtest's bytes (with the struct's padding)
+  *os << precisionName(m.precision) << " eps " << m.tolerance << " sigma " << upsamplingName(m.upsampling);
+}
+
 std::string modeName(const ::testing::TestParamInfo<Mode>& info) {
   const int digits = int(std::lround(-std::log10(info.param.tolerance)));
   return std::string(info.param.precision == Precision::fp64 ? "fp64" : "fp32") + "_eps1e" + std::to_string(digits) +
