@@ -402,6 +402,7 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
                       {"nufft_width", nufft ? last.nufft.width : 0},
                       {"nufft_fine_grid", nufft ? last.nufft.fine : 0},
                       {"nufft_upsampling", nufft ? upsamplingName(last.nufft.upsampling) : ""},
+                      {"nufft_upsampling_asked", nufft ? upsamplingName(bm.upsampling) : ""},
                       {"stage_ms", last.gpuMs},
                       {"workload", w.name},
                       {"n", w.n},
@@ -493,7 +494,8 @@ std::string costModelMarkdown(const nlohmann::json& bench) {
   }
   struct NufftRow {
     bool fp64;
-    int fine, width;
+    double tolerance;
+    Upsampling asked;
   };
   std::map<std::string, NufftRow> nufftModes;
   std::set<std::string> directModes;
@@ -505,11 +507,15 @@ std::string costModelMarkdown(const nlohmann::json& bench) {
       directModes.insert(r["mode"].get<std::string>());
     else
       nufftModes[r["mode"].get<std::string>()] = {r["mode"].get<std::string>().rfind("nufft64", 0) == 0,
-                                                  r["nufft_fine_grid"].get<int>(), r["nufft_width"].get<int>()};
+                                                  r["tolerance"].get<double>(),
+                                                  parseUpsampling(r.value("nufft_upsampling_asked", "auto"))};
   }
   if (nufftModes.empty() || directModes.empty()) return md;
-  std::snprintf(line, sizeof line,
-                "\n### Crossover: the fewest points N at which the NUFFT is estimated faster (K = %d)\n\n| NUFFT |", k);
+  std::snprintf(
+      line, sizeof line,
+      "\n### Crossover: the fewest points N at which the NUFFT is estimated faster (K = %d; a row without -sSIGMA "
+      "at its cheaper σ)\n\n| NUFFT |",
+      k);
   md += line;
   for (const std::string& d : directModes) md += " vs " + d + " |";
   md += "\n|---|";
@@ -519,7 +525,15 @@ std::string costModelMarkdown(const nlohmann::json& bench) {
     const NufftRow& row = entry.second;  // a named variable: clang 14 cannot capture a binding
     md += "| " + entry.first + " |";
     for (const std::string& d : directModes) {
-      const long long n = crossoverN(model, d, row.fp64, k, row.fine, row.width);
+      long long n = 0;  // never, until a σ the row may take crosses over
+      for (const Upsampling sigma : {Upsampling::two, Upsampling::fiveFourths}) {
+        if ((row.asked != Upsampling::automatic && row.asked != sigma) ||
+            !upsamplingReaches(sigma, row.tolerance, row.fp64))
+          continue;
+        const int w = nufftWidth(row.tolerance, sigma);
+        const long long at = crossoverN(model, d, row.fp64, k, nufftFineGrid(k, w, sigma), w);
+        if (at > 0 && (n == 0 || at < n)) n = at;
+      }
       md += n == 0 ? std::string(" never |") : " " + std::to_string(n) + " |";
     }
     md += "\n";

@@ -116,11 +116,11 @@ std::string shortNumber(double v) {
 }  // namespace
 
 int nufftWidth(double tolerance, Upsampling sigma) {
-  const int w =
+  const double w =
       sigma == Upsampling::fiveFourths
-          ? int(std::ceil(std::log(1 / tolerance) / (std::numbers::pi * std::sqrt(1 - 1 / 1.25)))) + kExtraCells125
-          : int(std::ceil(std::log10(1 / tolerance))) + 2;
-  return w <= int(gpu::kNufftMaxWidth) ? w : 0;
+          ? std::ceil(std::log(1 / tolerance) / (std::numbers::pi * std::sqrt(1 - 1 / 1.25))) + kExtraCells125
+          : std::ceil(std::log10(1 / tolerance)) + 2;
+  return w <= gpu::kNufftMaxWidth ? int(w) : 0;  // also 0 for a tolerance that is not a positive number
 }
 
 double nufftBeta(int width, Upsampling sigma) {

@@ -48,8 +48,8 @@ struct NufftPlan {
 };
 
 // Tolerances the modes are tested at (docs/nufft.md): fp32 down to 1e-6, fp64 down to 1e-12. σ = 1.25 in fp32
-// stops at 1e-4: the deconvolution divides by φ̂(K/2)², about e^{w/2}² times smaller than at σ = 2, and that
-// magnifies the fp32 roundings of the kernel, grid and FFT past 10ε below it (docs/nufft.md).
+// stops at 1e-4: the deconvolution divides the corner frequencies by φ̂(K/2)², 6.4·10⁴ times smaller than φ̂(0)²
+// at ε = 1e-6 (7.6 at σ = 2), which magnifies the fp32 roundings of the kernel, grid and FFT past 10ε below it.
 inline constexpr double kNufftMinTolerance32 = 1e-6, kNufftMinTolerance64 = 1e-12, kNufftMinTolerance125x32 = 1e-4;
 
 // Whether σ reaches ε in that precision (a tolerance the precision allows is assumed): σ = 2 always; σ = 1.25 in
