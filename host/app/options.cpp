@@ -63,16 +63,22 @@ std::vector<CLI::Option*> addMethodOptions(CLI::App* cmd, const std::shared_ptr<
   CLI::Option* tolerance = cmd->add_option("--tolerance", options->tolerance,
                                            "NUFFT accuracy eps: |S - S_direct| <= 10 eps (fp32 down to 1e-6, fp64 "
                                            "down to 1e-12; default: that finest one)");
+  CLI::Option* upsampling =
+      cmd->add_option("--upsampling", options->upsampling,
+                      "NUFFT fine grid nf/K: 2, 1.25 (a smaller grid, a wider kernel; fp32 down to eps 1e-4) or auto "
+                      "(the cheaper by the cost model)")
+          ->capture_default_str();
   CLI::Option* costModel =
       cmd->add_option("--cost-model", options->costModel,
                       "bench.json of this device (stochspec bench) whose fitted constants --method auto uses "
                       "(default: the built-in lavapipe ones)")
           ->check(CLI::ExistingFile);
-  return {method, tolerance, costModel};
+  return {method, tolerance, upsampling, costModel};
 }
 
 void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum) {
   spectrum.method = parseMethod(options.method);
+  spectrum.upsampling = parseUpsampling(options.upsampling);
   const bool fp64 = spectrum.precision == Precision::fp64;
   spectrum.tolerance =
       std::isnan(options.tolerance) ? (fp64 ? kNufftMinTolerance64 : kNufftMinTolerance32) : options.tolerance;
@@ -84,7 +90,7 @@ void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum)
       throw Error(Exit::usage, "--method nufft has no naive32 variant (use exact32, exact32-acc64 or fp64)");
     return;  // auto: the direct sum (chooseMethod)
   }
-  makeNufftPlan(spectrum.tolerance, 2, 1, fp64);  // validates ε only
+  makeNufftPlan(spectrum.tolerance, 2, 1, fp64, spectrum.upsampling);  // validates ε and the σ asked for only
 }
 
 }  // namespace stochspec

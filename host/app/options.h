@@ -40,15 +40,17 @@ CLI::Option* addPlotScriptOption(CLI::App* cmd, const std::shared_ptr<std::strin
 struct MethodOptions {
   std::string method = "auto";
   double tolerance = std::numeric_limits<double>::quiet_NaN();  // not given: the precision's finest (below)
+  std::string upsampling = "auto";                              // --upsampling 2|1.25|auto: the NUFFT's σ
   std::string costModel;  // --cost-model FILE: auto's constants from a bench.json; empty: the built-in ones
 };
-// Returns the options (--method, --tolerance, --cost-model), so that a verb can refuse them for inputs that compute no
-// spectrum.
+// Returns the options (--method, --tolerance, --upsampling, --cost-model), so that a verb can refuse them for inputs
+// that compute no spectrum.
 std::vector<CLI::Option*> addMethodOptions(CLI::App* cmd, const std::shared_ptr<MethodOptions>& options);
 // Copies them into `spectrum` (set spectrum.precision first): a tolerance not given is the finest the precision's
 // NUFFT reaches, 1e-6 in fp32 and 1e-12 in fp64, so that auto (the default) keeps each mode's accuracy class.
-// Throws Error(Exit::usage) for an unknown method, a tolerance the precision does not reach, or nufft with
-// naive32 (auto then takes the direct sum); reads the cost model (Error(Exit::input) for a file it cannot use).
+// Throws Error(Exit::usage) for an unknown method or σ, a tolerance the precision (or the σ asked for) does not
+// reach, or nufft with naive32 (auto then takes the direct sum); reads the cost model (Error(Exit::input) for a
+// file it cannot use).
 void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum);
 
 }  // namespace stochspec
