@@ -78,9 +78,20 @@ TEST_F(Newcomer, RunPassesTheSpectrumMethodOnAndRefusesItWhereNoSpectrumIsComput
 TEST_F(Newcomer, UpsamplingIsValidatedAndRecorded) {
   expectFailure("spectrum -s jitter -n 36 -m 2 -r 16 --method nufft --upsampling 1.5" + outArg("a"), 2,
                 "unknown upsampling '1.5'");
-  expectFailure("spectrum -s jitter -n 36 -m 2 -r 16 --method nufft --tolerance 1e-6 --upsampling 1.25" + outArg("b"),
-                2, "--upsampling 1.25 does not reach --tolerance 1e-06");
+  // exact32's NUFFT is fp32, which σ = 1.25 takes only down to 1e-4; exact32-acc64 (the default) runs it in fp64.
+  expectFailure(
+      "spectrum -s jitter -n 36 -m 2 -r 16 --precision exact32 --method nufft --tolerance 1e-6 "
+      "--upsampling 1.25" +
+          outArg("b"),
+      2, "--upsampling 1.25 does not reach --tolerance 1e-06");
   EXPECT_FALSE(fs::exists(out_ / "b" / "jitter.json"));
+  const Outcome mixed =
+      run("spectrum -s jitter -n 36 -m 2 -r 16 --method nufft --tolerance 1e-6 --upsampling 1.25" + outArg("d"));
+  ASSERT_EQ(mixed.code, 0) << mixed.err;
+  const auto nufft = nlohmann::json::parse(readAll(out_ / "d" / "jitter.json")).at("config").at("method").at("nufft");
+  EXPECT_EQ(nufft.at("fft"), "VkFFT fp64") << nufft.dump();
+  EXPECT_NE(nufft.at("arithmetic_why").get<std::string>().find("fp32 does not reach eps"), std::string::npos)
+      << nufft.dump();
   const Outcome r =
       run("spectrum -s jitter -n 36 -m 2 -r 16 --method nufft --tolerance 1e-3 --upsampling 1.25" + outArg("c"));
   ASSERT_EQ(r.code, 0) << r.err;

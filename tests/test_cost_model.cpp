@@ -140,6 +140,24 @@ TEST_F(CostModelFile, WhatBenchWritesReadsBack) {
   EXPECT_NE(chooseMethod(Method::automatic, 4096, 512, 1e-6, "fp64", back).why.find(file.string()), std::string::npos);
 }
 
+// exact32-acc64's NUFFT runs in fp64 where the model finds that cheaper: at ε = 1e-6 fp64 reaches σ = 1.25, whose
+// grid has 0.39 times the cells, so with the built-in constants it wins at N = 1024 on 512². The other modes keep
+// their own arithmetic.
+TEST(NufftArithmetic, Acc64TakesTheCheaperAndTheOtherModesTheirOwn) {
+  const CostModel& m = builtinCostModel();
+  const ArithmeticChoice small = chooseNufftArithmetic("exact32-acc64", Upsampling::automatic, 1e-6, 512, 1024, m);
+  EXPECT_TRUE(small.fp64) << small.why;
+  EXPECT_NE(small.why.find("fp32 at sigma = 2"), std::string::npos) << small.why;
+  EXPECT_FALSE(chooseNufftArithmetic("exact32", Upsampling::automatic, 1e-6, 512, 1024, m).fp64);
+  EXPECT_TRUE(chooseNufftArithmetic("fp64", Upsampling::automatic, 1e-6, 512, 65536, m).fp64);
+  // σ = 1.25 asked for at 1e-6: only fp64 reaches it, which acc64 may use and exact32 may not.
+  EXPECT_TRUE(chooseNufftArithmetic("exact32-acc64", Upsampling::fiveFourths, 1e-6, 512, 65536, m).fp64);
+  EXPECT_THROW(chooseNufftArithmetic("exact32", Upsampling::fiveFourths, 1e-6, 512, 1024, m), Error);
+  // auto's direct-or-NUFFT estimate uses the same arithmetic: the NUFFT wins at N = 1024 on 512² in acc64.
+  EXPECT_EQ(chooseMethod(Method::automatic, 1024, 512, 1e-6, "exact32-acc64", m, Upsampling::automatic).method,
+            Method::nufft);
+}
+
 TEST_F(CostModelFile, AnythingIncompleteIsRefused) {
   nlohmann::json good = costModelJson(builtinCostModel());
   std::vector<std::pair<std::string, std::string>> bad = {

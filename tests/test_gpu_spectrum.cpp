@@ -473,6 +473,7 @@ TEST_F(Gpu, BandsOfRowsAndSegmentedFineGridsGiveTheSameBits) {
       o.precision = precision;
       o.method = method;
       o.tolerance = precision == Precision::fp64 ? 1e-12 : 1e-6;
+      o.upsampling = Upsampling::two, o.nufftFp32 = true;  // the layouts below are of nf = 128
       const SpectrumResult whole = computeSpectrum(*ctx_, run, o);
       o.storageLimit = 32 << 10;  // state 33 rows × 65 × 16 or 32 B: 2 or 3 bands; fine grid 128²: 4 or 8 bands
       const SpectrumResult banded = computeSpectrum(*ctx_, run, o);

@@ -29,6 +29,9 @@ struct Mode {
   double tolerance;
   Upsampling upsampling;
   bool batchingAndRerun;  // also check batching and a rerun bit for bit (the tightest ε of each precision and σ)
+  // exact32-acc64 with the NUFFT's arithmetic by the cost model (chooseNufftArithmetic: fp64 where cheaper, and
+  // the only one at σ = 1.25 below 1e-4); else an exact32-acc64 mode's NUFFT runs in fp32.
+  bool mixed = false;
 };
 
 void PrintTo(const Mode& m, std::ostream* os) {  // instead of gtest's bytes (with the struct's padding)
@@ -37,7 +40,8 @@ void PrintTo(const Mode& m, std::ostream* os) {  // instead of gtest's bytes (wi
 
 std::string modeName(const ::testing::TestParamInfo<Mode>& info) {
   const int digits = int(std::lround(-std::log10(info.param.tolerance)));
-  return std::string(info.param.precision == Precision::fp64 ? "fp64" : "fp32") + "_eps1e" + std::to_string(digits) +
+  const char* arithmetic = info.param.precision == Precision::fp64 ? "fp64" : info.param.mixed ? "acc64mixed" : "fp32";
+  return std::string(arithmetic) + "_eps1e" + std::to_string(digits) +
          (info.param.upsampling == Upsampling::two ? "_sigma2" : "_sigma1p25");
 }
 
@@ -61,6 +65,7 @@ class Nufft : public GpuTest, public ::testing::WithParamInterface<Mode> {
     SpectrumOptions o;
     o.k = k, o.realizations = m, o.precision = GetParam().precision;
     o.method = Method::nufft, o.tolerance = GetParam().tolerance, o.upsampling = GetParam().upsampling;
+    o.nufftFp32 = !GetParam().mixed;
     return o;
   }
   // max |S − S_ref| over the whole K×K grid of realization 0 (M = 1: the mean is S).
@@ -68,6 +73,7 @@ class Nufft : public GpuTest, public ::testing::WithParamInterface<Mode> {
     const SpectrumResult r = computeSpectrumOfPoints(*ctx_, set, options(k, 1));
     EXPECT_EQ(r.method, Method::nufft);
     EXPECT_EQ(r.nufft.upsampling, GetParam().upsampling);
+    EXPECT_EQ(r.nufft.fp64, GetParam().precision == Precision::fp64 || GetParam().mixed);
     const std::vector<std::complex<double>> ref = referenceSpectrum(set, 0, k);
     double worst = 0;
     const int half = k / 2;
@@ -143,7 +149,8 @@ INSTANTIATE_TEST_SUITE_P(Modes, Nufft,
                                            Mode{Precision::fp64, 1e-12, Upsampling::two, true},
                                            Mode{Precision::exact32acc64, 1e-2, Upsampling::fiveFourths, false},
                                            Mode{Precision::exact32acc64, 1e-4, Upsampling::fiveFourths, true},
-                                           Mode{Precision::fp64, 1e-8, Upsampling::fiveFourths, true}),
+                                           Mode{Precision::fp64, 1e-8, Upsampling::fiveFourths, true},
+                                           Mode{Precision::exact32acc64, 1e-6, Upsampling::fiveFourths, true, true}),
                          modeName);
 
 // The device's fixed-point fine grids are the CPU twin's bit for bit (nufft_spread.comp, spreadCpu), fp32 and

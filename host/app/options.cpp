@@ -90,7 +90,10 @@ void applyMethodOptions(const MethodOptions& options, SpectrumOptions& spectrum)
       throw Error(Exit::usage, "--method nufft has no naive32 variant (use exact32, exact32-acc64 or fp64)");
     return;  // auto: the direct sum (chooseMethod)
   }
-  makeNufftPlan(spectrum.tolerance, 2, 1, fp64, spectrum.upsampling);  // validates ε and the σ asked for only
+  // Validates ε, then the σ asked for in an arithmetic the mode allows.
+  makeNufftPlan(spectrum.tolerance, 2, 1, fp64, Upsampling::two);
+  chooseNufftArithmetic(precisionName(spectrum.precision), spectrum.upsampling, spectrum.tolerance, 2, 1,
+                        builtinCostModel());
 }
 
 }  // namespace stochspec

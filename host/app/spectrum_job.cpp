@@ -59,6 +59,7 @@ nlohmann::json methodJson(const SpectrumOptions& options, const SpectrumResult& 
                   {"fine_grid", p.fine},
                   {"upsampling", p.upsampling == Upsampling::fiveFourths ? 1.25 : 2.0},
                   {"upsampling_why", p.upsamplingWhy},
+                  {"arithmetic_why", p.arithmeticWhy},
                   {"fixed_point_bits", p.scaleBits},
                   {"fft", p.fp64 ? "VkFFT fp64" : "VkFFT fp32"},
                   {"fine_grid_bands", p.fine / result.nufftLayout.bandRows},

@@ -99,6 +99,7 @@ double maxDeviation(vk::Context& ctx, const PointSet& set, const BenchMode& mode
   o.method = mode.method;
   o.tolerance = mode.tolerance;
   o.upsampling = mode.upsampling;
+  o.nufftFp32 = true;  // a row runs the arithmetic it is named by
   const SpectrumStats s = computeSpectrumOfPoints(ctx, set, o).stats;
   double worst = 0;
   for (int wy = -k / 2; wy < k / 2; ++wy)
@@ -248,16 +249,21 @@ std::vector<HardCaseResult> benchHardCases(vk::Context& ctx, const BenchMode& mo
 
 namespace {
 // The direct modes, then the NUFFT at options.tolerances or, by default (not with --quick), at
-// ε ∈ {1e-2, 1e-4, 1e-6} in fp32 and {1e-9, 1e-12} in fp64.
+// ε ∈ {1e-2, 1e-4, 1e-6} in fp32 and {1e-6, 1e-9, 1e-12} in fp64.
 std::vector<BenchMode> benchModes(const BenchOptions& options) {
   std::vector<BenchMode> modes;
   if (options.direct)
     for (Precision p : kPrecisions) modes.push_back({p});
   if (!options.nufft) return modes;
   for (double eps : nufftTolerances(options))
-    for (Upsampling sigma : options.upsamplings)
+    for (Upsampling sigma : options.upsamplings) {
       modes.push_back(
           {eps >= kNufftMinTolerance32 ? Precision::exact32acc64 : Precision::fp64, Method::nufft, eps, sigma});
+      // The default ladder's 1e-6 also in fp64: what exact32-acc64 runs where that is cheaper (at σ = 1.25,
+      // chooseNufftArithmetic), the rows nufft64-1e-06.
+      if (options.tolerances.empty() && eps == kNufftMinTolerance32)
+        modes.push_back({Precision::fp64, Method::nufft, eps, sigma});
+    }
   return modes;
 }
 
@@ -355,6 +361,7 @@ nlohmann::json runBench(vk::Context& ctx, const BenchOptions& options) {
       o.method = bm.method;
       o.tolerance = bm.tolerance;
       o.upsampling = bm.upsampling;
+      o.nufftFp32 = true;
       o.keepAllPoints = !ref;
       {  // warm-up: pipelines compiled, caches filled
         SpectrumOptions warm = o;

@@ -101,8 +101,14 @@ struct SpectrumAccumulator::Impl {
     if (method == Method::nufft) {
       if (options.precision == Precision::naive32)
         throw Error(Exit::usage, "--method nufft has no naive32 variant (use exact32, exact32-acc64 or fp64)");
-      plan = makeNufftPlan(options.tolerance, options.k, pointCount, options.precision == Precision::fp64,
-                           options.upsampling, options.costModel ? *options.costModel : builtinCostModel());
+      const CostModel& model = options.costModel ? *options.costModel : builtinCostModel();
+      const ArithmeticChoice arithmetic =
+          options.nufftFp32 && options.precision == Precision::exact32acc64
+              ? ArithmeticChoice{false, "fp32 (asked for)"}
+              : chooseNufftArithmetic(precisionName(options.precision), options.upsampling, options.tolerance,
+                                      options.k, pointCount, model);
+      plan = makeNufftPlan(options.tolerance, options.k, pointCount, arithmetic.fp64, options.upsampling, model);
+      plan.arithmeticWhy = arithmetic.why;
     }
     static_assert(gpu::kOpRows % gpu::kOpAlign == 0 && gpu::kOpCols % gpu::kOpAlign == 0);
     // The device computes ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2] (outer_product.comp) from tables of ω ∈ [−K/2, 0],

@@ -297,10 +297,42 @@ std::vector<double> nufftSpectrumCpu(const NufftPlan& plan, const std::uint32_t*
   return out;
 }
 
+ArithmeticChoice chooseNufftArithmetic(const std::string& precision, Upsampling asked, double tolerance, int k, int n,
+                                       const CostModel& model) {
+  if (precision != "exact32-acc64") {
+    const bool fp64 = precision == "fp64";
+    chooseUpsampling(asked, tolerance, k, n, fp64, model);  // throws for a σ that does not reach ε
+    return {fp64, std::string(fp64 ? "fp64" : "fp32") + " (--precision " + precision + ")"};
+  }
+  ArithmeticChoice best;
+  double bestMs = 0;
+  bool found = false;
+  std::string estimates;
+  for (const bool fp64 : {false, true}) {
+    const char* name = fp64 ? "fp64" : "fp32";
+    if (asked != Upsampling::automatic && !upsamplingReaches(asked, tolerance, fp64)) {
+      estimates += std::string(estimates.empty() ? "" : ", ") + name + " does not reach eps at this sigma";
+      continue;
+    }
+    const UpsamplingChoice sigma = chooseUpsampling(asked, tolerance, k, n, fp64, model);
+    const int width = nufftWidth(tolerance, sigma.upsampling);
+    const double ms = nufftCostMs(model, fp64, n, nufftFineGrid(k, width, sigma.upsampling), width);
+    char buf[100];
+    std::snprintf(buf, sizeof buf, "%s%s at sigma = %s %.3g ms", estimates.empty() ? "" : ", ", name,
+                  upsamplingName(sigma.upsampling), ms);
+    estimates += buf;
+    if (!found || ms < bestMs) best.fp64 = fp64, bestMs = ms, found = true;  // a tie keeps fp32
+  }
+  if (!found) chooseUpsampling(asked, tolerance, k, n, false, model);  // throws, naming σ and ε
+  best.why = std::string(best.fp64 ? "fp64" : "fp32") +
+             ", the cheaper arithmetic by the cost model in exact32-acc64 (" + estimates + " per realization)";
+  return best;
+}
+
 MethodChoice chooseMethod(Method asked, int n, int k, double tolerance, const std::string& precision,
                           const CostModel& model, Upsampling upsampling) {
   if (asked == Method::direct) return {asked, "asked for (--method direct)"};
-  const bool fp64 = precision == "fp64";
+  const bool fp64 = chooseNufftArithmetic(precision, upsampling, tolerance, k, n, model).fp64;
   const UpsamplingChoice sigma = chooseUpsampling(upsampling, tolerance, k, n, fp64, model);
   if (asked == Method::nufft) return {asked, "asked for (--method nufft); " + sigma.why};
   const int width = nufftWidth(tolerance, sigma.upsampling);

@@ -40,6 +40,7 @@ struct NufftPlan {
   bool fp64 = false;                        // kernel, fine grid and FFT in fp64 (else fp32)
   Upsampling upsampling = Upsampling::two;  // σ as chosen (never automatic)
   std::string upsamplingWhy;                // asked for, or the cost model's estimates
+  std::string arithmeticWhy;                // chooseNufftArithmetic's (set by the caller)
   int k = 0, fine = 0, width = 0, degree = 0;
   double beta = 0;
   int scaleBits = 0;               // the fixed-point grid holds value·2^scaleBits (int64)
@@ -72,6 +73,17 @@ struct UpsamplingChoice {
   std::string why;
 };
 UpsamplingChoice chooseUpsampling(Upsampling asked, double tolerance, int k, int n, bool fp64, const CostModel& model);
+
+// The NUFFT's arithmetic for a precision mode (its name): fp64 in fp64, fp32 in exact32. exact32-acc64 keeps fp64
+// spectra and statistics, so its NUFFT runs in fp64 where `model` finds that cheaper (each arithmetic at its
+// cheaper σ): σ = 1.25 reaches ε = 1e-6 only in fp64, on a grid of 0.39 times the cells. Throws Error(Exit::usage)
+// when no arithmetic allowed reaches ε at the σ asked for.
+struct ArithmeticChoice {
+  bool fp64 = false;
+  std::string why;
+};
+ArithmeticChoice chooseNufftArithmetic(const std::string& precision, Upsampling asked, double tolerance, int k, int n,
+                                       const CostModel& model);
 
 // Throws Error(Exit::usage) for a tolerance outside [min, 0.1] of the precision, a grid that is not even, or a
 // σ that does not reach the tolerance.
