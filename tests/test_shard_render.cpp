@@ -196,8 +196,8 @@ TEST_F(RenderShard, ShardOptionsAreCheckedBeforeRendering) {
   expectFailure(render(" --shard 0/2 --split 5") + outArg(), 2, "--split 5: needs 1 to 3 parts");
   const fs::path sheet = write("sheet.toml", "[sheet]\nscene = \"tiny.toml\"\nstrategies = [\"random\"]\nspp = [4]\n");
   expectFailure("render " + quoted(sheet) + " --shard 0/2" + outArg(), 2, "render sheets are not sharded yet");
-  expectFailure("run " + quoted(scene_) + " --shard 0/2 --resume" + outArg(), 2,
-                "--resume applies to spectrum lists (scene files take --shard and --split)");
+  expectFailure("run " + quoted(scene_) + " --shard 0/2 --keep-state" + outArg(), 2,
+                "--keep-state applies to spectrum lists (scene files take all but --keep-state)");
   // `run` takes a scene's shards as render does.
   const Outcome r = run("run " + quoted(scene_) + " --shard 1/2" + outArg());
   ASSERT_EQ(r.code, 0) << r.err;

@@ -72,11 +72,13 @@ struct RenderResult {
 
 // Renders, checks the twin, compares with the reference (unless null) and writes <stem>.exr, .png, .json (and
 // .npy when `npy`).
+// `from` and `checkpoint`: a checkpoint to continue from and the hook that writes one (one part only).
 RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& scene, const RenderRequest& r,
-                       const Reference* ref, const fs::path& out, const std::string& stem, bool npy, int parts = 1) {
+                       const Reference* ref, const fs::path& out, const std::string& stem, bool npy, int parts = 1,
+                       const RenderResume* from = nullptr, const RenderCheckpointFn& checkpoint = {}) {
   const RenderSetup setup = makeSetup(scene, r);
   RenderResult res;
-  res.gpu = renderInParts(renderer, setup, {0, r.spp}, parts);
+  res.gpu = renderInParts(renderer, setup, {0, r.spp}, parts, from, checkpoint);
   res.check = compareWithTwin(setup, res.gpu.image, 8);
   const Image& img = res.gpu.image;
   nlohmann::json reference = nullptr;
@@ -161,17 +163,64 @@ struct SceneSettings {
   bool explainOnly = false, noReference = false;
   std::string shard;  // --shard i/n
   long long split = 1;
+  bool resume = false;
+  double checkpointSeconds = 5;
+};
+
+// A render's checkpoint (render/render_shards.h), of a plain render or a shard in one part: read with --resume
+// before any device work (and before the reference is rendered), written after a submission whenever
+// --checkpoint-seconds have passed, removed once the render is whole.
+class RenderCheckpoint {
+ public:
+  RenderCheckpoint(const std::string& stem, const nlohmann::json& config, const ShardSpec& shard,
+                   RealizationRange range, const SceneSettings& settings, const fs::path& outDir)
+      : manifest_(renderRunManifest("checkpoint", stem, config, shard, range)),
+        path_(outDir / checkpointName(stem, shard)),
+        seconds_(settings.split == 1 ? settings.checkpointSeconds : 0) {
+    if (!settings.resume) return;
+    if (!fs::exists(path_)) {
+      std::fprintf(stderr, "stochspec: %s: no checkpoint, starting from the first estimate\n", path_.c_str());
+      return;
+    }
+    resumed_ = readRenderCheckpoint(path_, manifest_);
+    std::fprintf(stderr, "stochspec: %s: resuming after rows [0, %d) whole and %d estimates of the band after\n",
+                 path_.c_str(), resumed_->at.rows, resumed_->at.estimates);
+  }
+  const RenderResume* resumed() const { return resumed_ ? &*resumed_ : nullptr; }
+  // The hook for the render about to start (none with --checkpoint-seconds 0 or several parts).
+  RenderCheckpointFn hook() {
+    if (seconds_ <= 0) return {};
+    last_ = std::chrono::steady_clock::now();
+    return [this](const PixelStats& soFar, RenderProgress at, double milliseconds) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_).count() < seconds_) return;
+      writeRenderCheckpoint(path_, manifest_, soFar, at, milliseconds);
+      last_ = now;
+    };
+  }
+  void remove() const {
+    std::error_code ec;
+    fs::remove(path_, ec);  // the render is whole: nothing to resume
+  }
+
+ private:
+  nlohmann::json manifest_;
+  fs::path path_;
+  double seconds_;
+  std::optional<RenderResume> resumed_;
+  std::chrono::steady_clock::time_point last_;
 };
 
 // Shard i of n renders estimates [⌊i·spp/n⌋, ⌊(i+1)·spp/n⌋) of every pixel, in --split parts, checks them against
 // the twin's same estimates and writes their state for `stochspec merge` (render/render_shards.h).
 int renderShard(vk::Context& ctx, const Scene& scene, const RenderRequest& r, const SceneSettings& settings,
-                const ShardSpec& shard, const fs::path& outDir) {
+                const ShardSpec& shard, RenderCheckpoint& checkpoint, const fs::path& outDir) {
   const RenderSetup setup = makeSetup(scene, r);
   const RealizationRange range = partRange(r.spp, shard.index, shard.count);
   GpuRenderer renderer(ctx);
   const auto start = std::chrono::steady_clock::now();
-  const GpuRender g = renderInParts(renderer, setup, range, int(settings.split));
+  const GpuRender g =
+      renderInParts(renderer, setup, range, int(settings.split), checkpoint.resumed(), checkpoint.hook());
   const TwinComparison check = compareWithTwin(setup, g.image, 8, range);
   const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   nlohmann::json fields = renderFields(setup, r);
@@ -185,6 +234,7 @@ int renderShard(vk::Context& ctx, const Scene& scene, const RenderRequest& r, co
                    {shard, range, renderConfig(scene, r, settings.noReference ? 0 : settings.referenceSpp),
                     provenanceJson(&ctx.info, fields)},
                    g.stats);
+  checkpoint.remove();
   std::printf("%s: estimates [%d, %d) of %d, %.2f ms%s\n", (outDir / (shardStem(stem, shard) + ".state")).c_str(),
               range.first, range.first + range.count, r.spp, g.milliseconds,
               check.passed() ? "" : " (CPU twin check FAILED)");
@@ -217,20 +267,25 @@ int renderScene(const GlobalOptions& global, const FileOptions& options, const S
   if (settings.split < 1 || settings.split > range.count)
     throw Error(Exit::usage, "--split " + std::to_string(settings.split) + ": needs 1 to " +
                                  std::to_string(range.count) + " parts (the estimates per pixel it renders)");
+  if (settings.resume && settings.split != 1)
+    throw Error(Exit::usage, "--resume: only a render in one part checkpoints (use --shard to split)");
   if (settings.explainOnly) {
     std::fputs(explain(setup.effects, setup.domains).c_str(), stdout);
     return 0;
   }
   const fs::path outDir = options.out.empty() ? fs::path(outputRoot()) / "render" : fs::path(options.out);
   ensureWritableDir(outDir);
+  const std::string stem = renderStem(scene, r);
+  RenderCheckpoint checkpoint(stem, renderConfig(scene, r, settings.noReference ? 0 : settings.referenceSpp), shard,
+                              range, settings, outDir);
   return withContext(global, [&](vk::Context& ctx) {
-    if (shard.given) return renderShard(ctx, scene, r, settings, shard, outDir);
-    const std::string stem = renderStem(scene, r);
+    if (shard.given) return renderShard(ctx, scene, r, settings, shard, checkpoint, outDir);
     GpuRenderer renderer(ctx);
     std::optional<Reference> ref;
     if (!settings.noReference) ref = referenceImage(renderer, scene, r, settings.referenceSpp, outDir);
-    const RenderResult res =
-        renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem, false, int(settings.split));
+    const RenderResult res = renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem, false,
+                                       int(settings.split), checkpoint.resumed(), checkpoint.hook());
+    checkpoint.remove();
     std::printf("%s: %.2f ms", (outDir / (stem + ".exr")).c_str(), res.gpu.milliseconds);
     if (res.mse >= 0) std::printf(", MSE %.3e against %d spp", res.mse, settings.referenceSpp);
     std::printf("%s\n", res.check.passed() ? "" : " (CPU twin check FAILED)");
@@ -256,6 +311,7 @@ int runSheetFile(const GlobalOptions& global, const FileOptions& options) {
 int runSceneFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard) {
   SceneSettings settings;
   settings.shard = shard.shard, settings.split = shard.split;
+  settings.resume = shard.resume, settings.checkpointSeconds = shard.checkpointSeconds;
   return renderScene(global, options, settings);
 }
 
@@ -297,6 +353,12 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
       cmd->add_option("--split", settings->split,
                       "Accumulate in this many parts merged in order, bitwise as many shards merged would")
           ->check(inBound(kShardsBound))
+          ->capture_default_str(),
+      cmd->add_flag("--resume", settings->resume,
+                    "Continue from the render's checkpoint in the output folder, if there is one"),
+      cmd->add_option("--checkpoint-seconds", settings->checkpointSeconds,
+                      "Seconds between checkpoints of the per-pixel state (0: none)")
+          ->check(CLI::Range(0.0, 1e9))
           ->capture_default_str()};
   return [=, &global] {
     const toml::table root = parseExperimentFile(options->file, "scene");

@@ -125,18 +125,17 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   const std::vector<CLI::Option*> methodFlags = addMethodOptions(cmd, method);
   return [=, &global] {
     const FileKind kind = classifyFile(options->file, parseExperimentFile(options->file));
-    // An integration file shards and checkpoints its estimates, which are its whole state (no --keep-state); a
-    // scene shards its estimates per pixel (--shard, --split) and keeps no checkpoint.
+    // An integration file shards and checkpoints its estimates, which are its whole state, and a scene its
+    // estimates per pixel, whose shards' states are kept (neither takes --keep-state).
     const auto fileTakes = [&](const CLI::Option* o) {
-      if (kind == FileKind::integration) return o->get_name() != "--keep-state";
-      return kind == FileKind::scene && (o->get_name() == "--shard" || o->get_name() == "--split");
+      return (kind == FileKind::integration || kind == FileKind::scene) && o->get_name() != "--keep-state";
     };
     if (kind != FileKind::spectrumList)
       for (const CLI::Option* o : shardFlags)
         if (o->count() > 0 && !fileTakes(o))
           throw Error(Exit::usage, o->get_name() + " applies to spectrum lists" +
                                        (kind == FileKind::integration ? " (integration files take all but --keep-state)"
-                                        : kind == FileKind::scene     ? " (scene files take --shard and --split)"
+                                        : kind == FileKind::scene     ? " (scene files take all but --keep-state)"
                                                                       : " only") +
                                        "; " + options->file + " is " + fileKindName(kind));
     if (kind != FileKind::spectrumList && kind != FileKind::theory)

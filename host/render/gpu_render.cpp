@@ -16,7 +16,7 @@
 namespace stochspec {
 namespace {
 
-constexpr std::uint32_t kBandRows = 64;  // rows per submission: keeps each one short on slow devices
+constexpr auto kBandRows = std::uint32_t(kRenderBandRows);  // rows per submission: keeps each short on slow devices
 // The per-estimate values of one submission (a band's rows × a batch of estimates) at most.
 constexpr std::size_t kBatchBytes = std::size_t(32) << 20;
 
@@ -98,12 +98,14 @@ GpuRenderer::~GpuRenderer() {
 
 GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup) { return GpuRenderer(ctx).render(setup); }
 
-GpuRender renderInParts(GpuRenderer& renderer, const RenderSetup& setup, RealizationRange estimates, int parts) {
+GpuRender renderInParts(GpuRenderer& renderer, const RenderSetup& setup, RealizationRange estimates, int parts,
+                        const RenderResume* from, const RenderCheckpointFn& checkpoint) {
+  if (parts != 1 && (from || checkpoint)) throw Error(Exit::internal, "renderInParts: a checkpoint of several parts");
   GpuRender out;
   for (int p = 0; p < parts; ++p) {
     RealizationRange part = partRange(estimates.count, p, parts);
     part.first += estimates.first;
-    GpuRender r = renderer.render(setup, part);
+    GpuRender r = renderer.render(setup, part, from, checkpoint);
     if (p == 0)
       out.stats = std::move(r.stats);
     else
@@ -116,9 +118,15 @@ GpuRender renderInParts(GpuRenderer& renderer, const RenderSetup& setup, Realiza
 
 GpuRender GpuRenderer::render(const RenderSetup& setup) { return render(setup, {0, setup.spp}); }
 
-GpuRender GpuRenderer::render(const RenderSetup& setup, RealizationRange estimates) {
+GpuRender GpuRenderer::render(const RenderSetup& setup, RealizationRange estimates, const RenderResume* from,
+                              const RenderCheckpointFn& checkpoint) {
   if (estimates.first < 0 || estimates.count < 0 || estimates.first + estimates.count > setup.spp)
     throw Error(Exit::internal, "GpuRenderer::render: estimates outside [0, spp)");
+  const int height = setup.scene.camera.height;
+  if (from && (from->stats.width != setup.scene.camera.width || from->stats.height != height ||
+               from->stats.count != estimates.count || from->at.rows % kRenderBandRows != 0 ||
+               from->at.rows >= height || from->at.estimates < 0 || from->at.estimates >= estimates.count))
+    throw Error(Exit::internal, "GpuRenderer::render: a checkpoint of another render");
   vk::Context& ctx = ctx_;
   const Scene& scene = setup.scene;
   const gpu::RenderParams params = renderParams(setup);
@@ -172,11 +180,18 @@ GpuRender GpuRenderer::render(const RenderSetup& setup, RealizationRange estimat
   PixelStats& stats = out.stats;
   stats.width = scene.camera.width, stats.height = scene.camera.height, stats.count = estimates.count;
   stats.values.assign(PixelStats::valuesFor(stats.width, stats.height), 0.0);
+  if (from) stats.values = from->stats.values;
+  const double before = from ? from->milliseconds : 0;
   vk::GpuTimer timer(ctx, 2);
+  auto milliseconds = [&] {
+    const auto& totals = timer.totalsMs();
+    return before + (totals.count("render") ? totals.at("render") : 0);
+  };
   const auto* data = static_cast<const float*>(valueBuffer.mapped);
-  for (std::uint32_t row0 = 0; row0 < params.height; row0 += kBandRows) {
+  for (std::uint32_t row0 = from ? std::uint32_t(from->at.rows) : 0; row0 < params.height; row0 += kBandRows) {
     const std::uint32_t rows = std::min(kBandRows, params.height - row0);
-    for (int done = 0; done < estimates.count;) {
+    const int resumed = from && row0 == std::uint32_t(from->at.rows) ? from->at.estimates : 0;
+    for (int done = resumed; done < estimates.count;) {
       const auto count = std::uint32_t(std::min<std::int64_t>(batch, estimates.count - done));
       vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
         timer.reset(cmd);
@@ -193,11 +208,14 @@ GpuRender GpuRenderer::render(const RenderSetup& setup, RealizationRange estimat
         for (std::size_t i = 0; i < bandValues; ++i) addEstimate(state + 2 * i, double(v[i]), n);
       }
       done += int(count);
+      const bool bandDone = done == estimates.count;
+      if (checkpoint && !(bandDone && row0 + rows == params.height))
+        checkpoint(stats, bandDone ? RenderProgress{int(row0 + rows), 0} : RenderProgress{int(row0), done},
+                   milliseconds());
     }
   }
   out.image = stats.image();
-  const auto& totals = timer.totalsMs();
-  out.milliseconds = totals.count("render") ? totals.at("render") : 0;
+  out.milliseconds = milliseconds();
   return out;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 
 #include "render/cpu_render.h"
@@ -20,6 +21,24 @@ struct GpuRender {
   double milliseconds = 0;  // device time of the render dispatches (timestamps), pipeline warm-up excluded
 };
 
+// Rows per band: the render goes band by band from the top, each band's estimates in order.
+inline constexpr int kRenderBandRows = 64;
+
+// Where a render of a range of estimates stands after a submission: rows [0, rows) hold every estimate of the range,
+// the band after them its first `estimates` (rows is a multiple of kRenderBandRows, or the height when all is done).
+struct RenderProgress {
+  int rows = 0, estimates = 0;
+};
+// A checkpoint to continue from: the state so far (the values of rows past `at` are zero), and its device time.
+struct RenderResume {
+  PixelStats stats;
+  RenderProgress at;
+  double milliseconds = 0;
+};
+// Called after each submission that leaves work to do, with the state so far, where it stands and the device time
+// so far: the caller decides whether a checkpoint is due.
+using RenderCheckpointFn = std::function<void(const PixelStats& soFar, RenderProgress at, double milliseconds)>;
+
 // Keeps one pipeline per combination of effects: compiling one takes about 3 s on lavapipe without Mesa's shader
 // cache, and a comparison sheet renders the same combination dozens of times.
 class GpuRenderer {
@@ -31,7 +50,9 @@ class GpuRenderer {
   // Estimates [first, first + count) of every pixel (estimate e of a pixel is the same whatever range holds
   // it: its sample streams are counter based per (pixel, e)); by default all setup.spp of them.
   GpuRender render(const RenderSetup& setup);
-  GpuRender render(const RenderSetup& setup, RealizationRange estimates);
+  // `from` (if any) continues an interrupted render of the same range to bitwise the uninterrupted state.
+  GpuRender render(const RenderSetup& setup, RealizationRange estimates, const RenderResume* from = nullptr,
+                   const RenderCheckpointFn& checkpoint = {});
 
  private:
   vk::Context& ctx_;
@@ -42,7 +63,9 @@ class GpuRenderer {
 GpuRender renderOnGpu(vk::Context& ctx, const RenderSetup& setup);
 
 // The estimates of `estimates` in `parts` parts (shard/shard.h's partRange within the range), each from a fresh
-// state, folded in part order with Chan's update: bitwise what merging `parts` shards of that range gives.
-GpuRender renderInParts(GpuRenderer& renderer, const RenderSetup& setup, RealizationRange estimates, int parts);
+// state, folded in part order with Chan's update: bitwise what merging `parts` shards of that range gives. `from`
+// and `checkpoint` as GpuRenderer::render's, in one part only (Error(Exit::internal) otherwise).
+GpuRender renderInParts(GpuRenderer& renderer, const RenderSetup& setup, RealizationRange estimates, int parts,
+                        const RenderResume* from = nullptr, const RenderCheckpointFn& checkpoint = {});
 
 }  // namespace stochspec

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "render/gpu_render.h"
 #include "render/render_files.h"
 #include "shard/merge.h"
 #include "shard/shard.h"
@@ -27,6 +28,22 @@ struct RenderShard {
 };
 void writeRenderShard(const std::filesystem::path& dir, const std::string& stem, const RenderShard& shard,
                       const PixelStats& stats);
+
+// The manifest a render's checkpoint (or shard) names its run by: kind, tool, stem, config and shard (index, count,
+// first and realizations: the range of estimates).
+nlohmann::json renderRunManifest(const std::string& kind, const std::string& stem, const nlohmann::json& config,
+                                 const ShardSpec& shard, RealizationRange estimates);
+
+// A render's checkpoint (docs/shards.md, "Checkpoints and --resume"): a version 2 state file (payload welford-image)
+// of kind `checkpoint`, `manifest` (renderRunManifest's) with `done` (where it stands: RenderProgress) and
+// `timings.render_ms`, the image's state so far as payload. Written at once (it must survive the run being killed).
+void writeRenderCheckpoint(const std::filesystem::path& path, nlohmann::json manifest, const PixelStats& soFar,
+                           RenderProgress at, double milliseconds);
+// Reads a checkpoint and checks it against `want` (renderRunManifest's of this run): Error(Exit::input) naming the
+// file unless it is a whole state file of payload welford-image, of want's kind, configuration, shard and commit,
+// whose `done` is a place the render passes (a band boundary before the last row, fewer estimates than the range)
+// and whose payload is a width × height image. The values past `done` are cleared.
+RenderResume readRenderCheckpoint(const std::filesystem::path& path, const nlohmann::json& want);
 
 // Writes <stem>.exr, .png and .json of a merged render into `dir`: reads the scene file again (Error(Exit::input)
 // if its fingerprint changed), checks the merged means against the CPU twin at an 8×8 lattice of pixels, and takes

@@ -30,18 +30,7 @@ std::map<EstimateKey, EstimateSet> readIntegrationCheckpoint(const std::filesyst
   const StateFile f = readStateFile(path);
   if (f.payload != kEstimates) refuse("not an integration's checkpoint (it holds " + f.payload + ")");
   const nlohmann::json& got = f.manifest;
-  if (!got.is_object()) refuse("the checkpoint's manifest is not an object");
-  for (const char* field : {"kind", "config", "shard"}) {
-    const nlohmann::json value = got.value(field, nlohmann::json());
-    if (value == want[field]) continue;
-    const std::string diff = value.is_object() && want[field].is_object() ? configDifference(value, want[field])
-                                                                          : value.dump() + " vs " + want[field].dump();
-    refuse(std::string("the checkpoint is of another run (") + field + ": " + diff +
-           ", the checkpoint's vs this run's)");
-  }
-  const nlohmann::json commit = got.value("tool", nlohmann::json::object()).value("commit", nlohmann::json());
-  if (commit != want["tool"]["commit"])
-    refuse("the checkpoint was written by commit " + commit.dump() + ", this is " + want["tool"]["commit"].dump());
+  checkCheckpointIsOfThisRun(name, got, want);
   const std::vector<EstimateKey> keys = estimateKeys(c);
   const std::size_t integrands = c.integrands.size();
   const long long range = want["shard"]["realizations"].get<long long>();

@@ -148,6 +148,22 @@ std::string configDifference(const nlohmann::json& a, const nlohmann::json& b) {
   return "";
 }
 
+void checkCheckpointIsOfThisRun(const std::string& file, const nlohmann::json& got, const nlohmann::json& want) {
+  auto refuse = [&](const std::string& why) { throw Error(Exit::input, file + ": " + why); };
+  if (!got.is_object()) refuse("the checkpoint's manifest is not an object");
+  for (const char* field : {"kind", "config", "shard"}) {
+    const nlohmann::json value = got.value(field, nlohmann::json());
+    if (value == want[field]) continue;
+    const std::string diff = value.is_object() && want[field].is_object() ? configDifference(value, want[field])
+                                                                          : value.dump() + " vs " + want[field].dump();
+    refuse(std::string("the checkpoint is of another run (") + field + ": " + diff +
+           ", the checkpoint's vs this run's)");
+  }
+  const nlohmann::json commit = got.value("tool", nlohmann::json::object()).value("commit", nlohmann::json());
+  if (commit != want["tool"]["commit"])
+    refuse("the checkpoint was written by commit " + commit.dump() + ", this is " + want["tool"]["commit"].dump());
+}
+
 std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& files) {
   std::map<std::string, std::vector<Loaded>> runs;  // by stem: a fixed order
   for (const auto& f : files) {

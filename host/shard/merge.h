@@ -32,6 +32,10 @@ struct MergedRun {
 // and an integration's --resume name when state files are not of one run.
 std::string configDifference(const nlohmann::json& a, const nlohmann::json& b);
 
+// A checkpoint's manifest `got` against `want`, the one this run would write: Error(Exit::input) naming `file`
+// unless their kind, configuration (the first field that differs is named), shard and tool.commit agree.
+void checkCheckpointIsOfThisRun(const std::string& file, const nlohmann::json& got, const nlohmann::json& want);
+
 // One MergedRun per stem, ordered by stem. Throws Error(Exit::input) naming the file(s) for what does not belong
 // together: different payloads, configuration (seed, sampler, N, K, M, precision; an integration's whole
 // experiment) or commit, a different split, a missing, duplicated or overlapping shard, a count that does not match

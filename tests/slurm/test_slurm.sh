@@ -110,7 +110,7 @@ mkdir -p "$tmp/ishards" "$tmp/imerged"
 "$stochspec" "${integrate[@]}" --split 3 --out "$tmp/ilocal" 2>> "$tmp/local.log" || fail "the local integrate failed"
 cmp <(grep -v '^#' "$tmp/imerged/integrate.csv") <(grep -v '^#' "$tmp/ilocal/integrate.csv") ||
   fail "Slurm's merged integrate.csv differs from the local run's"
-# render shards (no --resume either) of a 6×4 scene: the merged EXR is the local --split 3 render's.
+# render shards (with --resume, as every task) of a 6×4 scene: the merged EXR is the local --split 3 render's.
 cat > "$tmp/scene.toml" <<'SCENE'
 name = "slurm"
 [camera]
