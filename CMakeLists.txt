@@ -115,6 +115,7 @@ add_library(stochspec_core STATIC
   host/shard/state_file.cpp
   host/shard/merge.cpp
   host/shard/integrate_checkpoint.cpp
+  host/shard/render_checkpoint.cpp
   host/spectrum/reference.cpp
   host/spectrum/gpu_spectrum.cpp
   host/spectrum/nufft.cpp

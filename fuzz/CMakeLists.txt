@@ -32,6 +32,7 @@ add_library(stochspec_parsers STATIC
   ${src}/shard/state_file.cpp
   ${src}/shard/merge.cpp
   ${src}/shard/integrate_checkpoint.cpp
+  ${src}/shard/render_checkpoint.cpp
 )
 get_target_property(toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(stochspec_parsers PUBLIC ${src} ${CMAKE_SOURCE_DIR}/shaders/common ${toml_include})

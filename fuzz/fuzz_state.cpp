@@ -1,11 +1,14 @@
 // State files and the manifests `stochspec merge` reads from them (host/shard/state_file.cpp, host/shard/merge.cpp),
 // an integration's configuration included (integrateConfigFromJson), and an integration's checkpoint as --resume
 // reads it (host/shard/integrate_checkpoint.cpp) against a fixed run: `integrate -s jitter --integrand II -n 4 9
-// -m 5 --instances 3 --seed 2` at commit "fuzz" (fuzz/corpus/state/integrate-checkpoint.state is its checkpoint).
+// -m 5 --instances 3 --seed 2` at commit "fuzz" (fuzz/corpus/state/integrate-checkpoint.state is its checkpoint),
+// and a render's checkpoint as --resume reads it (host/shard/render_checkpoint.cpp) against a fixed 8×70 render of
+// 5 estimates (fuzz/corpus/state/render-checkpoint.state).
 #include "fuzz_input.h"
 #include "integrate/integrate_experiment.h"
 #include "shard/integrate_checkpoint.h"
 #include "shard/merge.h"
+#include "shard/render_checkpoint.h"
 
 namespace {
 
@@ -25,12 +28,21 @@ nlohmann::json checkpointRun() {
           {"shard", {{"index", 0}, {"count", 1}, {"first", 0}, {"realizations", 15}}}};
 }
 
+nlohmann::json renderRun() {
+  return {{"kind", "checkpoint"},
+          {"tool", {{"commit", "fuzz"}}},
+          {"stem", "tiny-jitter-5spp"},
+          {"config", {{"scene", "tiny.toml"}, {"width", 8}, {"height", 70}, {"spp", 5}}},
+          {"shard", {{"index", 0}, {"count", 1}, {"first", 0}, {"realizations", 5}}}};
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static stochspec::fuzz::InputFile file(".state");
-  static const nlohmann::json want = checkpointRun();
+  static const nlohmann::json want = checkpointRun(), render = renderRun();
   const std::string& path = file.write(data, size);
   stochspec::fuzz::rejectOnlyWithError([&] { stochspec::mergeShards({path}); });
+  stochspec::fuzz::rejectOnlyWithError([&] { stochspec::readRenderCheckpoint(path, render); });
   return stochspec::fuzz::rejectOnlyWithError([&] { stochspec::readIntegrationCheckpoint(path, want); });
 }

@@ -45,7 +45,7 @@ add_dependencies(stochspec_robustness_tests stochspec)
 
 # Shards, merges, checkpoints and device lists through the binary (docs/shards.md).
 stochspec_test(stochspec_shard_tests "shard;cli" test_shard_cli.cpp test_shard_integrate.cpp test_shard_render.cpp
-               test_render_resume.cpp)
+               test_render_resume.cpp test_shard_sheet.cpp)
 target_compile_definitions(stochspec_shard_tests PRIVATE STOCHSPEC_BINARY="$<TARGET_FILE:stochspec>")
 add_dependencies(stochspec_shard_tests stochspec)
 

@@ -194,8 +194,6 @@ TEST_F(RenderShard, ShardOptionsAreCheckedBeforeRendering) {
   expectFailure(render(" --shard 3/3") + outArg(), 2, "--shard");
   expectFailure(render(" --shard 0/8") + outArg(), 2, "8 shards of 7 estimates per pixel would leave some empty");
   expectFailure(render(" --shard 0/2 --split 5") + outArg(), 2, "--split 5: needs 1 to 3 parts");
-  const fs::path sheet = write("sheet.toml", "[sheet]\nscene = \"tiny.toml\"\nstrategies = [\"random\"]\nspp = [4]\n");
-  expectFailure("render " + quoted(sheet) + " --shard 0/2" + outArg(), 2, "render sheets are not sharded yet");
   expectFailure("run " + quoted(scene_) + " --shard 0/2 --keep-state" + outArg(), 2,
                 "--keep-state applies to spectrum lists (scene files take all but --keep-state)");
   // `run` takes a scene's shards as render does.

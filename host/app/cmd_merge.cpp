@@ -1,10 +1,12 @@
-// stochspec merge: shard state files (spectrum, run, analyze, integrate, render) → the outputs one run writes
+// stochspec merge: shard state files (spectrum, run, analyze, integrate, render, render sheets) → the outputs one run
+// writes
 // (docs/shards.md). No device is needed.
 #include <cstdio>
 #include <map>
 
 #include "app/commands.h"
 #include "app/options.h"
+#include "app/plot_script.h"
 #include "common/error.h"
 #include "io/atomic_file.h"
 #include "io/experiment.h"
@@ -38,11 +40,13 @@ Command addMergeCommand(CLI::App& app, const GlobalOptions&) {
         throw Error(Exit::usage, "--keep-state: " + merged.manifest["stem"].get<std::string>() +
                                      " is an integration, whose shards' estimates are its whole state already");
     for (const MergedRun& merged : runs)
-      if (*keepState && merged.payload == kWelfordImage)
-        throw Error(Exit::usage, "--keep-state: " + merged.manifest["stem"].get<std::string>() +
-                                     " is a render, whose merged state is not kept (its shards' states are)");
+      if (*keepState && (merged.payload == kWelfordImage || merged.payload == kWelfordSheet))
+        throw Error(Exit::usage, "--keep-state: " + merged.manifest["stem"].get<std::string>() + " is a render" +
+                                     (merged.payload == kWelfordSheet ? " sheet" : "") +
+                                     ", whose merged state is not kept (its shards' states are)");
     ensureWritableDir(*out);
     std::vector<std::function<void()>> integrationPlots;
+    std::vector<MergedSheet> sheets;  // plotted after every data file
     bool passed = true;
     // Per experiment (`run` shards): what its shards say of it, and its runs' experiment.json entries by stem.
     std::map<std::string, nlohmann::json> experiments;
@@ -54,6 +58,11 @@ Command addMergeCommand(CLI::App& app, const GlobalOptions&) {
       }
       if (merged.payload == kWelfordImage) {
         passed = writeMergedRender(merged, *out) && passed;
+        continue;
+      }
+      if (merged.payload == kWelfordSheet) {
+        sheets.push_back(writeMergedSheet(merged, *out));
+        passed = sheets.back().passed && passed;
         continue;
       }
       const nlohmann::json& m = merged.manifest;
@@ -139,6 +148,9 @@ Command addMergeCommand(CLI::App& app, const GlobalOptions&) {
     }
     if (!passed) return int(Exit::checkFailed);
     for (const auto& plot : integrationPlots) plot();
+    for (const MergedSheet& sheet : sheets)
+      if (!*noPlot && (!plotScript->empty() || !sheet.plot.empty()))
+        runPlotScript(plotScript->empty() ? sheet.plot : std::filesystem::path(*plotScript), {sheet.summary.string()});
     for (const nlohmann::json& ex : plotted)  // after every data file, as a run plots
       plotExperiment(plotScript->empty() ? suitePlotScript(ex["plot"]["script"]) : std::filesystem::path(*plotScript),
                      ex["plot"]["title"], ex["name"], *out);

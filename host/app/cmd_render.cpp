@@ -25,6 +25,7 @@
 #include "render/render_files.h"
 #include "render/render_shards.h"
 #include "render/sheet.h"
+#include "shard/render_checkpoint.h"
 
 namespace stochspec {
 
@@ -32,19 +33,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Reference {
-  Image image;
-  fs::path file;
-  int spp = 0;
-  bool cached = false;
-};
-
-// The same scene with the same effects, rendered once at high spp and cached under <out>/reference/.
-Reference referenceImage(GpuRenderer& renderer, const Scene& scene, const RenderRequest& r, int spp,
-                         const fs::path& out) {
-  Reference ref;
+// The same scene with the same effects, rendered once at high spp (in `parts` parts) and cached under
+// <out>/reference/.
+ReferenceImage referenceImage(GpuRenderer& renderer, const Scene& scene, const RenderRequest& r, int spp,
+                              const fs::path& out, int parts = 1) {
+  ReferenceImage ref;
   ref.spp = spp;
-  ref.file = referencePath(out, scene, r, spp);
+  ref.file = referencePath(out, scene, r, spp, parts);
   if (std::optional<Image> cached = readCachedReference(ref.file, scene)) {
     ref.image = std::move(*cached);
     ref.cached = true;
@@ -53,7 +48,7 @@ Reference referenceImage(GpuRenderer& renderer, const Scene& scene, const Render
   const RenderSetup setup = makeSetup(scene, referenceRequest(r, spp));
   std::fprintf(stderr, "stochspec: rendering the %d spp reference of %s (cached as %s)\n", spp, scene.name.c_str(),
                ref.file.string().c_str());
-  ref.image = renderer.render(setup).image;
+  ref.image = renderInParts(renderer, setup, {0, spp}, parts).image;
   // Every MSE rests on it: the reference is checked against the twin too (a 4×4 lattice of pixels).
   if (!compareWithTwin(setup, ref.image, 4).passed())
     throw Error(Exit::checkFailed, "the reference image disagrees with its CPU twin");
@@ -67,15 +62,13 @@ struct RenderResult {
   GpuRender gpu;
   TwinComparison check;
   double mse = -1;
-  nlohmann::json manifest;
 };
 
-// Renders, checks the twin, compares with the reference (unless null) and writes <stem>.exr, .png, .json (and
-// .npy when `npy`).
+// Renders a scene, checks the twin, compares with the reference (unless null) and writes <stem>.exr, .png, .json.
 // `from` and `checkpoint`: a checkpoint to continue from and the hook that writes one (one part only).
 RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& scene, const RenderRequest& r,
-                       const Reference* ref, const fs::path& out, const std::string& stem, bool npy, int parts = 1,
-                       const RenderResume* from = nullptr, const RenderCheckpointFn& checkpoint = {}) {
+                       const ReferenceImage* ref, const fs::path& out, const std::string& stem, int parts,
+                       const RenderResume* from, const RenderCheckpointFn& checkpoint) {
   const RenderSetup setup = makeSetup(scene, r);
   RenderResult res;
   res.gpu = renderInParts(renderer, setup, {0, r.spp}, parts, from, checkpoint);
@@ -87,71 +80,130 @@ RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& sce
     reference = {
         {"strategy", kReferenceStrategy}, {"spp", ref->spp}, {"file", ref->file.string()}, {"cached", ref->cached}};
   }
-  writeRenderImages(out, stem, img, npy);
+  writeRenderImages(out, stem, img, false);
   nlohmann::json fields = renderFields(setup, r);
-  fields.update({{"render_ms", res.gpu.milliseconds},
-                 {"render_ms_source", ctx.timestamps ? "device timestamps" : "unavailable"},
-                 {"reference", reference},
-                 {"mse", ref ? nlohmann::json(res.mse) : nlohmann::json(nullptr)},
-                 {"check", checkJson(res.check, "CPU twin (fp64), 8x8 pixels")},
-                 {"outputs", {stem + ".exr", stem + ".png"}}});
   if (parts > 1) fields["layout"] = {{"parts", parts}};
-  res.manifest = provenanceJson(&ctx.info, fields);
-  writeJsonFile(out / (stem + ".json"), res.manifest);
+  writeJsonFile(out / (stem + ".json"), renderManifest(&ctx.info, fields, res.gpu.milliseconds,
+                                                       ctx.timestamps ? "device timestamps" : "unavailable", reference,
+                                                       ref ? nlohmann::json(res.mse) : nlohmann::json(nullptr),
+                                                       checkJson(res.check, "CPU twin (fp64), 8x8 pixels"), stem));
   return res;
 }
 
 // ---- comparison sheets ----
 
-int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs::path& outRoot) {
-  const fs::path out = outRoot / deviceSlug(ctx.info.name) / sheet.name;
-  ensureWritableDir(out / "renders");
-  std::vector<SheetRow> rows;
-  bool passed = true;
-  RenderRequest base;
-  base.seed = sheet.seed;
-  GpuRenderer renderer(ctx);
-  // Every render of the sheet has the scene's own effects, so one reference serves them all.
-  const Reference ref = referenceImage(renderer, scene, base, sheet.referenceSpp, out / "renders");
-  // Beside the renders, for the error maps of the sheet's plot.
-  writeNpyFloat32(out / "renders" / "reference.npy", ref.image.rgb, {ref.image.height, ref.image.width, 3});
-  Progress progress(sheet.name);
-  int done = 0;
-  const int total = int(sheet.spps.size() * sheet.strategies.size());
-  for (int spp : sheet.spps)
-    for (const std::string& key : sheet.strategies) {
-      progress.update(done++, total);
-      RenderRequest r = base;
-      r.strategy = key, r.spp = spp;
-      const std::string stem = fileStem(parseSamplerKey(key).key) + "-" + std::to_string(spp) + "spp";
-      const RenderResult res = renderJob(ctx, renderer, scene, r, &ref, out / "renders", stem, true);
-      passed = passed && res.check.passed();
-      rows.push_back({res.manifest["strategy"], spp, res.gpu.milliseconds, res.mse, res.check.passed(),
-                      "renders/" + stem + ".npy"});
-    }
-  // What each effect the scene has costs: the same render with that effect compiled out, at the largest spp.
-  std::vector<EffectCost> costs;
-  RenderRequest c = base;
-  c.strategy = sheet.costStrategy, c.spp = sheet.spps.back();
+// What each effect the scene has costs: the cost strategy's render at the sheet's largest spp (its estimates of
+// `range`), against the same with that effect compiled out.
+std::vector<EffectCost> effectCosts(GpuRenderer& renderer, const Sheet& sheet, const Scene& scene,
+                                    RealizationRange range) {
+  RenderRequest c;
+  c.seed = sheet.seed, c.strategy = sheet.costStrategy, c.spp = sheet.spps.back();
   // One render's time varies by tens of ms on a shared CPU device: each side is the fastest of three.
   auto fastest = [&](const RenderRequest& r) {
     const RenderSetup setup = makeSetup(scene, r);
-    double best = renderer.render(setup).milliseconds;
-    for (int i = 0; i < 2; ++i) best = std::min(best, renderer.render(setup).milliseconds);
+    double best = renderer.render(setup, range).milliseconds;
+    for (int i = 0; i < 2; ++i) best = std::min(best, renderer.render(setup, range).milliseconds);
     return best;
   };
+  std::vector<EffectCost> costs;
   const double all = fastest(c);
   const Effects effects = deriveEffects(scene);
   for (int i = 0; i < kEffects; ++i) {
     if (!effects.state[i].on) continue;
     RenderRequest off = c;
     off.forced[Effect(i)] = false;
-    const double without = fastest(off);
-    costs.push_back({effectName(Effect(i)), all, without});
+    costs.push_back({effectName(Effect(i)), all, fastest(off)});
   }
-  writeSheetFiles(out, ctx.info, sheet, scene, makeSetup(scene, base), rows, parseSamplerKey(c.strategy).key, c.spp,
-                  costs);
+  return costs;
+}
+
+// The sheet's renders (spp by spp, the strategies in each), each in `parts` parts, with the reference rendered in
+// as many (its cache keyed by them), then what each effect costs.
+int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs::path& outRoot, int parts) {
+  const fs::path out = outRoot / deviceSlug(ctx.info.name) / sheet.name;
+  ensureWritableDir(out / "renders");
+  RenderRequest base;
+  base.seed = sheet.seed;
+  GpuRenderer renderer(ctx);
+  // Every render of the sheet has the scene's own effects, so one reference serves them all.
+  const ReferenceImage ref = referenceImage(renderer, scene, base, sheet.referenceSpp, out / "renders", parts);
+  Progress progress(sheet.name);
+  std::vector<SheetRender> renders;
+  const int total = int(sheet.spps.size() * sheet.strategies.size());
+  for (int spp : sheet.spps)
+    for (const std::string& key : sheet.strategies) {
+      progress.update(int(renders.size()), total);
+      const RenderRequest r{key, spp, {}, {}, sheet.seed};
+      const RenderSetup setup = makeSetup(scene, r);
+      const GpuRender g = renderInParts(renderer, setup, {0, spp}, parts);
+      renders.push_back({g.image, g.milliseconds, compareWithTwin(setup, g.image, 8), renderFields(setup, r)});
+    }
+  const std::vector<EffectCost> costs = effectCosts(renderer, sheet, scene, {0, sheet.spps.back()});
+  const bool passed = writeSheet(out, &ctx.info, deviceLine(ctx.info), sheet, scene, ref, renders, costs,
+                                 ctx.timestamps ? "device timestamps" : "unavailable", parts);
   if (!sheet.plot.empty()) runPlotScript(sheet.plot, {(out / "summary.json").string()});
+  return passed ? 0 : int(Exit::checkFailed);
+}
+
+// Shard i of n of a sheet: of every render and of the reference, estimates [⌊i·spp/n⌋, ⌊(i+1)·spp/n⌋) in `parts`
+// parts, each checked against the twin's same estimates; what each effect costs on its estimates of the largest
+// spp; all written to <sheet>.shard-i-of-n.state (payload welford-sheet) for `stochspec merge`.
+int runSheetShard(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const ShardSpec& shard, int parts,
+                  const fs::path& outDir) {
+  const auto start = std::chrono::steady_clock::now();
+  GpuRenderer renderer(ctx);
+  RenderRequest base;
+  base.seed = sheet.seed;
+  std::vector<double> values, renderMs;  // the states and device times of the reference, then of each render
+  bool passed = true;
+  auto part = [&](const RenderRequest& r, int lattice) {
+    const RenderSetup setup = makeSetup(scene, r);
+    const RealizationRange range = partRange(r.spp, shard.index, shard.count);
+    const GpuRender g = renderInParts(renderer, setup, range, parts);
+    const TwinComparison check = compareWithTwin(setup, g.image, lattice, range);
+    passed = passed && check.passed();
+    values.insert(values.end(), g.stats.values.begin(), g.stats.values.end());
+    renderMs.push_back(g.milliseconds);
+    return nlohmann::json{{"strategy", r.strategy},
+                          {"spp", r.spp},
+                          {"first", range.first},
+                          {"realizations", range.count},
+                          {"check", checkJson(check, "CPU twin (fp64), this shard's estimates")}};
+  };
+  const nlohmann::json reference = part(referenceRequest(base, sheet.referenceSpp), 4);
+  nlohmann::json renders = nlohmann::json::array();
+  Progress progress(sheet.name);
+  const int total = int(sheet.spps.size() * sheet.strategies.size());
+  for (int spp : sheet.spps)
+    for (const std::string& key : sheet.strategies) {
+      progress.update(int(renders.size()), total);
+      renders.push_back(part({key, spp, {}, {}, sheet.seed}, 8));
+    }
+  const RealizationRange costRange = partRange(sheet.spps.back(), shard.index, shard.count);
+  nlohmann::json costs = nlohmann::json::array();
+  for (const EffectCost& e : effectCosts(renderer, sheet, scene, costRange))
+    costs.push_back({{"effect", e.effect}, {"ms_with", e.msWith}, {"ms_without", e.msWithout}});
+  double totalMs = 0;
+  for (double ms : renderMs) totalMs += ms;
+  const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  writeSheetShard(
+      outDir, sheet.name,
+      {shard, partRange(sheet.referenceSpp, shard.index, shard.count), sheetConfig(sheet, scene),
+       provenanceJson(&ctx.info, {{"reference", reference},
+                                  {"renders", renders},
+                                  {"check", {{"passed", passed}}},
+                                  {"timings",
+                                   {{"render_ms", totalMs},
+                                    {"wall_ms", wallMs},
+                                    {"reference_ms", renderMs.front()},
+                                    {"renders_ms", std::vector<double>(renderMs.begin() + 1, renderMs.end())},
+                                    {"effect_costs", costs}}},
+                                  {"devices", {{{"device", deviceJson(ctx.info)}}}},
+                                  {"layout", {{"parts", parts}}}})},
+      values);
+  std::printf("%s: shard %d of %d, %zu renders and the reference, %.2f ms%s\n",
+              (outDir / (shardStem(sheet.name, shard) + ".state")).c_str(), shard.index, shard.count, renders.size(),
+              totalMs, passed ? "" : " (CPU twin check FAILED)");
   return passed ? 0 : int(Exit::checkFailed);
 }
 
@@ -281,9 +333,9 @@ int renderScene(const GlobalOptions& global, const FileOptions& options, const S
   return withContext(global, [&](vk::Context& ctx) {
     if (shard.given) return renderShard(ctx, scene, r, settings, shard, checkpoint, outDir);
     GpuRenderer renderer(ctx);
-    std::optional<Reference> ref;
+    std::optional<ReferenceImage> ref;
     if (!settings.noReference) ref = referenceImage(renderer, scene, r, settings.referenceSpp, outDir);
-    const RenderResult res = renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem, false,
+    const RenderResult res = renderJob(ctx, renderer, scene, r, ref ? &*ref : nullptr, outDir, stem,
                                        int(settings.split), checkpoint.resumed(), checkpoint.hook());
     checkpoint.remove();
     std::printf("%s: %.2f ms", (outDir / (stem + ".exr")).c_str(), res.gpu.milliseconds);
@@ -295,7 +347,7 @@ int renderScene(const GlobalOptions& global, const FileOptions& options, const S
 
 }  // namespace
 
-int runSheetFile(const GlobalOptions& global, const FileOptions& options) {
+int runSheetFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& sharding) {
   const toml::table root = parseExperimentFile(options.file, "scene");
   Sheet sheet = loadSheet(options.file, root);
   if (!options.plotScript.empty()) sheet.plot = options.plotScript;
@@ -303,9 +355,28 @@ int runSheetFile(const GlobalOptions& global, const FileOptions& options) {
   const Scene scene = loadScene(sheet.scene.string());
   for (const std::string& key : sheet.strategies)
     for (int spp : sheet.spps) makeSetup(scene, {key, spp, {}, {}, sheet.seed});
+  const ShardSpec shard = sharding.shard.empty() ? ShardSpec{} : parseShard(sharding.shard, "--shard");
+  // Every render (and the reference) splits its estimates: the fewest bound the shards and the parts.
+  const int fewest = std::min(*std::min_element(sheet.spps.begin(), sheet.spps.end()), sheet.referenceSpp);
+  if (shard.count > fewest)
+    throw Error(Exit::usage, "--shard: " + std::to_string(shard.count) + " shards of " + options.file +
+                                 "'s renders would leave some empty (its fewest estimates per pixel: " +
+                                 std::to_string(fewest) + ")");
+  const int least = partRange(fewest, shard.index, shard.count).count;
+  if (sharding.split < 1 || sharding.split > least)
+    throw Error(Exit::usage, "--split " + std::to_string(sharding.split) + ": needs 1 to " + std::to_string(least) +
+                                 " parts (the estimates per pixel of " + options.file + "'s smallest render" +
+                                 (shard.given ? " in this shard)" : ")"));
   const fs::path outDir = options.out.empty() ? fs::path(outputRoot()) / "render" : fs::path(options.out);
   ensureWritableDir(outDir);
-  return withContext(global, [&](vk::Context& ctx) { return runSheet(ctx, sheet, scene, outDir); });
+  // What a requeued Slurm task asks of every verb: a sheet has nothing to continue from, so it starts over.
+  if (sharding.resume)
+    std::fprintf(stderr, "stochspec: %s: a render sheet keeps no checkpoint, starting from the first estimate\n",
+                 options.file.c_str());
+  return withContext(global, [&](vk::Context& ctx) {
+    return shard.given ? runSheetShard(ctx, sheet, scene, shard, int(sharding.split), outDir)
+                       : runSheet(ctx, sheet, scene, outDir, int(sharding.split));
+  });
 }
 
 int runSceneFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard) {
@@ -346,36 +417,35 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
   addOutOption(cmd, std::shared_ptr<std::string>(options, &options->out),
                "Output folder (default " + outputRoot() + "/render)");
   addPlotScriptOption(cmd, std::shared_ptr<std::string>(options, &options->plotScript));
-  const std::vector<CLI::Option*> shardOptions = {
-      cmd->add_option("--shard", settings->shard,
-                      "Render only shard i of n (i/n, 0-based) of each pixel's estimates and write its state for "
-                      "`stochspec merge`"),
-      cmd->add_option("--split", settings->split,
-                      "Accumulate in this many parts merged in order, bitwise as many shards merged would")
-          ->check(inBound(kShardsBound))
-          ->capture_default_str(),
-      cmd->add_flag("--resume", settings->resume,
-                    "Continue from the render's checkpoint in the output folder, if there is one"),
-      cmd->add_option("--checkpoint-seconds", settings->checkpointSeconds,
-                      "Seconds between checkpoints of the per-pixel state (0: none)")
-          ->check(CLI::Range(0.0, 1e9))
-          ->capture_default_str()};
+  cmd->add_option("--shard", settings->shard,
+                  "Render only shard i of n (i/n, 0-based) of each pixel's estimates (of every render of a sheet) and "
+                  "write its state for `stochspec merge`");
+  cmd->add_option("--split", settings->split,
+                  "Accumulate in this many parts merged in order, bitwise as many shards merged would")
+      ->check(inBound(kShardsBound))
+      ->capture_default_str();
+  cmd->add_flag("--resume", settings->resume,
+                "Continue from the render's checkpoint in the output folder, if there is one (a sheet keeps none)");
+  CLI::Option* checkpointSeconds = cmd->add_option("--checkpoint-seconds", settings->checkpointSeconds,
+                                                   "Seconds between checkpoints of the per-pixel state (0: none)")
+                                       ->check(CLI::Range(0.0, 1e9))
+                                       ->capture_default_str();
   return [=, &global] {
     const toml::table root = parseExperimentFile(options->file, "scene");
     requireVerb(options->file, root, "render");
     if (!isSheet(root)) return renderScene(global, *options, *settings);
-    for (const CLI::Option* o : shardOptions)
-      if (o->count() > 0)
-        throw Error(Exit::usage, o->get_name() +
-                                     ": render sheets are not sharded yet (docs/shards.md, \"Not done\"); "
-                                     "shard a scene, or render " +
-                                     options->file + " whole");
+    if (checkpointSeconds->count() > 0)
+      throw Error(Exit::usage,
+                  "--checkpoint-seconds: a render sheet keeps no checkpoint (shard it with --shard, or "
+                  "checkpoint a scene's render)");
     for (const CLI::Option* o : sceneOnly)
       if (o->count() > 0)
         throw Error(Exit::usage, o->get_name() + " does not apply to a render sheet (" + options->file +
                                      " sets its strategies, spps, seed and reference in [sheet]); it applies to a "
                                      "scene, e.g. the sheet's scene file");
-    return runSheetFile(global, *options);
+    ShardOptions sharding;
+    sharding.shard = settings->shard, sharding.split = settings->split, sharding.resume = settings->resume;
+    return runSheetFile(global, *options, sharding);
   };
 }
 

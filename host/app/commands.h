@@ -61,7 +61,6 @@ struct FileOptions {
 // closed-form kinds refuse).
 int runTheoryFile(const GlobalOptions& global, const FileOptions& options, const MethodOptions& method = {},
                   bool methodGiven = false);
-int runSheetFile(const GlobalOptions& global, const FileOptions& options);
 Command addViewCommand(CLI::App& app, const GlobalOptions& global);
 
 // Creates the device context, runs `body`, and destroys the context. Messages from the validation layer turn
@@ -112,8 +111,11 @@ struct ShardOptions {
 std::vector<CLI::Option*> addShardOptions(CLI::App* cmd, const std::shared_ptr<ShardOptions>& options);
 void applyShardOptions(const ShardOptions& options, const GlobalOptions& global, SpectrumJob& job);
 
+// A render sheet, whole (in --split parts) or one shard of every render of it (--shard; the other fields of `shard`
+// do not apply).
+int runSheetFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
 // A scene rendered with the render verb's defaults (jitter, 16 spp, a 1024 spp reference), or one shard of it
-// (--shard, --split of `shard`; its other fields do not apply).
+// (--shard, --split, --resume and --checkpoint-seconds of `shard`; --keep-state does not apply).
 int runSceneFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
 // An integration experiment, whole or (--shard, --split of `shard`; its other fields do not apply) one shard of it.
 int runIntegrationFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);

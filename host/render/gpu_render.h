@@ -21,20 +21,6 @@ struct GpuRender {
   double milliseconds = 0;  // device time of the render dispatches (timestamps), pipeline warm-up excluded
 };
 
-// Rows per band: the render goes band by band from the top, each band's estimates in order.
-inline constexpr int kRenderBandRows = 64;
-
-// Where a render of a range of estimates stands after a submission: rows [0, rows) hold every estimate of the range,
-// the band after them its first `estimates` (rows is a multiple of kRenderBandRows, or the height when all is done).
-struct RenderProgress {
-  int rows = 0, estimates = 0;
-};
-// A checkpoint to continue from: the state so far (the values of rows past `at` are zero), and its device time.
-struct RenderResume {
-  PixelStats stats;
-  RenderProgress at;
-  double milliseconds = 0;
-};
 // Called after each submission that leaves work to do, with the state so far, where it stands and the device time
 // so far: the caller decides whether a checkpoint is due.
 using RenderCheckpointFn = std::function<void(const PixelStats& soFar, RenderProgress at, double milliseconds)>;

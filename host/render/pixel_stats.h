@@ -21,6 +21,21 @@ struct PixelStats {
   Image image() const;
 };
 
+// Rows per band: the renderer (gpu_render.cpp) goes band by band from the top, each band's estimates in order, so
+// a checkpoint of it stands at a band boundary.
+inline constexpr int kRenderBandRows = 64;
+
+// Where a render of a range of estimates stands after a submission: rows [0, rows) hold every estimate of the range,
+// the band after them its first `estimates` (rows is a multiple of kRenderBandRows, or the height when all is done).
+struct RenderProgress {
+  int rows = 0, estimates = 0;
+};
+// A checkpoint to continue from: the state so far (the values of rows past `at` are zero), and its device time.
+struct RenderResume {
+  PixelStats stats;
+  RenderProgress at;
+  double milliseconds = 0;
+};
 // One channel's (mean, m2) at meanM2 takes estimate v, the n-th: the device's estimates (gpu_render.cpp) and the
 // CPU twin's (cpu_render.cpp) are accumulated by the same arithmetic (common/welford.h).
 inline void addEstimate(double* meanM2, double v, double n) { welfordAdd(meanM2[0], meanM2[1], v, n); }

@@ -38,7 +38,7 @@ struct Fnv1a {
 
 // Over everything the reference depends on: the scene file, the effects forced, its spp and seed, and the render
 // shader itself.
-std::string referenceKey(const Scene& scene, const RenderRequest& r, int spp) {
+std::string referenceKey(const Scene& scene, const RenderRequest& r, int spp, int parts) {
   Fnv1a h;
   const std::string text = readFile(scene.file);
   h.mix(text.data(), text.size());
@@ -48,6 +48,7 @@ std::string referenceKey(const Scene& scene, const RenderRequest& r, int spp) {
   }
   const std::uint32_t v[2] = {std::uint32_t(spp), r.seed};
   h.mix(v, sizeof v);
+  if (parts > 1) h.mix(&parts, sizeof parts);  // the whole reference keeps the key it always had
   for (const vk::EmbeddedShader& s : vk::embeddedShaders())
     if (s.name == "render") h.mix(s.words, s.count * sizeof(std::uint32_t));
   return h.hex();
@@ -81,8 +82,8 @@ RenderRequest referenceRequest(const RenderRequest& r, int spp) {
   return rr;
 }
 
-fs::path referencePath(const fs::path& dir, const Scene& scene, const RenderRequest& r, int spp) {
-  return dir / "reference" / (scene.name + "-" + referenceKey(scene, r, spp) + ".exr");
+fs::path referencePath(const fs::path& dir, const Scene& scene, const RenderRequest& r, int spp, int parts) {
+  return dir / "reference" / (scene.name + "-" + referenceKey(scene, r, spp, parts) + ".exr");
 }
 
 std::optional<Image> readCachedReference(const fs::path& file, const Scene& scene) {
@@ -144,9 +145,28 @@ void writeRenderImages(const fs::path& dir, const std::string& stem, const Image
   if (npy) writeNpyFloat32(dir / (stem + ".npy"), img.rgb, {img.height, img.width, 3});
 }
 
-void writeSheetFiles(const fs::path& out, const vk::DeviceInfo& device, const Sheet& sheet, const Scene& scene,
-                     const RenderSetup& setup, const std::vector<SheetRow>& rows, const std::string& costStrategy,
-                     int costSpp, const std::vector<EffectCost>& costs) {
+nlohmann::json renderManifest(const vk::DeviceInfo* device, nlohmann::json fields, double renderMs,
+                              const std::string& renderMsSource, const nlohmann::json& reference,
+                              const nlohmann::json& mse, const nlohmann::json& check, const std::string& stem) {
+  fields.update({{"render_ms", renderMs},
+                 {"render_ms_source", renderMsSource},
+                 {"reference", reference},
+                 {"mse", mse},
+                 {"check", check},
+                 {"outputs", {stem + ".exr", stem + ".png"}}});
+  return provenanceJson(device, fields);
+}
+
+std::string sheetStem(const RenderRequest& r) {
+  return fileStem(parseSamplerKey(r.strategy).key) + "-" + std::to_string(r.spp) + "spp";
+}
+
+namespace {
+
+// summary.json and table.md of a sheet in `out`.
+void writeSheetFiles(const fs::path& out, const vk::DeviceInfo* device, const std::string& devices, const Sheet& sheet,
+                     const Scene& scene, const RenderSetup& setup, const std::vector<SheetRow>& rows,
+                     const std::string& costStrategy, int costSpp, const std::vector<EffectCost>& costs) {
   nlohmann::json rowsJson = nlohmann::json::array(), costsJson = nlohmann::json::array();
   bool passed = true;
   for (const SheetRow& row : rows) {
@@ -164,23 +184,23 @@ void writeSheetFiles(const fs::path& out, const vk::DeviceInfo& device, const Sh
                          {"ms_without", e.msWithout},
                          {"cost_ms", e.msWith - e.msWithout}});
   const nlohmann::json summary = provenanceJson(
-      &device, {{"sheet", sheet.name},
-                {"title", sheet.title},
-                {"scene", scene.file},
-                {"resolution", {scene.camera.width, scene.camera.height}},
-                {"light_samples", scene.lightSamples},
-                {"sampling", samplingJson(setup)},
-                {"reference",
-                 {{"strategy", kReferenceStrategy}, {"spp", sheet.referenceSpp}, {"image", "renders/reference.npy"}}},
-                {"renders", rowsJson},
-                {"effect_costs", {{"strategy", costStrategy}, {"spp", costSpp}, {"effects", costsJson}}},
-                {"checks_passed", passed}});
+      device, {{"sheet", sheet.name},
+               {"title", sheet.title},
+               {"scene", scene.file},
+               {"resolution", {scene.camera.width, scene.camera.height}},
+               {"light_samples", scene.lightSamples},
+               {"sampling", samplingJson(setup)},
+               {"reference",
+                {{"strategy", kReferenceStrategy}, {"spp", sheet.referenceSpp}, {"image", "renders/reference.npy"}}},
+               {"renders", rowsJson},
+               {"effect_costs", {{"strategy", costStrategy}, {"spp", costSpp}, {"effects", costsJson}}},
+               {"checks_passed", passed}});
   writeJsonFile(out / "summary.json", summary);
 
   std::ostringstream md;
-  md << "# " << sheet.title << "\n\nCommand: `" << commandLine() << "` with " << toolLine() << "; device "
-     << deviceLine(device) << ". Scene " << scene.file << ", " << scene.camera.width << "×" << scene.camera.height
-     << ", reference " << kReferenceStrategy << " at " << sheet.referenceSpp << " spp.\n\n";
+  md << "# " << sheet.title << "\n\nCommand: `" << commandLine() << "` with " << toolLine() << "; device " << devices
+     << ". Scene " << scene.file << ", " << scene.camera.width << "×" << scene.camera.height << ", reference "
+     << kReferenceStrategy << " at " << sheet.referenceSpp << " spp.\n\n";
   md << "| strategy | spp | render ms | MSE |\n|---|---|---|---|\n";
   for (const SheetRow& row : rows) {
     char line[160];
@@ -199,6 +219,43 @@ void writeSheetFiles(const fs::path& out, const vk::DeviceInfo& device, const Sh
     md << line;
   }
   writeTextFile(out / "table.md", md.str());
+}
+
+}  // namespace
+
+bool writeSheet(const fs::path& dir, const vk::DeviceInfo* device, const std::string& devices, const Sheet& sheet,
+                const Scene& scene, const ReferenceImage& ref, const std::vector<SheetRender>& renders,
+                const std::vector<EffectCost>& costs, const std::string& renderMsSource, int parts) {
+  const fs::path out = dir / "renders";
+  ensureWritableDir(out);
+  // Beside the renders, for the error maps of the sheet's plot.
+  writeNpyFloat32(out / "reference.npy", ref.image.rgb, {ref.image.height, ref.image.width, 3});
+  const nlohmann::json reference = {
+      {"strategy", kReferenceStrategy}, {"spp", ref.spp}, {"file", ref.file.string()}, {"cached", ref.cached}};
+  std::vector<SheetRow> rows;
+  bool passed = true;
+  std::size_t at = 0;
+  for (int spp : sheet.spps)
+    for (const std::string& key : sheet.strategies) {
+      const SheetRender& render = renders.at(at++);
+      const RenderRequest r{key, spp, {}, {}, sheet.seed};
+      const std::string stem = sheetStem(r);
+      const double mse = meanSquaredError(render.image, ref.image);
+      writeRenderImages(out, stem, render.image, true);
+      nlohmann::json fields = render.fields;
+      if (parts > 1) fields["layout"] = {{"parts", parts}};
+      writeJsonFile(out / (stem + ".json"),
+                    renderManifest(device, fields, render.renderMs, renderMsSource, reference, mse,
+                                   checkJson(render.check, "CPU twin (fp64), 8x8 pixels"), stem));
+      passed = passed && render.check.passed();
+      rows.push_back(
+          {parseSamplerKey(key).key, spp, render.renderMs, mse, render.check.passed(), "renders/" + stem + ".npy"});
+    }
+  RenderRequest base;  // the sheet's sampling: its effects and domains (the default strategy and spp)
+  base.seed = sheet.seed;
+  writeSheetFiles(dir, device, devices, sheet, scene, makeSetup(scene, base), rows,
+                  parseSamplerKey(sheet.costStrategy).key, sheet.spps.back(), costs);
+  return passed;
 }
 
 }  // namespace stochspec

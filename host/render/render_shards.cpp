@@ -4,7 +4,9 @@
 #include <cstdio>
 
 #include "common/error.h"
+#include "io/atomic_file.h"
 #include "io/manifest.h"
+#include "io/toml_fields.h"
 #include "shard/state_file.h"
 
 namespace stochspec {
@@ -53,48 +55,6 @@ nlohmann::json renderRunManifest(const std::string& kind, const std::string& ste
             {"count", shard.count},
             {"first", estimates.first},
             {"realizations", estimates.count}}}};
-}
-
-void writeRenderCheckpoint(const fs::path& path, nlohmann::json manifest, const PixelStats& soFar, RenderProgress at,
-                           double milliseconds) {
-  StateFile file;
-  file.payload = kWelfordImage;
-  manifest["done"] = {{"rows", at.rows}, {"estimates", at.estimates}};
-  manifest["timings"] = {{"render_ms", milliseconds}};
-  file.manifest = std::move(manifest);
-  file.pixels = soFar.values;
-  writeStateFile(path, file, true);
-}
-
-RenderResume readRenderCheckpoint(const fs::path& path, const nlohmann::json& want) {
-  const std::string name = path.string();
-  auto refuse = [&](const std::string& why) { throw Error(Exit::input, name + ": " + why); };
-  const StateFile f = readStateFile(path);
-  if (f.payload != kWelfordImage) refuse("not a render's checkpoint (it holds " + f.payload + ")");
-  checkCheckpointIsOfThisRun(name, f.manifest, want);
-  const nlohmann::json& config = want["config"];
-  const int width = config["width"], height = config["height"], count = want["shard"]["realizations"];
-  RenderResume r;
-  const nlohmann::json done = f.manifest.value("done", nlohmann::json());
-  const nlohmann::json ms = f.manifest.value("timings", nlohmann::json::object()).value("render_ms", nlohmann::json());
-  if (!done.is_object() || !done.value("rows", nlohmann::json()).is_number_integer() ||
-      !done.value("estimates", nlohmann::json()).is_number_integer() || !ms.is_number())
-    refuse("the checkpoint does not say how far the render got (done.rows, done.estimates, timings.render_ms)");
-  const long long rows = done["rows"], estimates = done["estimates"];
-  if (rows < 0 || rows >= height || rows % kRenderBandRows != 0 || estimates < 0 || estimates >= count)
-    refuse("the checkpoint's place " + done.dump() + " is not one the render of " + std::to_string(height) +
-           " rows and " + std::to_string(count) + " estimates passes");
-  if (f.pixels.size() != PixelStats::valuesFor(width, height))
-    refuse("holds " + std::to_string(f.pixels.size()) + " values, a " + std::to_string(width) + "×" +
-           std::to_string(height) + " image has " + std::to_string(PixelStats::valuesFor(width, height)));
-  r.at = {int(rows), int(estimates)};
-  r.milliseconds = ms;
-  r.stats = {width, height, count, f.pixels};
-  // Rows past the band in progress have no estimate yet (nor has that band, when none of it is done).
-  const long long from = estimates > 0 ? std::min<long long>(height, rows + kRenderBandRows) : rows;
-  std::fill(r.stats.values.begin() + std::ptrdiff_t(PixelStats::valuesFor(width, int(from))), r.stats.values.end(),
-            0.0);
-  return r;
 }
 
 void writeRenderShard(const fs::path& dir, const std::string& stem, const RenderShard& s, const PixelStats& stats) {
@@ -159,6 +119,104 @@ bool writeMergedRender(const MergedRun& merged, const fs::path& dir) {
   fields["check"]["shards_passed"] = merged.shardsPassed;
   writeJsonFile(dir / (stem + ".json"), provenanceJson(nullptr, fields));
   return passed;
+}
+
+nlohmann::json sheetConfig(const Sheet& sheet, const Scene& scene) {
+  return {{"sheet", sheet.file},
+          {"sheet_fnv1a", fileFingerprint(sheet.file)},
+          {"scene", scene.file},
+          {"scene_fnv1a", fileFingerprint(scene.file)},
+          {"width", scene.camera.width},
+          {"height", scene.camera.height},
+          {"strategies", sheet.strategies},
+          {"spp", sheet.spps},
+          {"seed", sheet.seed},
+          {"reference_spp", sheet.referenceSpp},
+          {"effect_cost_strategy", sheet.costStrategy}};
+}
+
+void writeSheetShard(const fs::path& dir, const std::string& stem, const RenderShard& s,
+                     const std::vector<double>& values) {
+  StateFile file;
+  file.payload = kWelfordSheet;
+  file.manifest = s.fields;
+  file.manifest.update(renderRunManifest("shard", stem, s.config, s.shard, s.estimates));
+  file.pixels = values;
+  writeStateFile(dir / (shardStem(stem, s.shard) + ".state"), file);
+}
+
+MergedSheet writeMergedSheet(const MergedRun& merged, const fs::path& dir) {
+  const nlohmann::json& config = merged.manifest["config"];
+  const std::string first = merged.shards.front()["file"];
+  const std::string sheetFile = config["sheet"];
+  if (!fs::exists(sheetFile)) throw Error(Exit::input, first + ": its sheet file " + sheetFile + " is not there");
+  if (fileFingerprint(sheetFile) != config["sheet_fnv1a"])
+    throw Error(Exit::input, sheetFile + ": the sheet file changed since its shards rendered it");
+  const Sheet sheet = loadSheet(sheetFile, parseExperimentFile(sheetFile, "scene"));
+  const Scene scene = loadScene(sheet.scene.string());
+  if (fileFingerprint(scene.file) != config["scene_fnv1a"])
+    throw Error(Exit::input, scene.file + ": the scene file changed since its shards rendered it");
+  const int parts = int(merged.shards.size());
+  const fs::path out = dir / sheet.name;
+  RenderRequest base;
+  base.seed = sheet.seed;
+  const RenderSetup referenceSetup = makeSetup(scene, referenceRequest(base, sheet.referenceSpp));
+  const ReferenceImage ref{merged.images.front().image(),
+                           referencePath(out / "renders", scene, base, sheet.referenceSpp, parts), sheet.referenceSpp,
+                           false};
+  if (!compareWithTwin(referenceSetup, ref.image, 4).passed())
+    throw Error(Exit::checkFailed, sheetFile + ": the merged reference image disagrees with its CPU twin");
+  ensureWritableDir(ref.file.parent_path());
+  writeImageExr(ref.file, ref.image);
+
+  std::vector<std::string> devices;
+  for (const nlohmann::json& shard : merged.shards)
+    for (const nlohmann::json& d : shard["devices"])
+      if (const std::string line = deviceLine(d["device"]);
+          std::find(devices.begin(), devices.end(), line) == devices.end())
+        devices.push_back(line);
+  std::string deviceText;
+  for (const std::string& d : devices) deviceText += (deviceText.empty() ? "" : "; ") + d;
+
+  std::vector<SheetRender> renders;
+  for (int spp : sheet.spps)
+    for (const std::string& key : sheet.strategies) {
+      const std::size_t k = renders.size();
+      const RenderRequest r{key, spp, {}, {}, sheet.seed};
+      const RenderSetup setup = makeSetup(scene, r);
+      SheetRender render{merged.images[k + 1].image(), 0, {}, renderFields(setup, r)};
+      render.check = compareWithTwin(setup, render.image, 8);
+      nlohmann::json shards = nlohmann::json::array();
+      for (const nlohmann::json& shard : merged.shards) {
+        const double ms = shard["timings"]["renders_ms"][k];
+        const RealizationRange range = partRange(spp, shard["index"], parts);
+        render.renderMs += ms;
+        shards.push_back({{"file", shard["file"]},
+                          {"index", shard["index"]},
+                          {"first", range.first},
+                          {"realizations", range.count},
+                          {"render_ms", ms}});
+      }
+      render.fields["shards"] = shards;
+      renders.push_back(std::move(render));
+    }
+  // What each effect costs: the shards' times of their estimates, summed.
+  std::vector<EffectCost> costs;
+  for (const nlohmann::json& shard : merged.shards) {
+    const nlohmann::json& effects = shard["timings"]["effect_costs"];
+    for (std::size_t i = 0; i < effects.size(); ++i) {
+      if (costs.size() <= i) costs.push_back({effects[i]["effect"], 0, 0});
+      costs[i].msWith += effects[i]["ms_with"].get<double>();
+      costs[i].msWithout += effects[i]["ms_without"].get<double>();
+    }
+  }
+  MergedSheet result;
+  result.passed = writeSheet(out, nullptr, deviceText, sheet, scene, ref, renders, costs,
+                             "device timestamps, summed over the shards", parts) &&
+                  merged.shardsPassed;
+  result.summary = out / "summary.json";
+  result.plot = sheet.plot;
+  return result;
 }
 
 }  // namespace stochspec

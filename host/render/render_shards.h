@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "render/gpu_render.h"
 #include "render/render_files.h"
 #include "shard/merge.h"
 #include "shard/shard.h"
@@ -34,21 +33,31 @@ void writeRenderShard(const std::filesystem::path& dir, const std::string& stem,
 nlohmann::json renderRunManifest(const std::string& kind, const std::string& stem, const nlohmann::json& config,
                                  const ShardSpec& shard, RealizationRange estimates);
 
-// A render's checkpoint (docs/shards.md, "Checkpoints and --resume"): a version 2 state file (payload welford-image)
-// of kind `checkpoint`, `manifest` (renderRunManifest's) with `done` (where it stands: RenderProgress) and
-// `timings.render_ms`, the image's state so far as payload. Written at once (it must survive the run being killed).
-void writeRenderCheckpoint(const std::filesystem::path& path, nlohmann::json manifest, const PixelStats& soFar,
-                           RenderProgress at, double milliseconds);
-// Reads a checkpoint and checks it against `want` (renderRunManifest's of this run): Error(Exit::input) naming the
-// file unless it is a whole state file of payload welford-image, of want's kind, configuration, shard and commit,
-// whose `done` is a place the render passes (a band boundary before the last row, fewer estimates than the range)
-// and whose payload is a width × height image. The values past `done` are cleared.
-RenderResume readRenderCheckpoint(const std::filesystem::path& path, const nlohmann::json& want);
-
 // Writes <stem>.exr, .png and .json of a merged render into `dir`: reads the scene file again (Error(Exit::input)
 // if its fingerprint changed), checks the merged means against the CPU twin at an 8×8 lattice of pixels, and takes
 // the MSE against the cached reference in `dir`/reference/ or the shards' folders' reference/ (reported absent
 // when there is none). Returns whether the check and every shard's own check passed.
 bool writeMergedRender(const MergedRun& merged, const std::filesystem::path& dir);
+
+// What must match to merge a sheet's shards: the sheet file and its scene file (paths and FNV-1a fingerprints), the
+// image size, the strategies, spps, seed, reference spp and effect-cost strategy.
+nlohmann::json sheetConfig(const Sheet& sheet, const Scene& scene);
+// A sheet's shard, <stem>.shard-i-of-n.state (payload welford-sheet): `shard.estimates` is the reference's range,
+// `shard.fields` holds the reference's and every render's range and check, the timings and the effect costs;
+// `values` the reference's per-pixel state, then every render's in the sheet's order.
+void writeSheetShard(const std::filesystem::path& dir, const std::string& stem, const RenderShard& shard,
+                     const std::vector<double>& values);
+
+// Writes what `render SHEET --split n` writes (n: the shards) into `dir`/<sheet>/, but the plot: reads the sheet
+// and scene files again (Error(Exit::input) if either changed), checks the merged reference (4×4 pixels;
+// Error(Exit::checkFailed) if it disagrees, as a render's) and every merged render (8×8) against the CPU twin,
+// writes the reference's cache under renders/reference/ and writeSheet's files, render times and effect costs
+// summed over the shards. Returns whether every check (and every shard's own) passed, the summary.json and the
+// sheet's plot script (empty when it has none).
+struct MergedSheet {
+  bool passed = true;
+  std::filesystem::path summary, plot;
+};
+MergedSheet writeMergedSheet(const MergedRun& merged, const std::filesystem::path& dir);
 
 }  // namespace stochspec

@@ -27,7 +27,10 @@ struct Loaded {
   std::size_t predictedBlocks = 0;
   // Values of a realization of the prediction: its measured estimate and `terms` spectra (re, im).
   std::size_t predictionWidth() const { return 1 + 2 * std::size_t(terms); }
-  int width = 0, height = 0;  // kWelfordImage
+  int width = 0, height = 0;  // kWelfordImage, kWelfordSheet
+  // kWelfordSheet: each render's spp and the estimates it holds (the reference's are `total`, `first`, `realizations`)
+  std::vector<int> spps;
+  std::vector<RealizationRange> renders;
 };
 
 [[noreturn]] void refuse(const std::string& file, const std::string& why) {
@@ -44,6 +47,40 @@ void loadRender(Loaded& l, const std::function<int(const nlohmann::json&)>& inte
     refuse(l.file, "holds " + std::to_string(l.state.values) + " values, a " + std::to_string(l.width) + "×" +
                        std::to_string(l.height) + " image has " +
                        std::to_string(PixelStats::valuesFor(l.width, l.height)));
+}
+
+// A sheet shard's size and renders: a width × height image for the reference and for each render (spp by spp, the
+// strategies in each), each render's range and device time listed in the sheet's order, the effect costs numbers.
+void loadSheet(Loaded& l, const std::function<int(const nlohmann::json&)>& integer) {
+  const nlohmann::json& m = l.state.manifest;
+  const nlohmann::json& config = m.at("config");
+  l.total = integer(config.at("reference_spp"));
+  l.width = integer(config.at("width")), l.height = integer(config.at("height"));
+  const nlohmann::json &strategies = config.at("strategies"), &spps = config.at("spp");
+  if (l.total < 1 || l.width < 1 || l.height < 1 || !strategies.is_array() || !spps.is_array() || strategies.empty() ||
+      spps.empty())
+    refuse(l.file, "reference spp, width, height, strategies and spps must be positive and not empty");
+  const nlohmann::json &renders = m.at("renders"), &timings = m.at("timings");
+  const nlohmann::json &ms = timings.at("renders_ms"), &costs = timings.at("effect_costs");
+  const std::size_t count = strategies.size() * spps.size();
+  if (!renders.is_array() || renders.size() != count || !ms.is_array() || ms.size() != count || !costs.is_array())
+    refuse(l.file, "its renders are not the " + std::to_string(count) + " of its sheet");
+  for (std::size_t k = 0; k < count; ++k) {
+    const nlohmann::json& r = renders[k];
+    l.spps.push_back(integer(spps[k / strategies.size()]));
+    if (l.spps.back() < 1 || r.at("strategy") != strategies[k % strategies.size()] || r.at("spp") != l.spps.back() ||
+        !ms[k].is_number())
+      refuse(l.file, "its render " + std::to_string(k) + " is not its sheet's (" + r.dump() + ")");
+    l.renders.push_back({integer(r.at("first")), integer(r.at("realizations"))});
+  }
+  for (const nlohmann::json& c : costs)
+    if (!c.at("effect").is_string() || !c.at("ms_with").is_number() || !c.at("ms_without").is_number())
+      refuse(l.file, "an effect cost is not an effect and two times (" + c.dump() + ")");
+  const std::uint64_t values = PixelStats::valuesFor(l.width, l.height) * (count + 1);
+  if (l.state.values != values)
+    refuse(l.file, "holds " + std::to_string(l.state.values) + " values, " + std::to_string(count + 1) + " " +
+                       std::to_string(l.width) + "×" + std::to_string(l.height) + " images have " +
+                       std::to_string(values));
 }
 
 Loaded load(const std::filesystem::path& path) {
@@ -84,6 +121,8 @@ Loaded load(const std::filesystem::path& path) {
       }
     } else if (l.state.payload == kWelfordImage) {
       loadRender(l, integer);
+    } else if (l.state.payload == kWelfordSheet) {
+      loadSheet(l, integer);
     } else {
       l.total = integer(config.at("realizations"));
       (void)integer(config.at("k"));
@@ -102,7 +141,7 @@ Loaded load(const std::filesystem::path& path) {
       refuse(l.file, "holds " + std::to_string(l.state.values) + " estimates, its manifest says " +
                          std::to_string(l.segments) + " series of " + std::to_string(l.realizations) +
                          (l.predicts ? " and " + std::to_string(predicted) + " of the prediction" : ""));
-  } else if (l.state.payload != kWelfordImage) {
+  } else if (l.state.payload != kWelfordImage && l.state.payload != kWelfordSheet) {
     if (l.state.state.count != l.realizations)
       refuse(l.file, "holds " + std::to_string(l.state.state.count) + " realizations, its manifest says " +
                          std::to_string(l.realizations));
@@ -214,6 +253,18 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
                            std::to_string(b.first + b.realizations) + "), shard " + std::to_string(i) + "/" +
                            std::to_string(a.count) + " of " + std::to_string(m) + " realizations is [" +
                            std::to_string(r.first) + ", " + std::to_string(r.first + r.count) + ")");
+      for (std::size_t k = 0; k < b.renders.size(); ++k) {
+        const RealizationRange want = partRange(b.spps[k], i, a.count), got = b.renders[k];
+        if (got.first != want.first || got.count != want.count)
+          refuse(b.file, "holds estimates [" + std::to_string(got.first) + ", " +
+                             std::to_string(got.first + got.count) + ") of render " + std::to_string(k) + ", shard " +
+                             std::to_string(i) + "/" + std::to_string(a.count) + " of " + std::to_string(b.spps[k]) +
+                             " is [" + std::to_string(want.first) + ", " + std::to_string(want.first + want.count) +
+                             ")");
+      }
+      if (b.state.payload == kWelfordSheet &&
+          b.state.manifest["timings"]["effect_costs"].size() != a.state.manifest["timings"]["effect_costs"].size())
+        refuse(b.file, "measured other effects than " + a.file);
       const RealizationRange p = partRange(b.perInstance, i, a.count);  // the prediction's: part i of M
       if (b.predicts && (b.predictedFirst != p.first || b.predicted != p.count))
         refuse(b.file, "holds the prediction's realizations [" + std::to_string(b.predictedFirst) + ", " +
@@ -237,6 +288,9 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
     } else if (run.payload == kWelfordImage) {
       run.image.width = a.width, run.image.height = a.height;
       run.image.values.assign(PixelStats::valuesFor(a.width, a.height), 0.0);
+    } else if (run.payload == kWelfordSheet) {
+      run.images.assign(a.renders.size() + 1,
+                        {a.width, a.height, 0, std::vector<double>(PixelStats::valuesFor(a.width, a.height), 0.0)});
     } else {
       run.state.k = a.state.state.k;
       run.state.values.assign(4 * Accumulator::elements(run.state.k), 0.0);
@@ -247,6 +301,13 @@ std::vector<MergedRun> mergeShards(const std::vector<std::filesystem::path>& fil
       if (full.manifest != b->state.manifest) refuse(b->file, "changed while it was being merged");
       if (run.payload == kWelfordImage) {
         mergeInto(run.image, {a.width, a.height, b->realizations, full.pixels});
+      } else if (run.payload == kWelfordSheet) {
+        const auto size = std::ptrdiff_t(PixelStats::valuesFor(a.width, a.height));
+        for (std::size_t k = 0; k < run.images.size(); ++k) {
+          const auto from = full.pixels.begin() + std::ptrdiff_t(k) * size;
+          mergeInto(run.images[k], {a.width, a.height, k == 0 ? b->realizations : b->renders[k - 1].count,
+                                    std::vector<double>(from, from + size)});
+        }
       } else if (!estimates) {
         mergeInto(run.state, full.state);
       } else {

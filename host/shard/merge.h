@@ -24,6 +24,7 @@ struct MergedRun {
   // spectra as (re, im), every realization of [0, M) in order
   std::vector<double> prediction;
   PixelStats image;                                 // kWelfordImage: every estimate of every pixel
+  std::vector<PixelStats> images;                   // kWelfordSheet: the reference's, then every render's
   nlohmann::json shards = nlohmann::json::array();  // per shard: file, index, first, realizations, device, check
   bool shardsPassed = true;                         // every shard's own check passed
 };

@@ -76,7 +76,7 @@ void writeStateFile(const std::filesystem::path& path, const StateFile& file, bo
     put(bytes, std::uint64_t(manifest.size()));
     bytes += manifest;
     bytes.append(reinterpret_cast<const char*>(a.values.data()), a.values.size() * sizeof(double));
-  } else if (file.payload == kEstimates || file.payload == kWelfordImage) {
+  } else if (file.payload == kEstimates || file.payload == kWelfordImage || file.payload == kWelfordSheet) {
     const std::vector<double>& values = file.payload == kEstimates ? file.estimates : file.pixels;
     put(bytes, kStateVersionTyped);
     std::string kind = file.payload;
@@ -127,7 +127,7 @@ StateFile readStateFile(const std::filesystem::path& path, bool withState) {
     in.read(head.data() + kHeaderBytes, std::streamsize(kTypedHeaderBytes - kHeaderBytes));
     const std::string kind = head.substr(kMagicBytes + 4, kKindBytes);
     file.payload = kind.substr(0, kind.find('\0'));
-    if ((file.payload != kEstimates && file.payload != kWelfordImage) ||
+    if ((file.payload != kEstimates && file.payload != kWelfordImage && file.payload != kWelfordSheet) ||
         kind.find_first_not_of('\0', file.payload.size()) != std::string::npos)
       throw bad("unknown payload kind in a version 2 state file");
     manifestBytes = get<std::uint64_t>(head, kMagicBytes + 4 + kKindBytes + 4);
