@@ -24,6 +24,7 @@ struct MergedRun {
   // spectra as (re, im), every realization of [0, M) in order
   std::vector<double> prediction;
   PixelStats image;                                 // kWelfordImage: every estimate of every pixel
+  std::vector<PixelStats> images;                   // kWelfordSheet: the reference's, then every render's
   nlohmann::json shards = nlohmann::json::array();  // per shard: file, index, first, realizations, device, check
   bool shardsPassed = true;                         // every shard's own check passed
 };
@@ -31,6 +32,10 @@ struct MergedRun {
 // The first field of configuration `a` that differs in `b`, as "field (a vs b)"; "" when they agree: what merge
 // and an integration's --resume name when state files are not of one run.
 std::string configDifference(const nlohmann::json& a, const nlohmann::json& b);
+
+// A checkpoint's manifest `got` against `want`, the one this run would write: Error(Exit::input) naming `file`
+// unless their kind, configuration (the first field that differs is named), shard and tool.commit agree.
+void checkCheckpointIsOfThisRun(const std::string& file, const nlohmann::json& got, const nlohmann::json& want);
 
 // One MergedRun per stem, ordered by stem. Throws Error(Exit::input) naming the file(s) for what does not belong
 // together: different payloads, configuration (seed, sampler, N, K, M, precision; an integration's whole
