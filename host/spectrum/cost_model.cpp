@@ -44,9 +44,9 @@ const CostModel& builtinCostModel() {
     CostModel m;
     // Fitted by `stochspec bench` on lavapipe, 2-core AMD EPYC
     // (results/bench/llvmpipe-llvm-15.0.6-256-bits-on-amd-epyc).
-    m.directNs = {{"naive32", 0.26}, {"exact32", 0.28}, {"exact32-acc64", 0.27}, {"fp64", 0.55}};
-    m.nufft32 = {0.99, 6.8, 18.8};
-    m.nufft64 = {1.22, 6.3, 13.9};
+    m.directNs = {{"naive32", 0.37}, {"exact32", 0.38}, {"exact32-acc64", 0.38}, {"fp64", 0.77}};
+    m.nufft32 = {1.3, 9.2, 17.5};
+    m.nufft64 = {1.7, 8.1, 16.1};
     m.source = "built in (lavapipe, 2-core AMD EPYC; stochspec bench fits this device's, --cost-model reads them)";
     return m;
   }();
