@@ -2,8 +2,9 @@
 // an integration's configuration included (integrateConfigFromJson), and an integration's checkpoint as --resume
 // reads it (host/shard/integrate_checkpoint.cpp) against a fixed run: `integrate -s jitter --integrand II -n 4 9
 // -m 5 --instances 3 --seed 2` at commit "fuzz" (fuzz/corpus/state/integrate-checkpoint.state is its checkpoint),
-// and a render's checkpoint as --resume reads it (host/shard/render_checkpoint.cpp) against a fixed 8×70 render of
-// 5 estimates (fuzz/corpus/state/render-checkpoint.state).
+// a render's checkpoint as --resume reads it (host/shard/render_checkpoint.cpp) against a fixed 8×70 render of 5
+// estimates (fuzz/corpus/state/render-checkpoint.state), and a sheet's against a fixed 8×6 sheet shard of a 16
+// estimate reference and renders of 3 and 7 (fuzz/corpus/state/render-sheet-checkpoint.state).
 #include "fuzz_input.h"
 #include "integrate/integrate_experiment.h"
 #include "shard/integrate_checkpoint.h"
@@ -36,13 +37,22 @@ nlohmann::json renderRun() {
           {"shard", {{"index", 0}, {"count", 1}, {"first", 0}, {"realizations", 5}}}};
 }
 
+nlohmann::json sheetRun() {
+  return {{"kind", "checkpoint"},
+          {"tool", {{"commit", "fuzz"}}},
+          {"stem", "sheet"},
+          {"config", {{"sheet", "sheet.toml"}, {"width", 8}, {"height", 6}}},
+          {"shard", {{"index", 0}, {"count", 1}, {"first", 0}, {"realizations", 16}}}};
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static stochspec::fuzz::InputFile file(".state");
-  static const nlohmann::json want = checkpointRun(), render = renderRun();
+  static const nlohmann::json want = checkpointRun(), render = renderRun(), sheet = sheetRun();
   const std::string& path = file.write(data, size);
   stochspec::fuzz::rejectOnlyWithError([&] { stochspec::mergeShards({path}); });
   stochspec::fuzz::rejectOnlyWithError([&] { stochspec::readRenderCheckpoint(path, render); });
+  stochspec::fuzz::rejectOnlyWithError([&] { stochspec::readSheetCheckpoint(path, sheet, {16, 3, 7}, 0); });
   return stochspec::fuzz::rejectOnlyWithError([&] { stochspec::readIntegrationCheckpoint(path, want); });
 }

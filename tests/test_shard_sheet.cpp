@@ -1,7 +1,10 @@
 // `render SHEET --shard` and `merge`, end to end through the binary on lavapipe (docs/shards.md, "Render sheet
 // shards"): a sheet's shard holds its part of every render's and of the reference's estimates, merge folds them
 // and writes bitwise what `render SHEET --split n` writes (every image, the reference and the MSEs of the tables);
-// against a plain `render SHEET` each image is within one fp32 step; merge refuses incomplete or mixed sets.
+// against a plain `render SHEET` each image is within one fp32 step; merge refuses incomplete or mixed sets. A sheet
+// (and a sheet's shard) killed with SIGKILL after its checkpoint resumes to bitwise the uninterrupted one, and a
+// checkpoint of an edited sheet file is refused.
+#include <algorithm>
 #include <cmath>
 #include <regex>
 
@@ -166,15 +169,71 @@ TEST_F(SheetShard, ShardOptionsAreCheckedBeforeRendering) {
   expectFailure(render(" --shard 0/4") + outArg(), 2, "its fewest estimates per pixel: 3");
   expectFailure(render(" --split 4") + outArg(), 2, "--split 4: needs 1 to 3 parts");
   expectFailure(render(" --shard 0/2 --split 2") + outArg(), 2, "--split 2: needs 1 to 1 parts");
-  expectFailure(render(" --shard 0/2 --checkpoint-seconds 1") + outArg(), 2, "a render sheet keeps no checkpoint");
+  expectFailure(render(" --split 2 --resume") + outArg(), 2, "--resume: only a render sheet in one part checkpoints");
   expectFailure("run " + quoted(sheet_) + " --shard 0/2 --keep-state" + outArg(), 2,
-                "render sheets take --shard, --split and --resume");
-  // `run` takes a sheet's shards as render does; --resume (the Slurm task's) starts over, with a note.
+                "render sheets take all but --keep-state");
+  // `run` takes a sheet's shards as render does; --resume (the Slurm task's) with no checkpoint starts over, with a
+  // note.
   const Outcome r = run("run " + quoted(sheet_) + " --shard 1/2 --resume" + outArg());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(out_ / "sheet.shard-1-of-2.state")) << r.out;
-  EXPECT_NE(r.err.find("a render sheet keeps no checkpoint, starting from the first estimate"), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("no checkpoint, starting from the first estimate"), std::string::npos) << r.err;
+}
+
+TEST_F(SheetShard, AKilledSheetResumesToTheUninterruptedOne) {
+  // 130 rows, three bands: checkpoints fall inside a render (after a band) as well as between renders.
+  std::string tall = kScene;
+  tall.replace(tall.find("[8, 6]"), 6, "[8, 130]");
+  write("tiny.toml", tall);
+  const fs::path saved = dir_ / "saved.checkpoint.state";
+  for (const std::string shard : {"", " --shard 1/2"}) {
+    SCOPED_TRACE(shard.empty() ? "sheet" : "shard");
+    const std::string stem = shard.empty() ? "sheet" : "sheet.shard-1-of-2";
+    const fs::path whole = dir_ / ("whole" + stem), resumed = dir_ / ("resumed" + stem);
+    const Outcome w = run(render(shard + " --no-plot --checkpoint-seconds 0 --out " + quoted(whole)));
+    ASSERT_EQ(w.code, 0) << w.err;
+    const fs::path checkpoint = resumed / (stem + ".checkpoint.state");
+    ASSERT_TRUE(
+        killOnceWritten(render(shard + " --no-plot --checkpoint-seconds 0.01 --out " + quoted(resumed)), checkpoint))
+        << "no checkpoint appeared";
+    const StateFile c = readStateFile(checkpoint);
+    EXPECT_EQ(c.payload, kWelfordSheet);
+    EXPECT_EQ(c.manifest["kind"], "checkpoint");
+    const int parts = c.manifest["done"]["parts"];
+    EXPECT_LT(parts, 5) << "the reference and four renders";
+    // A plain sheet's reference is in its cache, not in the checkpoint.
+    const int held = shard.empty() ? std::max(0, parts - 1) : parts;
+    EXPECT_EQ(c.pixels.size(), std::size_t(held + 1) * 6 * 8 * 130);
+    EXPECT_FALSE(fs::exists(shard.empty() ? sheetDir(resumed) / "summary.json" : resumed / (stem + ".state")));
+    if (shard.empty()) fs::copy_file(checkpoint, saved);
+    const Outcome r = run(render(shard + " --no-plot --resume --out " + quoted(resumed)));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("resuming after " + std::to_string(parts) + " of 5 parts"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(checkpoint)) << "a finished sheet leaves no checkpoint";
+    if (shard.empty()) {
+      const fs::path a = sheetDir(resumed), b = sheetDir(whole);
+      for (const std::string& name : kRenders)
+        for (const char* ext : {".exr", ".png", ".npy"})
+          EXPECT_TRUE(sameBytes(a / "renders" / (name + ext), b / "renders" / (name + ext))) << name << ext;
+      EXPECT_TRUE(sameBytes(a / "renders" / "reference.npy", b / "renders" / "reference.npy"));
+      EXPECT_EQ(mseRows(a), mseRows(b));
+      EXPECT_EQ(mseRows(a).size(), kRenders.size());
+    } else {
+      const StateFile a = readStateFile(resumed / (stem + ".state")), b = readStateFile(whole / (stem + ".state"));
+      EXPECT_EQ(a.pixels, b.pixels);
+      EXPECT_EQ(a.manifest["renders"], b.manifest["renders"]);
+      EXPECT_EQ(a.manifest["reference"], b.manifest["reference"]);
+      EXPECT_FALSE(a.pixels.empty());
+    }
+  }
+  // The sheet file changed since the checkpoint was written: refused, nothing written beside it.
+  write("sheet.toml", kSheet + "# edited\n");
+  fs::create_directories(out_);
+  fs::copy_file(saved, out_ / "sheet.checkpoint.state");
+  const Outcome r = run(render(" --no-plot --resume") + outArg());
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("the checkpoint is of another run (config: sheet_fnv1a"), std::string::npos) << r.err;
+  EXPECT_EQ(outputFiles(), 1u);
 }
 
 }  // namespace

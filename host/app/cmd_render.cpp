@@ -33,10 +33,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The same scene with the same effects, rendered once at high spp (in `parts` parts) and cached under
-// <out>/reference/.
+// The same scene with the same effects, rendered once at high spp (in `parts` parts; `from` and `checkpoint` as
+// renderInParts') and cached under <out>/reference/.
 ReferenceImage referenceImage(GpuRenderer& renderer, const Scene& scene, const RenderRequest& r, int spp,
-                              const fs::path& out, int parts = 1) {
+                              const fs::path& out, int parts = 1, const RenderResume* from = nullptr,
+                              const RenderCheckpointFn& checkpoint = {}) {
   ReferenceImage ref;
   ref.spp = spp;
   ref.file = referencePath(out, scene, r, spp, parts);
@@ -48,7 +49,7 @@ ReferenceImage referenceImage(GpuRenderer& renderer, const Scene& scene, const R
   const RenderSetup setup = makeSetup(scene, referenceRequest(r, spp));
   std::fprintf(stderr, "stochspec: rendering the %d spp reference of %s (cached as %s)\n", spp, scene.name.c_str(),
                ref.file.string().c_str());
-  ref.image = renderInParts(renderer, setup, {0, spp}, parts).image;
+  ref.image = renderInParts(renderer, setup, {0, spp}, parts, from, checkpoint).image;
   // Every MSE rests on it: the reference is checked against the twin too (a 4×4 lattice of pixels).
   if (!compareWithTwin(setup, ref.image, 4).passed())
     throw Error(Exit::checkFailed, "the reference image disagrees with its CPU twin");
@@ -90,7 +91,163 @@ RenderResult renderJob(vk::Context& ctx, GpuRenderer& renderer, const Scene& sce
   return res;
 }
 
+// When a checkpoint is due: `seconds` (--checkpoint-seconds; 0: never) since start() or the last one.
+class CheckpointClock {
+ public:
+  explicit CheckpointClock(double seconds) : seconds_(seconds) {}
+  bool on() const { return seconds_ > 0; }
+  void start() { last_ = std::chrono::steady_clock::now(); }
+  bool due() {
+    const auto now = std::chrono::steady_clock::now();
+    if (!on() || std::chrono::duration<double>(now - last_).count() < seconds_) return false;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  double seconds_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// A scene's render settings from the command line; `run` uses the defaults.
+struct SceneSettings {
+  RenderRequest request;
+  std::vector<std::string> effects, domains;
+  int referenceSpp = 1024;
+  bool explainOnly = false, noReference = false;
+  std::string shard;  // --shard i/n
+  long long split = 1;
+  bool resume = false;
+  double checkpointSeconds = 5;
+};
+
+// A render's checkpoint (render/render_shards.h), of a plain render or a shard in one part: read with --resume
+// before any device work (and before the reference is rendered), written after a submission whenever
+// --checkpoint-seconds have passed, removed once the render is whole.
+class RenderCheckpoint {
+ public:
+  RenderCheckpoint(const std::string& stem, const nlohmann::json& config, const ShardSpec& shard,
+                   RealizationRange range, const SceneSettings& settings, const fs::path& outDir)
+      : manifest_(renderRunManifest("checkpoint", stem, config, shard, range)),
+        path_(outDir / checkpointName(stem, shard)),
+        clock_(settings.split == 1 ? settings.checkpointSeconds : 0) {
+    if (!settings.resume) return;
+    if (!fs::exists(path_)) {
+      std::fprintf(stderr, "stochspec: %s: no checkpoint, starting from the first estimate\n", path_.c_str());
+      return;
+    }
+    resumed_ = readRenderCheckpoint(path_, manifest_);
+    std::fprintf(stderr, "stochspec: %s: resuming after rows [0, %d) whole and %d estimates of the band after\n",
+                 path_.c_str(), resumed_->at.rows, resumed_->at.estimates);
+  }
+  const RenderResume* resumed() const { return resumed_ ? &*resumed_ : nullptr; }
+  // The hook for the render about to start (none with --checkpoint-seconds 0 or several parts).
+  RenderCheckpointFn hook() {
+    if (!clock_.on()) return {};
+    clock_.start();
+    return [this](const PixelStats& soFar, RenderProgress at, double milliseconds) {
+      if (clock_.due()) writeRenderCheckpoint(path_, manifest_, soFar, at, milliseconds);
+    };
+  }
+  void remove() const {
+    std::error_code ec;
+    fs::remove(path_, ec);  // the render is whole: nothing to resume
+  }
+
+ private:
+  nlohmann::json manifest_;
+  fs::path path_;
+  CheckpointClock clock_;
+  std::optional<RenderResume> resumed_;
+};
+
 // ---- comparison sheets ----
+
+// A sheet's checkpoint (shard/render_checkpoint.h), of a plain sheet or a sheet shard in one part: the parts it
+// renders are the reference's estimates then every render's (the sheet's order). Read with --resume before any
+// device work; written when --checkpoint-seconds have passed, after a submission of the part in progress (as a
+// render's, RenderCheckpoint) or once a part is complete; removed once the sheet's parts are. A plain sheet's
+// reference is not held: it is in its cache as soon as it is rendered.
+class SheetCheckpoint {
+ public:
+  SheetCheckpoint(const Sheet& sheet, const Scene& scene, const ShardSpec& shard, const ShardOptions& sharding,
+                  const fs::path& outDir)
+      : manifest_(renderRunManifest("checkpoint", sheet.name, sheetConfig(sheet, scene), shard,
+                                    partRange(sheet.referenceSpp, shard.index, shard.count))),
+        path_(outDir / checkpointName(sheet.name, shard)),
+        held_(shard.given ? 0 : 1),
+        width_(scene.camera.width),
+        height_(scene.camera.height),
+        clock_(sharding.split == 1 ? sharding.checkpointSeconds : 0) {
+    estimates_.push_back(partRange(sheet.referenceSpp, shard.index, shard.count).count);
+    for (int spp : sheet.spps)
+      for (std::size_t k = 0; k < sheet.strategies.size(); ++k)
+        estimates_.push_back(partRange(spp, shard.index, shard.count).count);
+    if (!sharding.resume) return;
+    if (!fs::exists(path_)) {
+      std::fprintf(stderr, "stochspec: %s: no checkpoint, starting from the first estimate\n", path_.c_str());
+      return;
+    }
+    resumed_ = readSheetCheckpoint(path_, manifest_, estimates_, held_);
+    done_ = resumed_->done;
+    std::fprintf(stderr,
+                 "stochspec: %s: resuming after %d of %zu parts (the reference, then the renders) complete, rows [0, "
+                 "%d) whole and %d estimates of the band after\n",
+                 path_.c_str(), done_.parts, estimates_.size(), resumed_->current.at.rows,
+                 resumed_->current.at.estimates);
+  }
+  // Part `part` as the checkpoint holds it complete, if it does.
+  std::optional<GpuRender> completed(int part) const {
+    if (!resumed_ || part < held_ || part >= resumed_->done.parts) return std::nullopt;
+    const std::size_t size = PixelStats::valuesFor(width_, height_), at = std::size_t(part - held_) * size;
+    GpuRender g;
+    g.stats = {width_, height_, estimates_[std::size_t(part)],
+               std::vector<double>(resumed_->done.values.begin() + std::ptrdiff_t(at),
+                                   resumed_->done.values.begin() + std::ptrdiff_t(at + size))};
+    g.image = g.stats.image();
+    g.milliseconds = resumed_->done.milliseconds[std::size_t(part - held_)];
+    return g;
+  }
+  // Where part `part` resumes from, if the checkpoint has it in progress.
+  const RenderResume* resumed(int part) const {
+    return resumed_ && resumed_->done.parts == part ? &resumed_->current : nullptr;
+  }
+  // The hook for the part in progress (none with --checkpoint-seconds 0 or several parts).
+  RenderCheckpointFn hook() {
+    if (!clock_.on()) return {};
+    return [this](const PixelStats& soFar, RenderProgress at, double milliseconds) {
+      if (clock_.due()) writeSheetCheckpoint(path_, manifest_, done_, soFar, at, milliseconds);
+    };
+  }
+  // Part `part` is complete (`g`, null for a part not held): held from now on, and a checkpoint when one is due and
+  // parts remain.
+  void complete(int part, const GpuRender* g) {
+    if (!clock_.on() || part < done_.parts) return;  // held already
+    if (part >= held_) {
+      done_.values.insert(done_.values.end(), g->stats.values.begin(), g->stats.values.end());
+      done_.milliseconds.push_back(g->milliseconds);
+    }
+    done_.parts = part + 1;
+    if (std::size_t(done_.parts) < estimates_.size() && clock_.due()) {
+      const PixelStats next{width_, height_, estimates_[std::size_t(done_.parts)],
+                            std::vector<double>(PixelStats::valuesFor(width_, height_), 0.0)};
+      writeSheetCheckpoint(path_, manifest_, done_, next, {0, 0}, 0);
+    }
+  }
+  void remove() const {
+    std::error_code ec;
+    fs::remove(path_, ec);  // the sheet's parts are complete: nothing to resume
+  }
+
+ private:
+  nlohmann::json manifest_;
+  fs::path path_;
+  int held_, width_, height_;
+  CheckpointClock clock_;
+  std::vector<int> estimates_;  // of every part
+  std::optional<SheetResume> resumed_;
+  SheetDone done_;
+};
 
 // What each effect the scene has costs: the cost strategy's render at the sheet's largest spp (its estimates of
 // `range`), against the same with that effect compiled out.
@@ -119,14 +276,17 @@ std::vector<EffectCost> effectCosts(GpuRenderer& renderer, const Sheet& sheet, c
 
 // The sheet's renders (spp by spp, the strategies in each), each in `parts` parts, with the reference rendered in
 // as many (its cache keyed by them), then what each effect costs.
-int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs::path& outRoot, int parts) {
+int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs::path& outRoot, int parts,
+             SheetCheckpoint& checkpoint) {
   const fs::path out = outRoot / deviceSlug(ctx.info.name) / sheet.name;
   ensureWritableDir(out / "renders");
   RenderRequest base;
   base.seed = sheet.seed;
   GpuRenderer renderer(ctx);
   // Every render of the sheet has the scene's own effects, so one reference serves them all.
-  const ReferenceImage ref = referenceImage(renderer, scene, base, sheet.referenceSpp, out / "renders", parts);
+  const ReferenceImage ref = referenceImage(renderer, scene, base, sheet.referenceSpp, out / "renders", parts,
+                                            checkpoint.resumed(0), checkpoint.hook());
+  checkpoint.complete(0, nullptr);
   Progress progress(sheet.name);
   std::vector<SheetRender> renders;
   const int total = int(sheet.spps.size() * sheet.strategies.size());
@@ -135,12 +295,17 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
       progress.update(int(renders.size()), total);
       const RenderRequest r{key, spp, {}, {}, sheet.seed};
       const RenderSetup setup = makeSetup(scene, r);
-      const GpuRender g = renderInParts(renderer, setup, {0, spp}, parts);
+      const int part = int(renders.size()) + 1;
+      const std::optional<GpuRender> held = checkpoint.completed(part);
+      const GpuRender g =
+          held ? *held : renderInParts(renderer, setup, {0, spp}, parts, checkpoint.resumed(part), checkpoint.hook());
+      checkpoint.complete(part, &g);
       renders.push_back({g.image, g.milliseconds, compareWithTwin(setup, g.image, 8), renderFields(setup, r)});
     }
   const std::vector<EffectCost> costs = effectCosts(renderer, sheet, scene, {0, sheet.spps.back()});
   const bool passed = writeSheet(out, &ctx.info, deviceLine(ctx.info), sheet, scene, ref, renders, costs,
                                  ctx.timestamps ? "device timestamps" : "unavailable", parts);
+  checkpoint.remove();
   if (!sheet.plot.empty()) runPlotScript(sheet.plot, {(out / "summary.json").string()});
   return passed ? 0 : int(Exit::checkFailed);
 }
@@ -149,7 +314,7 @@ int runSheet(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const fs:
 // parts, each checked against the twin's same estimates; what each effect costs on its estimates of the largest
 // spp; all written to <sheet>.shard-i-of-n.state (payload welford-sheet) for `stochspec merge`.
 int runSheetShard(vk::Context& ctx, const Sheet& sheet, const Scene& scene, const ShardSpec& shard, int parts,
-                  const fs::path& outDir) {
+                  SheetCheckpoint& checkpoint, const fs::path& outDir) {
   const auto start = std::chrono::steady_clock::now();
   GpuRenderer renderer(ctx);
   RenderRequest base;
@@ -159,7 +324,11 @@ int runSheetShard(vk::Context& ctx, const Sheet& sheet, const Scene& scene, cons
   auto part = [&](const RenderRequest& r, int lattice) {
     const RenderSetup setup = makeSetup(scene, r);
     const RealizationRange range = partRange(r.spp, shard.index, shard.count);
-    const GpuRender g = renderInParts(renderer, setup, range, parts);
+    const int index = int(renderMs.size());
+    const std::optional<GpuRender> held = checkpoint.completed(index);
+    const GpuRender g =
+        held ? *held : renderInParts(renderer, setup, range, parts, checkpoint.resumed(index), checkpoint.hook());
+    checkpoint.complete(index, &g);
     const TwinComparison check = compareWithTwin(setup, g.image, lattice, range);
     passed = passed && check.passed();
     values.insert(values.end(), g.stats.values.begin(), g.stats.values.end());
@@ -201,67 +370,12 @@ int runSheetShard(vk::Context& ctx, const Sheet& sheet, const Scene& scene, cons
                                   {"devices", {{{"device", deviceJson(ctx.info)}}}},
                                   {"layout", {{"parts", parts}}}})},
       values);
+  checkpoint.remove();
   std::printf("%s: shard %d of %d, %zu renders and the reference, %.2f ms%s\n",
               (outDir / (shardStem(sheet.name, shard) + ".state")).c_str(), shard.index, shard.count, renders.size(),
               totalMs, passed ? "" : " (CPU twin check FAILED)");
   return passed ? 0 : int(Exit::checkFailed);
 }
-
-// A scene's render settings from the command line; `run` uses the defaults.
-struct SceneSettings {
-  RenderRequest request;
-  std::vector<std::string> effects, domains;
-  int referenceSpp = 1024;
-  bool explainOnly = false, noReference = false;
-  std::string shard;  // --shard i/n
-  long long split = 1;
-  bool resume = false;
-  double checkpointSeconds = 5;
-};
-
-// A render's checkpoint (render/render_shards.h), of a plain render or a shard in one part: read with --resume
-// before any device work (and before the reference is rendered), written after a submission whenever
-// --checkpoint-seconds have passed, removed once the render is whole.
-class RenderCheckpoint {
- public:
-  RenderCheckpoint(const std::string& stem, const nlohmann::json& config, const ShardSpec& shard,
-                   RealizationRange range, const SceneSettings& settings, const fs::path& outDir)
-      : manifest_(renderRunManifest("checkpoint", stem, config, shard, range)),
-        path_(outDir / checkpointName(stem, shard)),
-        seconds_(settings.split == 1 ? settings.checkpointSeconds : 0) {
-    if (!settings.resume) return;
-    if (!fs::exists(path_)) {
-      std::fprintf(stderr, "stochspec: %s: no checkpoint, starting from the first estimate\n", path_.c_str());
-      return;
-    }
-    resumed_ = readRenderCheckpoint(path_, manifest_);
-    std::fprintf(stderr, "stochspec: %s: resuming after rows [0, %d) whole and %d estimates of the band after\n",
-                 path_.c_str(), resumed_->at.rows, resumed_->at.estimates);
-  }
-  const RenderResume* resumed() const { return resumed_ ? &*resumed_ : nullptr; }
-  // The hook for the render about to start (none with --checkpoint-seconds 0 or several parts).
-  RenderCheckpointFn hook() {
-    if (seconds_ <= 0) return {};
-    last_ = std::chrono::steady_clock::now();
-    return [this](const PixelStats& soFar, RenderProgress at, double milliseconds) {
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_).count() < seconds_) return;
-      writeRenderCheckpoint(path_, manifest_, soFar, at, milliseconds);
-      last_ = now;
-    };
-  }
-  void remove() const {
-    std::error_code ec;
-    fs::remove(path_, ec);  // the render is whole: nothing to resume
-  }
-
- private:
-  nlohmann::json manifest_;
-  fs::path path_;
-  double seconds_;
-  std::optional<RenderResume> resumed_;
-  std::chrono::steady_clock::time_point last_;
-};
 
 // Shard i of n renders estimates [⌊i·spp/n⌋, ⌊(i+1)·spp/n⌋) of every pixel, in --split parts, checks them against
 // the twin's same estimates and writes their state for `stochspec merge` (render/render_shards.h).
@@ -367,15 +481,14 @@ int runSheetFile(const GlobalOptions& global, const FileOptions& options, const 
     throw Error(Exit::usage, "--split " + std::to_string(sharding.split) + ": needs 1 to " + std::to_string(least) +
                                  " parts (the estimates per pixel of " + options.file + "'s smallest render" +
                                  (shard.given ? " in this shard)" : ")"));
+  if (sharding.resume && sharding.split != 1)
+    throw Error(Exit::usage, "--resume: only a render sheet in one part checkpoints (use --shard to split)");
   const fs::path outDir = options.out.empty() ? fs::path(outputRoot()) / "render" : fs::path(options.out);
   ensureWritableDir(outDir);
-  // What a requeued Slurm task asks of every verb: a sheet has nothing to continue from, so it starts over.
-  if (sharding.resume)
-    std::fprintf(stderr, "stochspec: %s: a render sheet keeps no checkpoint, starting from the first estimate\n",
-                 options.file.c_str());
+  SheetCheckpoint checkpoint(sheet, scene, shard, sharding, outDir);
   return withContext(global, [&](vk::Context& ctx) {
-    return shard.given ? runSheetShard(ctx, sheet, scene, shard, int(sharding.split), outDir)
-                       : runSheet(ctx, sheet, scene, outDir, int(sharding.split));
+    return shard.given ? runSheetShard(ctx, sheet, scene, shard, int(sharding.split), checkpoint, outDir)
+                       : runSheet(ctx, sheet, scene, outDir, int(sharding.split), checkpoint);
   });
 }
 
@@ -425,19 +538,15 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
       ->check(inBound(kShardsBound))
       ->capture_default_str();
   cmd->add_flag("--resume", settings->resume,
-                "Continue from the render's checkpoint in the output folder, if there is one (a sheet keeps none)");
-  CLI::Option* checkpointSeconds = cmd->add_option("--checkpoint-seconds", settings->checkpointSeconds,
-                                                   "Seconds between checkpoints of the per-pixel state (0: none)")
-                                       ->check(CLI::Range(0.0, 1e9))
-                                       ->capture_default_str();
+                "Continue from the render's (or sheet's) checkpoint in the output folder, if there is one");
+  cmd->add_option("--checkpoint-seconds", settings->checkpointSeconds,
+                  "Seconds between checkpoints of the per-pixel state (0: none)")
+      ->check(CLI::Range(0.0, 1e9))
+      ->capture_default_str();
   return [=, &global] {
     const toml::table root = parseExperimentFile(options->file, "scene");
     requireVerb(options->file, root, "render");
     if (!isSheet(root)) return renderScene(global, *options, *settings);
-    if (checkpointSeconds->count() > 0)
-      throw Error(Exit::usage,
-                  "--checkpoint-seconds: a render sheet keeps no checkpoint (shard it with --shard, or "
-                  "checkpoint a scene's render)");
     for (const CLI::Option* o : sceneOnly)
       if (o->count() > 0)
         throw Error(Exit::usage, o->get_name() + " does not apply to a render sheet (" + options->file +
@@ -445,6 +554,7 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
                                      "scene, e.g. the sheet's scene file");
     ShardOptions sharding;
     sharding.shard = settings->shard, sharding.split = settings->split, sharding.resume = settings->resume;
+    sharding.checkpointSeconds = settings->checkpointSeconds;
     return runSheetFile(global, *options, sharding);
   };
 }

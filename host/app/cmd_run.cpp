@@ -125,23 +125,21 @@ Command addRunCommand(CLI::App& app, const GlobalOptions& global) {
   const std::vector<CLI::Option*> methodFlags = addMethodOptions(cmd, method);
   return [=, &global] {
     const FileKind kind = classifyFile(options->file, parseExperimentFile(options->file));
-    // An integration file shards and checkpoints its estimates, which are its whole state, and a scene its
-    // estimates per pixel, whose shards' states are kept (neither takes --keep-state).
-    // A sheet shards every render's estimates (--shard, --split) and keeps no checkpoint (--resume starts over).
+    // An integration file shards and checkpoints its estimates, which are its whole state, a scene its estimates
+    // per pixel and a sheet every render's, whose shards' states are kept (none takes --keep-state).
     const auto fileTakes = [&](const CLI::Option* o) {
-      if (kind == FileKind::sheet) return o->get_name() != "--checkpoint-seconds" && o->get_name() != "--keep-state";
-      return (kind == FileKind::integration || kind == FileKind::scene) && o->get_name() != "--keep-state";
+      return (kind == FileKind::integration || kind == FileKind::scene || kind == FileKind::sheet) &&
+             o->get_name() != "--keep-state";
     };
     if (kind != FileKind::spectrumList)
       for (const CLI::Option* o : shardFlags)
         if (o->count() > 0 && !fileTakes(o))
-          throw Error(Exit::usage,
-                      o->get_name() + " applies to spectrum lists" +
-                          (kind == FileKind::integration ? " (integration files take all but --keep-state)"
-                           : kind == FileKind::scene     ? " (scene files take all but --keep-state)"
-                           : kind == FileKind::sheet     ? " (render sheets take --shard, --split and --resume)"
-                                                         : " only") +
-                          "; " + options->file + " is " + fileKindName(kind));
+          throw Error(Exit::usage, o->get_name() + " applies to spectrum lists" +
+                                       (kind == FileKind::integration ? " (integration files take all but --keep-state)"
+                                        : kind == FileKind::scene     ? " (scene files take all but --keep-state)"
+                                        : kind == FileKind::sheet     ? " (render sheets take all but --keep-state)"
+                                                                      : " only") +
+                                       "; " + options->file + " is " + fileKindName(kind));
     if (kind != FileKind::spectrumList && kind != FileKind::theory)
       for (const CLI::Option* o : methodFlags)
         if (o->count() > 0)

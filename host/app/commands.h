@@ -111,8 +111,8 @@ struct ShardOptions {
 std::vector<CLI::Option*> addShardOptions(CLI::App* cmd, const std::shared_ptr<ShardOptions>& options);
 void applyShardOptions(const ShardOptions& options, const GlobalOptions& global, SpectrumJob& job);
 
-// A render sheet, whole (in --split parts) or one shard of every render of it (--shard; the other fields of `shard`
-// do not apply).
+// A render sheet, whole (in --split parts) or one shard of every render of it (--shard), checkpointed (--resume,
+// --checkpoint-seconds; --keep-state does not apply).
 int runSheetFile(const GlobalOptions& global, const FileOptions& options, const ShardOptions& shard);
 // A scene rendered with the render verb's defaults (jitter, 16 spp, a 1024 spp reference), or one shard of it
 // (--shard, --split, --resume and --checkpoint-seconds of `shard`; --keep-state does not apply).
