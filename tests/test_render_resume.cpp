@@ -6,35 +6,14 @@
 
 #include "shard/state_file.h"
 #include "shard_harness.h"
+#include "test_scene.h"
 
 namespace stochspec {
 namespace {
 
 // 8×256 pixels: four bands of 64 rows, so a checkpoint falls between submissions well before the end; 16
 // visibility rays per estimate keep each band long enough on lavapipe for the kill to land mid-render.
-const std::string kScene = R"(name = "tall"
-light_samples = 16
-[camera]
-position = [0, 1, 4]
-target = [0, 0, 0]
-fov = 40
-resolution = [8, 256]
-[[sphere]]
-center = [0, 0, 0]
-radius = 0.8
-albedo = [0.8, 0.8, 0.8]
-[[quad]]
-corner = [-3, -0.8, -3]
-edge1 = [0, 0, 6]
-edge2 = [6, 0, 0]
-albedo = [0.5, 0.5, 0.5]
-[[light]]
-type = "disc"
-center = [0, 3, 0]
-normal = [0, -1, 0]
-radius = 0.5
-radiance = [5, 5, 5]
-)";
+const std::string kScene = sceneToml({"tall", 8, 256, 16});
 
 const std::string kStem = "tall-jitter-36spp";
 

@@ -11,37 +11,13 @@
 #include "render/pixel_stats.h"
 #include "shard/state_file.h"
 #include "shard_harness.h"
+#include "test_scene.h"
 
 namespace stochspec {
 namespace {
 
-// Every effect on (defocus, soft shadows, motion blur), 8×6 pixels.
-const std::string kScene = R"(name = "tiny"
-light_samples = 4
-[camera]
-position = [0, 1, 4]
-target = [0, 0, 0]
-fov = 40
-resolution = [8, 6]
-aperture = 0.1
-shutter = [0, 1]
-[[sphere]]
-center = [0, 0, 0]
-radius = 0.8
-albedo = [0.8, 0.8, 0.8]
-velocity = [0.5, 0, 0]
-[[quad]]
-corner = [-3, -0.8, -3]
-edge1 = [0, 0, 6]
-edge2 = [6, 0, 0]
-albedo = [0.5, 0.5, 0.5]
-[[light]]
-type = "disc"
-center = [0, 3, 0]
-normal = [0, -1, 0]
-radius = 0.5
-radiance = [5, 5, 5]
-)";
+// Every effect on (defocus, soft shadows with 4 visibility rays, motion blur), 8×6 pixels.
+const std::string kScene = sceneToml({"tiny", 8, 6, 4, true, true});
 
 // 7 estimates per pixel: uneven for n = 2 and 3, one each for n = 7.
 const std::string kStem = "tiny-sobol.owen-7spp";

@@ -11,6 +11,7 @@
 #include "io/image_files.h"
 #include "shard/state_file.h"
 #include "shard_harness.h"
+#include "test_scene.h"
 
 namespace stochspec {
 namespace {
@@ -18,26 +19,7 @@ namespace {
 // 8×6 pixels, antialiasing its only effect: a sheet measures each effect's cost with a pipeline of its own, each
 // about 2 s to compile on lavapipe, and the shards and merges do not depend on the effects (the scene shards'
 // tests have them all on, tests/test_shard_render.cpp).
-const std::string kScene = R"(name = "tiny"
-[camera]
-position = [0, 1, 4]
-target = [0, 0, 0]
-fov = 40
-resolution = [8, 6]
-[[sphere]]
-center = [0, 0, 0]
-radius = 0.8
-albedo = [0.8, 0.8, 0.8]
-[[quad]]
-corner = [-3, -0.8, -3]
-edge1 = [0, 0, 6]
-edge2 = [6, 0, 0]
-albedo = [0.5, 0.5, 0.5]
-[[light]]
-type = "point"
-position = [0, 3, 0]
-intensity = [5, 5, 5]
-)";
+const std::string kScene = sceneToml({"tiny", 8, 6});
 
 // 3 and 7 estimates per pixel (uneven for n = 2 and 3), a 16 spp reference.
 const std::string kSheet = R"([sheet]
@@ -182,8 +164,7 @@ TEST_F(SheetShard, ShardOptionsAreCheckedBeforeRendering) {
 
 TEST_F(SheetShard, AKilledSheetResumesToTheUninterruptedOne) {
   // 130 rows, three bands: checkpoints fall inside a render (after a band) as well as between renders.
-  std::string tall = kScene;
-  tall.replace(tall.find("[8, 6]"), 6, "[8, 130]");
+  const std::string tall = sceneToml({"tiny", 8, 130});
   write("tiny.toml", tall);
   const fs::path saved = dir_ / "saved.checkpoint.state";
   for (const std::string shard : {"", " --shard 1/2"}) {
