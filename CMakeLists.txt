@@ -86,6 +86,9 @@ stochspec_add_shaders(stochspec_shaders
   "shaders/spectrum/accumulate.comp|accumulate_s64|SS_SPECTRUM64"
   shaders/measures/pairs.comp
   # The NUFFT path (docs/nufft.md): fp32 or fp64 kernel and fine grid; spectra in the mode's precision.
+  "shaders/spectrum/nufft_bin.comp|nufft_bin_count|SS_BIN_COUNT"
+  "shaders/spectrum/nufft_bin.comp|nufft_bin_scan|SS_BIN_SCAN"
+  "shaders/spectrum/nufft_bin.comp|nufft_bin_scatter|SS_BIN_SCATTER"
   "shaders/spectrum/nufft_spread.comp|nufft_spread_fp32"
   "shaders/spectrum/nufft_spread.comp|nufft_spread_fp64|SS_NUFFT64"
   "shaders/spectrum/nufft_convert.comp|nufft_convert_fp32"

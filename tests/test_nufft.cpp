@@ -187,6 +187,42 @@ TEST_F(GpuTest, NufftSpreadingIsTheCpuTwinsBitForBit) {
   vk::destroyBuffer(*ctx_, points);
 }
 
+// The spreading's order: each realization's own points, every one once, by non-decreasing tile (nufftTile); the
+// hard corners (0 and 1 − 2⁻³²) and a spot that holds many points included.
+TEST_F(GpuTest, NufftBinningSortsEachRealizationByTile) {
+  std::vector<std::uint32_t> xy = randomPoints(700, 5).xy;
+  xy.insert(xy.end(), {0xffffffffu, 0xffffffffu, 0u, 0u, 0xffffffffu, 0u});
+  for (int i = 0; i < 50; ++i) xy.insert(xy.end(), {0x9e3779b9u, 0x7f4a7c15u});
+  const int n = int(xy.size() / 2), realizations = 2;
+  for (int i = 0; i < 2 * n; ++i) xy.push_back(xy[std::size_t(i)] ^ 0x80000000u);  // the other: moved by ½
+  vk::Buffer points = vk::createBuffer(*ctx_, xy.size() * sizeof(std::uint32_t), vk::Memory::host);
+  std::memcpy(points.mapped, xy.data(), xy.size() * sizeof(std::uint32_t));
+  for (const int k : {64, 512}) {
+    const NufftPlan plan = makeNufftPlan(1e-6, k, n, false, Upsampling::two);
+    const int bits = nufftTileBits(plan.fine);
+    EXPECT_EQ(1 << bits, k == 64 ? 4 : 32) << "tiles about 32 cells wide, at least 2 per side";
+    NufftSpectrum nufft(*ctx_, plan, NufftLayout{plan.fine, 1}, n, realizations, false);
+    const std::vector<std::uint32_t> sorted = nufft.sortPoints(points, realizations);
+    for (std::size_t r = 0; r < realizations; ++r) {
+      std::vector<std::pair<std::uint32_t, std::uint64_t>> in, out;  // (tile, point)
+      for (std::size_t i = r * n; i < (r + 1) * n; ++i) {
+        const auto point = [](const std::vector<std::uint32_t>& v, std::size_t j) {
+          return std::uint64_t(v[2 * j]) << 32 | v[2 * j + 1];
+        };
+        in.emplace_back(nufftTile(xy[2 * i], xy[2 * i + 1], bits), point(xy, i));
+        out.emplace_back(nufftTile(sorted[2 * i], sorted[2 * i + 1], bits), point(sorted, i));
+      }
+      EXPECT_TRUE(
+          std::is_sorted(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; }))
+          << "K " << k << ", realization " << r;
+      std::sort(in.begin(), in.end());
+      std::sort(out.begin(), out.end());
+      EXPECT_EQ(in, out) << "K " << k << ", realization " << r << ": not a permutation of its points";
+    }
+  }
+  vk::destroyBuffer(*ctx_, points);
+}
+
 // fp32 statistics (exact32) through the NUFFT: the same spectra, rounded to fp32 for the Welford state.
 TEST_F(GpuTest, NufftExact32Statistics) {
   const PointSet set = randomPoints(500, 4);

@@ -262,6 +262,15 @@ NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64, Upsampling up
   return plan;
 }
 
+int nufftTileBits(int fine) {
+  // A power of two per side, the coordinates' top bits; at least 1 (a shift by 32 is undefined in GLSL).
+  return std::max(1, int(std::bit_width(std::uint32_t(fine) / gpu::kNufftTileCells)) - 1);
+}
+
+std::uint32_t nufftTile(std::uint32_t x, std::uint32_t y, int bits) {
+  return ((y >> (32 - bits)) << bits) | (x >> (32 - bits));
+}
+
 std::vector<std::int64_t> spreadCpu(const NufftPlan& plan, const std::uint32_t* xy, int n) {
   return plan.fp64 ? spread<double>(plan, xy, n) : spread<float>(plan, xy, n);
 }

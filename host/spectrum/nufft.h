@@ -99,6 +99,11 @@ double esKernelFourier(double omega, int width, double beta, int fine);
 // realization, of `n` points given as 32-bit fixed-point pairs (x, y).
 std::vector<std::int64_t> spreadCpu(const NufftPlan& plan, const std::uint32_t* xy, int n);
 
+// The spreading's order (nufft_bin.comp): each realization's points sorted by tile, 2^bits × 2^bits tiles of the
+// unit square about kNufftTileCells fine cells wide (at least 2 × 2). nufftTile is a point's tile, row-major.
+int nufftTileBits(int fine);
+std::uint32_t nufftTile(std::uint32_t x, std::uint32_t y, int bits);
+
 // S(ω) = (1/N) Σ exp(−2πi ω·x) by the NUFFT entirely in fp64 on the host (spreadCpu, a direct DFT of the fine
 // grid, the deconvolution), in the direct path's layout: ωy ∈ [−K/2, 0] × ωx ∈ [−K/2, K/2], (re, im) pairs.
 // For tests at small K.

@@ -35,9 +35,9 @@ struct NufftSpectrum::Impl {
   vk::Context& ctx;
   NufftPlan plan;
   NufftLayout layout;
-  std::uint32_t n, batch, nf, half, pitch, bands, segmentRows;
-  vk::Program spread, convert, crop, deconvolve;
-  vk::Buffer coef, correction, grid, rows;
+  std::uint32_t n, batch, nf, half, pitch, bands, segmentRows, tileBits;
+  vk::Program binCount, binScan, binScatter, spread, convert, crop, deconvolve;
+  vk::Buffer coef, correction, counts, offsets, ranks, sorted, grid, rows;
   std::vector<vk::Buffer> columns;  // layout.segments storage segments
   std::unique_ptr<FineFft> fft;
 
@@ -56,14 +56,23 @@ struct NufftSpectrum::Impl {
     if (!ctx.info.int64Atomics)
       throw Error(Exit::noDevice, "device lacks shaderBufferInt64Atomics, needed by the NUFFT's spreading");
     const std::string precision = plan.fp64 ? "fp64" : "fp32";
-    spread = vk::createProgram(ctx, "nufft_spread_" + precision, 3, sizeof(gpu::NufftSpreadPush), {gpu::kNufftGroup});
+    tileBits = std::uint32_t(nufftTileBits(plan.fine));
+    binCount = vk::createProgram(ctx, "nufft_bin_count", 5, sizeof(gpu::NufftBinPush), {gpu::kNufftGroup});
+    binScan = vk::createProgram(ctx, "nufft_bin_scan", 5, sizeof(gpu::NufftBinPush), {gpu::kNufftGroup});
+    binScatter = vk::createProgram(ctx, "nufft_bin_scatter", 5, sizeof(gpu::NufftBinPush), {gpu::kNufftGroup});
+    spread = vk::createProgram(
+        ctx, "nufft_spread_" + precision,
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+        sizeof(gpu::NufftSpreadPush), {gpu::kNufftGroup, std::uint32_t(plan.width), std::uint32_t(plan.degree)});
     convert =
         vk::createProgram(ctx, "nufft_convert_" + precision, 2, sizeof(gpu::NufftConvertPush), {gpu::kNufftGroup});
     crop = vk::createProgram(ctx, "nufft_crop_" + precision, 2, sizeof(gpu::NufftCropPush), {gpu::kNufftGroup});
     deconvolve =
         vk::createProgram(ctx, std::string("nufft_deconvolve_") + (plan.fp64 ? "fp64" : (spectrum64 ? "s64" : "s32")),
                           gpu::kNufftSegments + 2, sizeof(gpu::NufftDeconvolvePush), {gpu::kNufftGroup});
-    coef = vk::createBuffer(ctx, plan.coef.size() * real, vk::Memory::host);
+    // The spreading's uniform buffer: its declared size (shared.h limits), zeros past the plan's pieces.
+    coef = vk::createBuffer(ctx, gpu::kNufftCoefficients * real, vk::Memory::host);
+    std::memset(coef.mapped, 0, coef.size);
     correction = vk::createBuffer(ctx, plan.correction.size() * real, vk::Memory::host);
     for (std::size_t i = 0; i < plan.coef.size(); ++i)
       if (plan.fp64)
@@ -75,6 +84,11 @@ struct NufftSpectrum::Impl {
         static_cast<double*>(correction.mapped)[i] = plan.correction[i];
       else
         static_cast<float*>(correction.mapped)[i] = float(plan.correction[i]);
+    const std::uint64_t tiles = std::uint64_t(batch) << (2 * tileBits);
+    counts = vk::createBuffer(ctx, tiles * 4, vk::Memory::device);
+    offsets = vk::createBuffer(ctx, tiles * 4, vk::Memory::device);
+    ranks = vk::createBuffer(ctx, std::uint64_t(batch) * n * 4, vk::Memory::device);
+    sorted = vk::createBuffer(ctx, std::uint64_t(batch) * n * 8, vk::Memory::device);
     const auto bandRows = std::uint64_t(layout.bandRows);
     grid = vk::createBuffer(ctx, batch * bandRows * nf * 8, vk::Memory::device);
     rows = vk::createBuffer(ctx, batch * FineFft::rowBytes(plan.fine, layout.bandRows, plan.fp64), vk::Memory::device);
@@ -85,7 +99,9 @@ struct NufftSpectrum::Impl {
       columns.push_back(vk::createBuffer(ctx, segmentBytes, vk::Memory::device));
       handles.push_back(columns.back().buffer);
     }
-    vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) { vkCmdFillBuffer(cmd, grid.buffer, 0, VK_WHOLE_SIZE, 0); });
+    vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+      for (const vk::Buffer* zeroed : {&grid, &counts}) vkCmdFillBuffer(cmd, zeroed->buffer, 0, VK_WHOLE_SIZE, 0);
+    });
     fft = std::make_unique<FineFft>(ctx, rows.buffer, rows.size, handles, segmentBytes, int(nf), layout.bandRows,
                                     int(half), int(batch), plan.fp64);
     undo.dismiss();
@@ -94,24 +110,29 @@ struct NufftSpectrum::Impl {
 
   void destroy() {
     fft.reset();
-    for (vk::Buffer* b : {&coef, &correction, &grid, &rows})
+    for (vk::Buffer* b : {&coef, &correction, &counts, &offsets, &ranks, &sorted, &grid, &rows})
       if (b->buffer) vk::destroyBuffer(ctx, *b);
     for (vk::Buffer& b : columns) vk::destroyBuffer(ctx, b);
     columns.clear();
-    for (vk::Program* p : {&spread, &convert, &crop, &deconvolve})
+    for (vk::Program* p : {&binCount, &binScan, &binScatter, &spread, &convert, &crop, &deconvolve})
       if (p->pipeline) vk::destroyProgram(ctx, *p);
   }
 
-  void recordSpread(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count, std::uint32_t row0) {
-    gpu::NufftSpreadPush sp{n,
-                            nf,
-                            std::uint32_t(plan.width),
-                            std::uint32_t(plan.degree),
-                            count,
-                            plan.scaleBits,
-                            row0,
-                            std::uint32_t(layout.bandRows)};
-    dispatchLinear(ctx, cmd, spread, {&points, &coef, &grid}, &sp, std::uint64_t(count) * n);
+  // `points` sorted by tile into `sorted`, as the spreading reads them.
+  void recordSort(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count) {
+    const gpu::NufftBinPush bp{n, count, tileBits};
+    const std::initializer_list<const vk::Buffer*> buffers = {&points, &counts, &offsets, &ranks, &sorted};
+    dispatchLinear(ctx, cmd, binCount, buffers, &bp, std::uint64_t(count) * n);
+    vk::computeBarrier(cmd);
+    dispatchLinear(ctx, cmd, binScan, buffers, &bp, count);
+    vk::computeBarrier(cmd);
+    dispatchLinear(ctx, cmd, binScatter, buffers, &bp, std::uint64_t(count) * n);
+    vk::computeBarrier(cmd);
+  }
+
+  void recordSpread(VkCommandBuffer cmd, std::uint32_t count, std::uint32_t row0) {
+    const gpu::NufftSpreadPush sp{n, nf, count, plan.scaleBits, row0, std::uint32_t(layout.bandRows)};
+    dispatchLinear(ctx, cmd, spread, {&sorted, &coef, &grid}, &sp, std::uint64_t(count) * n);
   }
 
   // Segment i in the deconvolution's bindings, the first in place of absent ones.
@@ -119,9 +140,10 @@ struct NufftSpectrum::Impl {
 
   void record(VkCommandBuffer cmd, const vk::Buffer& points, std::uint32_t count, vk::GpuTimer& timer) {
     const auto bandRows = std::uint32_t(layout.bandRows);
+    recordSort(cmd, points, count);
     for (std::uint32_t band = 0; band < bands; ++band) {
       const std::uint32_t row0 = band * bandRows;
-      recordSpread(cmd, points, count, row0);
+      recordSpread(cmd, count, row0);
       vk::computeBarrier(cmd);
       timer.mark(cmd, "spread");
       gpu::NufftConvertPush cp{nf, plan.scaleBits};
@@ -199,9 +221,12 @@ std::uint32_t NufftSpectrum::marks() const { return 3 * impl_->bands + 1; }
 
 void NufftSpectrum::warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const vk::Buffer& spectrum) {
   Impl& s = *impl_;
-  // Zero points spread nothing; the grid stays 0.
+  // Zero points sort and spread nothing; the counts and the grid stay 0.
+  const gpu::NufftBinPush bp{};
+  for (const vk::Program* p : {&s.binCount, &s.binScan, &s.binScatter})
+    vk::dispatch(s.ctx, cmd, *p, {&points, &s.counts, &s.offsets, &s.ranks, &s.sorted}, &bp, 1);
   gpu::NufftSpreadPush sp{};
-  vk::dispatch(s.ctx, cmd, s.spread, {&points, &s.coef, &s.grid}, &sp, 1);
+  vk::dispatch(s.ctx, cmd, s.spread, {&s.sorted, &s.coef, &s.grid}, &sp, 1);
   gpu::NufftConvertPush cp{};
   vk::dispatch(s.ctx, cmd, s.convert, {&s.grid, &s.rows}, &cp, 1);
   // llvmpipe compiles a pipeline at its first dispatch: VkFFT's take seconds, which are not the spectrum's time.
@@ -219,6 +244,21 @@ void NufftSpectrum::warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const 
   vk::computeBarrier(cmd);
 }
 
+std::vector<std::uint32_t> NufftSpectrum::sortPoints(const vk::Buffer& points, std::uint32_t count) {
+  Impl& s = *impl_;
+  const VkDeviceSize bytes = count * std::uint64_t(s.n) * 8;
+  vk::Buffer host = vk::createBuffer(s.ctx, bytes, vk::Memory::host);
+  ScopeExit release([&] { vk::destroyBuffer(s.ctx, host); });
+  vk::submitAndWait(s.ctx, [&](VkCommandBuffer cmd) {
+    s.recordSort(cmd, points, count);
+    const VkBufferCopy region{0, 0, bytes};
+    vkCmdCopyBuffer(cmd, s.sorted.buffer, host.buffer, 1, &region);
+    vk::computeBarrier(cmd);
+  });
+  const auto* words = static_cast<const std::uint32_t*>(host.mapped);
+  return {words, words + 2 * count * std::uint64_t(s.n)};
+}
+
 std::vector<std::int64_t> NufftSpectrum::spreadGrids(const vk::Buffer& points, std::uint32_t count) {
   Impl& s = *impl_;
   if (s.bands != 1) throw Error(Exit::internal, "NufftSpectrum::spreadGrids: the grid is banded");
@@ -226,7 +266,8 @@ std::vector<std::int64_t> NufftSpectrum::spreadGrids(const vk::Buffer& points, s
   vk::Buffer host = vk::createBuffer(s.ctx, bytes, vk::Memory::host);
   ScopeExit release([&] { vk::destroyBuffer(s.ctx, host); });
   vk::submitAndWait(s.ctx, [&](VkCommandBuffer cmd) {
-    s.recordSpread(cmd, points, count, 0);
+    s.recordSort(cmd, points, count);
+    s.recordSpread(cmd, count, 0);
     vk::computeBarrier(cmd);
     const VkBufferCopy region{0, 0, bytes};
     vkCmdCopyBuffer(cmd, s.grid.buffer, host.buffer, 1, &region);

@@ -1,6 +1,6 @@
-// The NUFFT path on the device (docs/nufft.md): spread (int64 fixed-point atomics) → convert → batched 2D FFT
-// (VkFFT) → deconvolve and crop into the direct path's per-realization spectrum layout, which accumulate.comp
-// then adds to the Welford state as for the direct path.
+// The NUFFT path on the device (docs/nufft.md): sort the points by tile → spread (int64 fixed-point atomics) → convert
+// → batched 2D FFT (VkFFT) → deconvolve and crop into the direct path's per-realization spectrum layout, which
+// accumulate.comp then adds to the Welford state as for the direct path.
 #pragma once
 
 #include <cstdint>
@@ -40,6 +40,9 @@ class NufftSpectrum {
   std::uint32_t marks() const;
   // One dispatch of each of our programs (JIT before the timed batches).
   void warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const vk::Buffer& spectrum);
+  // Only the sort of `count` ≤ batch realizations' points by tile (nufft_bin.comp), read back as (x, y) pairs
+  // (for the tests against nufftTile).
+  std::vector<std::uint32_t> sortPoints(const vk::Buffer& points, std::uint32_t count);
   // Only the spreading of `count` ≤ batch realizations: their fixed-point fine grids, count·nf² cells, read back
   // (for the tests against the CPU twin, spreadCpu). Without bands only.
   std::vector<std::int64_t> spreadGrids(const vk::Buffer& points, std::uint32_t count);

@@ -144,20 +144,30 @@ struct AccumulatePush {
 SS_CONST uint kNufftGroup = 64u;
 SS_CONST uint kNufftMaxWidth = 16u;   // kernel width w (FINUFFT's cap)
 SS_CONST uint kNufftMaxDegree = 24u;  // degree of the kernel's piecewise polynomial
+SS_CONST uint kNufftCoefficients = kNufftMaxWidth * (kNufftMaxDegree + 1u);  // a multiple of 4 (std140 vec4s)
 
 // Kernel piece j (cell i1 + j, j < width) at offset s ∈ [0, 1) of the point from cell i1 = ceil(t − w/2):
 // Σₘ coef[j·(degree + 1) + m]·(2s − 1)^m, Horner from m = degree.
 // A fine grid over the storage-buffer range is spread band by band: only the cells of rows [row0, row0 + rows),
 // stored from row 0 of the band's grid.
+// The width and degree are the shader's specialization constants 1 and 2; the coefficients are a uniform buffer of
+// kNufftCoefficients.
 struct NufftSpreadPush {
   uint n;     // points per realization (stride of the points buffer)
   uint fine;  // nf
-  uint width;
-  uint degree;
   uint realizations;
   int scaleBits;
   uint row0;  // the band's first fine-grid row
   uint rows;  // rows of the band (all: nf)
+};
+
+// The points sorted by tile before the spreading (nufft_bin.comp): 2^tileBits × 2^tileBits tiles of the unit
+// square per realization, about kNufftTileCells fine cells wide.
+SS_CONST uint kNufftTileCells = 32u;
+struct NufftBinPush {
+  uint n;  // points per realization
+  uint realizations;
+  uint tileBits;
 };
 
 // Convert, crop and deconvolve run one row per workgroup row: workgroup (x, y, z) covers kNufftGroup elements from
@@ -236,7 +246,8 @@ SS_ASSERT_PUSH(SamplerPush, 10, flags);
 SS_ASSERT_PUSH(PhasorPush, 7, realizations);
 SS_ASSERT_PUSH(OuterProductPush, 8, row0);
 SS_ASSERT_PUSH(AccumulatePush, 3, realizations);
-SS_ASSERT_PUSH(NufftSpreadPush, 8, rows);
+SS_ASSERT_PUSH(NufftSpreadPush, 6, rows);
+SS_ASSERT_PUSH(NufftBinPush, 3, tileBits);
 SS_ASSERT_PUSH(NufftConvertPush, 2, scaleBits);
 SS_ASSERT_PUSH(NufftCropPush, 4, row0);
 SS_ASSERT_PUSH(NufftDeconvolvePush, 5, segmentRows);
