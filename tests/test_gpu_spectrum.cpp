@@ -246,6 +246,25 @@ TEST_F(Gpu, WorkgroupWidthDoesNotChangeTheResult) {
   }
 }
 
+// Nor can the tile's width (fp64's is 4 columns, the other modes' 8).
+TEST_F(Gpu, TileWidthDoesNotChangeTheResult) {
+  const SamplerRun run = makeRun("jitter", 256, 12);
+  for (const Precision precision : {Precision::exact32acc64, Precision::fp64}) {
+    SpectrumOptions o;
+    o.k = 128;
+    o.realizations = 3;
+    o.precision = precision;
+    const SpectrumStats automatic = computeSpectrum(*ctx_, run, o).stats;
+    for (int cols : {4, 8, 12}) {
+      o.tileCols = cols;
+      const SpectrumStats s = computeSpectrum(*ctx_, run, o).stats;
+      EXPECT_EQ(s.meanRe, automatic.meanRe) << precisionName(precision) << ", " << cols << " columns";
+      EXPECT_EQ(s.meanIm, automatic.meanIm) << precisionName(precision) << ", " << cols << " columns";
+      EXPECT_EQ(s.variance, automatic.variance) << precisionName(precision) << ", " << cols << " columns";
+    }
+  }
+}
+
 // ---- closed forms
 // ------------------------------------------------------------------------------------------
 

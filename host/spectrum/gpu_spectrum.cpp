@@ -35,18 +35,22 @@ using FillPoints = std::function<void(VkCommandBuffer, std::uint32_t first, std:
 struct ModeShaders {
   const char *phasors, *outerProduct, *accumulate;
   std::uint64_t tableElement, spectrumElement, stateElement;  // bytes
+  // Outer-product tile columns (rows: kOpRows). fp64 takes 4: its carried sums are twice as wide, and without
+  // AVX-512 (16 vector registers, not 32) llvmpipe's 4 × 8 tile ran 1.4 times slower than 4 × 4, which is as
+  // fast with it (docs/performance.md).
+  std::uint32_t tileCols;
 };
 
 ModeShaders shadersFor(Precision p) {
   switch (p) {
     case Precision::naive32:
-      return {"phasors_naive32", "outer_product_s32", "accumulate_s32", 8, 8, 16};
+      return {"phasors_naive32", "outer_product_s32", "accumulate_s32", 8, 8, 16, gpu::kOpCols};
     case Precision::exact32:
-      return {"phasors_exact32", "outer_product_s32", "accumulate_s32", 8, 8, 16};
+      return {"phasors_exact32", "outer_product_s32", "accumulate_s32", 8, 8, 16, gpu::kOpCols};
     case Precision::exact32acc64:
-      return {"phasors_exact32", "outer_product_s64", "accumulate_s64", 8, 16, 32};
+      return {"phasors_exact32", "outer_product_s64", "accumulate_s64", 8, 16, 32, gpu::kOpCols};
     default:
-      return {"phasors_fp64", "outer_product_fp64", "accumulate_s64", 16, 16, 32};
+      return {"phasors_fp64", "outer_product_fp64", "accumulate_s64", 16, 16, 32, gpu::kOpAlign};
   }
 }
 
@@ -72,7 +76,7 @@ struct SpectrumAccumulator::Impl {
   std::function<void()> release;  // of the points' source (the sampler stage)
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   ModeShaders mode;
-  std::uint32_t k, n, half, rows, cols, width, lanes, chunk, batch;
+  std::uint32_t k, n, half, rows, cols, width, lanes, tileCols, chunk, batch;
   std::uint32_t bandRows, bands;  // the grid's rows [b·bandRows, …) are computed as band b, each with its state
   Stage st;
   Buffer points, tableX, tableY, spectrum, readback;
@@ -116,6 +120,9 @@ struct SpectrumAccumulator::Impl {
     half = k / 2, rows = half + 1, cols = 2 * half + 1;
     width = (half + gpu::kOpAlign) / gpu::kOpAlign * gpu::kOpAlign;
     lanes = options.lanes > 0 ? std::uint32_t(options.lanes) : gpu::kOpLanes;
+    tileCols = options.tileCols > 0 ? std::uint32_t(options.tileCols) : mode.tileCols;
+    if (tileCols % gpu::kOpAlign)
+      throw Error(Exit::internal, "SpectrumOptions::tileCols must be a multiple of " + std::to_string(gpu::kOpAlign));
     chunk = std::min(n, gpu::kSampleChunk);
     static_assert(gpu::kSampleChunk % gpu::kOpBlock == 0 && gpu::kOpBlock % gpu::kOpUnroll == 0);
 
@@ -167,7 +174,7 @@ struct SpectrumAccumulator::Impl {
           vk::createProgram(ctx, mode.outerProduct,
                             {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER,
                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                            sizeof(gpu::OuterProductPush), {lanes}),
+                            sizeof(gpu::OuterProductPush), {lanes, gpu::kOpRows, tileCols}),
           vk::createProgram(ctx, mode.accumulate, 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
     points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
     // The NUFFT path has no tables (one pack each keeps the warm-up's bindings valid).
@@ -237,7 +244,7 @@ struct SpectrumAccumulator::Impl {
           vk::computeBarrier(cmd);
           timer->mark(cmd, "phasors");
           gpu::OuterProductPush push{samples, sample0 > 0 ? 1u : 0u, width, rowsOf(b), half + 1, count, n, row0};
-          const std::uint32_t tiles = ceilDiv(rowsOf(b), gpu::kOpRows) * ceilDiv(half + 1, gpu::kOpCols);
+          const std::uint32_t tiles = ceilDiv(rowsOf(b), gpu::kOpRows) * ceilDiv(half + 1, tileCols);
           const Groups groups = splitGroups(ceilDiv(count * tiles, lanes));
           vk::dispatch(ctx, cmd, st.outerProduct, {&tableY, &tableX, &spectrum}, &push, groups.x, groups.y, 1);
           vk::computeBarrier(cmd);

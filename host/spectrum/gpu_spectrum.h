@@ -42,6 +42,8 @@ struct SpectrumOptions {
   std::shared_ptr<const CostModel> costModel;     // automatic's model; null: builtinCostModel()
   bool nufftFp32 = false;  // exact32-acc64's NUFFT in fp32 even where fp64 is cheaper (the bench's fp32 rows)
   int lanes = 0;           // outer-product workgroup size; 0 = kOpLanes (results do not depend on it)
+  int tileCols = 0;        // outer-product tile columns, a multiple of kOpAlign; 0 = the mode's (results do not
+                           // depend on it)
   // Bytes per storage buffer; 0: the device's range. Grids whose buffers exceed it are computed in bands of rows
   // (results do not depend on it; tests set less to exercise the bands).
   std::uint64_t storageLimit = 0;

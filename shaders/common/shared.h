@@ -79,8 +79,9 @@ SS_CONST uint kOpBlock = 16u;
 // blend, a store and a load per write), so several samples share one write.
 SS_CONST uint kOpUnroll = 2u;
 
-// Outer-product tiling: each lane owns kOpRows × kOpCols frequencies (ωx ≤ 0; their mirrors −ωx come with them);
-// kOpLanes lanes per workgroup (a specialization constant).
+// Outer-product tiling: each lane owns kOpRows × kOpCols frequencies (ωx ≤ 0; their mirrors −ωx come with them),
+// fp64 kOpRows × kOpAlign (host/spectrum/gpu_spectrum.cpp); kOpLanes lanes per workgroup. The workgroup width and
+// the tile's columns are specialization constants.
 SS_CONST uint kOpLanes = 64u;
 SS_CONST uint kOpCols = 8u;
 SS_CONST uint kOpRows = 4u;

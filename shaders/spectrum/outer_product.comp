@@ -6,7 +6,7 @@
 //   S(ω, ωy) = Σ X·Y = P + iQ   and   S(−ω, ωy) = Σ conj(X)·Y = P − iQ,   P = Σ a·Y, Q = Σ b·Y.
 // Two real × complex multiply–adds (8 flops) give two frequencies where a complex one (8 flops) gives one, and
 // the tables are half as long.
-// Each lane owns a tile of kOpRows rows (ωy) × kOpCols columns (ωx ≤ 0) of the band; tiles of all realizations
+// Each lane owns a tile of kRows rows (ωy) × kCols columns (ωx ≤ 0) of the band; tiles of all realizations
 // of the batch are numbered consecutively, so only the workgroups past the last tile idle.
 //
 // The tables are read as storage texel buffers (rgba32ui: 2 fp32 or 1 fp64 phasor per texel), in packs of 32
@@ -29,6 +29,8 @@ const uint kTexelPhasors = kTablePack / 2u;
 
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint kLanes = kOpLanes;
+layout(constant_id = 1) const uint kRows = kOpRows;
+layout(constant_id = 2) const uint kCols = kOpCols;  // a multiple of kOpAlign
 layout(push_constant) uniform Push { OuterProductPush p; };
 layout(binding = 0, rgba32ui) uniform readonly uimageBuffer yTable;
 layout(binding = 1, rgba32ui) uniform readonly uimageBuffer xTable;
@@ -46,42 +48,42 @@ layout(std430, binding = 2) buffer Spectrum { spec2 spectrum[]; };
 
 void main() {
   uint lane = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * kLanes + gl_LocalInvocationID.x;
-  uint tilesX = (p.cols + kOpCols - 1u) / kOpCols;
-  uint tiles = tilesX * ((p.rows + kOpRows - 1u) / kOpRows);
+  uint tilesX = (p.cols + kCols - 1u) / kCols;
+  uint tiles = tilesX * ((p.rows + kRows - 1u) / kRows);
   if (lane >= p.realizations * tiles) return;
   uint r = lane / tiles, tile = lane - r * tiles;
-  uint row0 = tile / tilesX * kOpRows, col0 = (tile % tilesX) * kOpCols;
+  uint row0 = tile / tilesX * kRows, col0 = (tile % tilesX) * kCols;
   uint packs = p.width / kTablePack;  // per table row (the host pads the width to kOpAlign)
 
-  table2 chunkP[kOpRows][kOpCols], chunkQ[kOpRows][kOpCols];
-  for (uint s = 0u; s < kOpRows; ++s)
-    for (uint t = 0u; t < kOpCols; ++t) chunkP[s][t] = chunkQ[s][t] = table2(0.0);
+  table2 chunkP[kRows][kCols], chunkQ[kRows][kCols];
+  for (uint s = 0u; s < kRows; ++s)
+    for (uint t = 0u; t < kCols; ++t) chunkP[s][t] = chunkQ[s][t] = table2(0.0);
 
   for (uint j0 = 0u; j0 < p.samples; j0 += kOpBlock) {
-    table2 blockP[kOpRows][kOpCols], blockQ[kOpRows][kOpCols];
-    for (uint s = 0u; s < kOpRows; ++s)
-      for (uint t = 0u; t < kOpCols; ++t) blockP[s][t] = blockQ[s][t] = table2(0.0);
+    table2 blockP[kRows][kCols], blockQ[kRows][kCols];
+    for (uint s = 0u; s < kRows; ++s)
+      for (uint t = 0u; t < kCols; ++t) blockP[s][t] = blockQ[s][t] = table2(0.0);
     for (uint j = j0; j < j0 + kOpBlock; j += kOpUnroll) {
       [[unroll]] for (uint u = 0u; u < kOpUnroll; ++u) {
         uint base = (r * p.samples + j + u) * packs;
-        table2 y[kOpRows], x[kOpCols];
-        loadPhasors(y, kOpRows, yTable, base, (p.row0 + row0) / kTablePack);
-        loadPhasors(x, kOpCols, xTable, base, col0 / kTablePack);
-        for (uint s = 0u; s < kOpRows; ++s)
-          for (uint t = 0u; t < kOpCols; ++t) {
+        table2 y[kRows], x[kCols];
+        loadPhasors(y, kRows, yTable, base, (p.row0 + row0) / kTablePack);
+        loadPhasors(x, kCols, xTable, base, col0 / kTablePack);
+        for (uint s = 0u; s < kRows; ++s)
+          for (uint t = 0u; t < kCols; ++t) {
             blockP[s][t] += x[t].x * y[s];
             blockQ[s][t] += x[t].y * y[s];
           }
       }
     }
-    for (uint s = 0u; s < kOpRows; ++s)
-      for (uint t = 0u; t < kOpCols; ++t) chunkP[s][t] += blockP[s][t], chunkQ[s][t] += blockQ[s][t];
+    for (uint s = 0u; s < kRows; ++s)
+      for (uint t = 0u; t < kCols; ++t) chunkP[s][t] += blockP[s][t], chunkQ[s][t] += blockQ[s][t];
   }
 
   uint outCols = 2u * p.cols - 1u;  // ωx ∈ [−K/2, K/2]: column c is ωx = c − K/2
-  for (uint s = 0u; s < kOpRows; ++s) {
+  for (uint s = 0u; s < kRows; ++s) {
     uint row = row0 + s;
-    for (uint t = 0u; t < kOpCols; ++t) {
+    for (uint t = 0u; t < kCols; ++t) {
       uint col = col0 + t;
       if (row < p.rows && col < p.cols) {
         spec2 P = spec2(chunkP[s][t]), Q = spec2(chunkQ[s][t]);
