@@ -71,12 +71,29 @@ def nufft_row(workload, label):
             f"{peer['ours_over_finufft']:.2f} |")
 
 
+def caps_row(run, label):
+    """A row of the README's direct-kernel table: exact32 and fp64 at W1 and W3 from one of the caps runs."""
+    rows = {(r["workload"], r["mode"]): r for r in load(f"results/bench/without-avx512/{run}/bench.json")["benchmarks"]
+            if "mode" in r}
+    ms = [rows[(w, m)]["time_per_realization_ms"] for w in ("W1", "W3") for m in ("exact32", "fp64")]
+    return f"| {label} | " + " | ".join(f"{v:.2f}" for v in ms) + " |"
+
+
+def bench_ms(workload, mode):
+    rows = load(f"{BENCH}/bench.json")["benchmarks"]
+    return f"{next(r for r in rows if r.get('mode') == mode and r['workload'] == workload)['time_per_realization_ms']:.2f}"
+
+
 FIG2 = (("random", "random"), ("jitter", "jittered"), ("poisson", "Poisson disk (dart throwing, 0.75 r_max)"),
         ("gjitter_0.1", "Gaussian jitter, σ = 0.1"), ("ujitter", "uniform jitter"), ("grid", "regular grid"))
 
 CLAIMS = [
     *[("docs/nufft.md", "| workload | exact32 direct |", lambda w=w, l=l: nufft_row(w, l))
       for w, l in (("W2", "W2 (N = 1024, M = 100)"), ("W3", "W3 (N = 4096, M = 20)"), ("W4", "W4 (N = 65 536, M = 4)"))],
+    ("README.md", "| direct kernel |", lambda: caps_row("native", "with AVX-512")),
+    ("README.md", "| direct kernel |", lambda: caps_row("caps-avx", "without AVX-512")),
+    *[("README.md", "For many points, the NUFFT", lambda w=w, m=m: bench_ms(w, m))
+      for w, m in (("W4", "nufft32-1e-06"), ("W4", "exact32"))],
     *[("docs/performance.md", "| strategy | ms per realization", lambda s=s, l=l: fig2_row(s, l)) for s, l in FIG2],
     *[("docs/render.md", "- **Soft shadows (Fig 8", lambda k=k, n=n: short(mse("fig8", k, n)))
       for k, n in (("sobol.owen", 16), ("jitter", 16), ("gjitter:0.25", 16), ("gjitter:0.5", 16), ("ujitter", 16),
