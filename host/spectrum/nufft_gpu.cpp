@@ -147,7 +147,7 @@ struct NufftSpectrum::Impl {
       vk::computeBarrier(cmd);
       timer.mark(cmd, "spread");
       gpu::NufftConvertPush cp{nf, plan.scaleBits};
-      dispatchRows(ctx, cmd, convert, {&grid, &rows}, &cp, nf, bandRows, count);
+      dispatchRows(ctx, cmd, convert, {&grid, &rows}, &cp, nf / 2, bandRows, count);
       vk::computeBarrier(cmd);
       timer.mark(cmd, "convert");
       // VkFFT transforms the whole batch; realizations past `count` hold the previous batch's (unused) values.
