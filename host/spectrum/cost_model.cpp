@@ -44,9 +44,9 @@ const CostModel& builtinCostModel() {
     CostModel m;
     // Fitted by `stochspec bench` on lavapipe, 2-core AMD EPYC
     // (results/bench/llvmpipe-llvm-15.0.6-256-bits-on-amd-epyc).
-    m.directNs = {{"naive32", 0.33}, {"exact32", 0.38}, {"exact32-acc64", 0.36}, {"fp64", 0.71}};
-    m.nufft32 = {1.2, 9.4, 11.4};
-    m.nufft64 = {1.5, 7.9, 8.0};
+    m.directNs = {{"naive32", 0.22}, {"exact32", 0.34}, {"exact32-acc64", 0.30}, {"fp64", 0.61}};
+    m.nufft32 = {1.3, 7.2, 10.1};
+    m.nufft64 = {1.7, 5.8, 7.5};
     m.source = "built in (lavapipe, 2-core AMD EPYC; stochspec bench fits this device's, --cost-model reads them)";
     return m;
   }();
