@@ -223,6 +223,31 @@ TEST_F(GpuTest, NufftBinningSortsEachRealizationByTile) {
   vk::destroyBuffer(*ctx_, points);
 }
 
+// The largest grid, K = 4096: the fine grid (8192²) spread, converted and transformed in bands, the binning at its
+// most tiles, and a point in the last tile (x = y = 1 − 2⁻³²), which a scan cut short by lavapipe's loop cap once
+// dropped. S against the direct sum at the grid's corners, the axes' ends and random frequencies, within 10ε.
+TEST_F(GpuTest, NufftAtTheLargestGrid) {
+  PointSet set = randomPoints(2000, 9);
+  set.xy.insert(set.xy.end(), {0xffffffffu, 0xffffffffu, 0u, 0u, 0xffffffffu, 0x7fffffffu});
+  set.n = int(set.xy.size() / 2);
+  const int k = 4096, half = k / 2;
+  SpectrumOptions o;
+  o.k = k, o.realizations = 1, o.precision = Precision::exact32, o.method = Method::nufft, o.tolerance = 1e-6;
+  const SpectrumResult r = computeSpectrumOfPoints(*ctx_, set, o);
+  EXPECT_LT(r.nufftLayout.bandRows, r.nufft.fine) << "the fine grid in bands";
+  std::vector<std::pair<int, int>> omegas = {
+      {-half, -half}, {half - 1, -half}, {-half, half - 1}, {half - 1, half - 1}, {0, -half}, {-half, 0}, {0, 0},
+      {1, -1}};
+  std::mt19937 rng(3);
+  for (int i = 0; i < 40; ++i) omegas.emplace_back(int(rng() % k) - half, int(rng() % k) - half);
+  for (const auto& omega : omegas) {
+    const std::complex<double> want = directSpectrum(set, 0, omega.first, omega.second);
+    const std::size_t j = r.stats.index(omega.first, omega.second);
+    EXPECT_LE(std::abs(std::complex<double>(r.stats.meanRe[j], r.stats.meanIm[j]) - want), 10 * o.tolerance)
+        << "omega (" << omega.first << ", " << omega.second << ")";
+  }
+}
+
 // fp32 statistics (exact32) through the NUFFT: the same spectra, rounded to fp32 for the Welford state.
 TEST_F(GpuTest, NufftExact32Statistics) {
   const PointSet set = randomPoints(500, 4);

@@ -9,6 +9,8 @@
 #include <complex>
 #include <numbers>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "common/error.h"
 #include "spectrum/nufft.h"
@@ -120,6 +122,17 @@ TEST(NufftPlan, KernelFourierTransformByQuadrature) {
     }
     EXPECT_NEAR(esKernelFourier(omega, w, beta, nf), sum, 1e-9 * sum) << omega;
   }
+}
+
+// The binning's tiles: about 32 fine cells wide, at least 2 and at most 128 per side (nf = 8192 at K = 4096 would
+// give 256: its 65 536 tiles, scanned by one invocation, went past lavapipe's 65 535 loop iterations, and the last
+// tile's points overwrote the first slot).
+TEST(NufftPlan, TilesPerSide) {
+  for (const auto& [fine, bits] : std::vector<std::pair<int, int>>{
+           {32, 1}, {64, 1}, {128, 2}, {640, 4}, {1024, 5}, {4096, 7}, {8192, 7}, {16384, 7}})
+    EXPECT_EQ(nufftTileBits(fine), bits) << "nf = " << fine;
+  EXPECT_EQ(nufftTile(0xffffffffu, 0xffffffffu, 7), (1u << 14) - 1);
+  EXPECT_EQ(nufftTile(0x80000000u, 0x40000000u, 2), 4u * 1 + 2);
 }
 
 TEST(NufftMethod, AutoPicksDirectForFewPointsAndNufftForMany) {

@@ -263,8 +263,10 @@ NufftPlan makeNufftPlan(double tolerance, int k, int n, bool fp64, Upsampling up
 }
 
 int nufftTileBits(int fine) {
-  // A power of two per side, the coordinates' top bits; at least 1 (a shift by 32 is undefined in GLSL).
-  return std::max(1, int(std::bit_width(std::uint32_t(fine) / gpu::kNufftTileCells)) - 1);
+  // A power of two per side, the coordinates' top bits; at least 1 (a shift by 32 is undefined in GLSL), at most
+  // kNufftMaxTileBits.
+  return std::clamp(int(std::bit_width(std::uint32_t(fine) / gpu::kNufftTileCells)) - 1, 1,
+                    int(gpu::kNufftMaxTileBits));
 }
 
 std::uint32_t nufftTile(std::uint32_t x, std::uint32_t y, int bits) {

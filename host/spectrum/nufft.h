@@ -100,7 +100,8 @@ double esKernelFourier(double omega, int width, double beta, int fine);
 std::vector<std::int64_t> spreadCpu(const NufftPlan& plan, const std::uint32_t* xy, int n);
 
 // The spreading's order (nufft_bin.comp): each realization's points sorted by tile, 2^bits × 2^bits tiles of the
-// unit square about kNufftTileCells fine cells wide (at least 2 × 2). nufftTile is a point's tile, row-major.
+// unit square about kNufftTileCells fine cells wide (at least 2 × 2, at most 2^7 × 2^7). nufftTile is a point's
+// tile, row-major.
 int nufftTileBits(int fine);
 std::uint32_t nufftTile(std::uint32_t x, std::uint32_t y, int bits);
 

@@ -5,13 +5,18 @@
 #include <string>
 
 #include "common/error.h"
+#include "vk/buffer.h"
 
 namespace stochspec {
 namespace {
 
 struct Plan {
-  std::vector<VkBuffer> buffers;  // VkFFT keeps pointers to these two: they must not move after planning
+  std::vector<VkBuffer> buffers;  // VkFFT keeps pointers to these four: they must not move after planning
   std::vector<std::uint64_t> bytes;
+  // Ours where the data lie in several buffers: VkFFT's own scratch for its four-step FFTs (a long axis, nf = 8192)
+  // is one buffer of their total size, over the storage-buffer range that made the segments.
+  std::vector<VkBuffer> temps;
+  std::vector<std::uint64_t> tempBytes;
   VkFFTApplication app{};
   bool planned = false;
 };
@@ -35,6 +40,12 @@ void plan(vk::Context& ctx, VkFence& fence, Plan& p, std::uint64_t sizeX, std::u
   config.bufferNum = p.buffers.size();
   config.buffer = p.buffers.data();
   config.bufferSize = p.bytes.data();
+  if (!p.temps.empty()) {
+    config.userTempBuffer = 1;
+    config.tempBufferNum = p.temps.size();
+    config.tempBuffer = p.temps.data();
+    config.tempBufferSize = p.tempBytes.data();
+  }
   const VkFFTResult result = initializeVkFFT(&p.app, config);
   if (result != VKFFT_SUCCESS)
     throw Error(Exit::noDevice, "VkFFT could not plan the " + std::string(r2c ? "row" : "column") + " pass of a " +
@@ -57,10 +68,12 @@ struct FineFft::Impl {
   vk::Context& ctx;
   VkFence fence = VK_NULL_HANDLE;
   Plan rows, columns;
+  std::vector<vk::Buffer> scratch;  // the columns' temps
   explicit Impl(vk::Context& c) : ctx(c) {}
   ~Impl() {
     for (Plan* p : {&rows, &columns})
       if (p->planned) deleteVkFFT(&p->app);
+    for (vk::Buffer& b : scratch) vk::destroyBuffer(ctx, b);
     if (fence) vkDestroyFence(ctx.device, fence, nullptr);
   }
 };
@@ -72,6 +85,12 @@ FineFft::FineFft(vk::Context& ctx, VkBuffer rows, std::uint64_t rowBytes, const 
   vk::check(vkCreateFence(ctx.device, &fenceInfo, nullptr, &impl_->fence), "vkCreateFence");
   impl_->rows.buffers = {rows}, impl_->rows.bytes = {rowBytes};
   impl_->columns.buffers = columns, impl_->columns.bytes.assign(columns.size(), columnSegmentBytes);
+  if (columns.size() > 1)
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      impl_->scratch.push_back(vk::createBuffer(ctx, columnSegmentBytes, vk::Memory::device));
+      impl_->columns.temps.push_back(impl_->scratch.back().buffer);
+      impl_->columns.tempBytes.push_back(columnSegmentBytes);
+    }
   // Rows: real to complex along x (VkFFT's R2C is along its first axis), y omitted.
   plan(ctx, impl_->fence, impl_->rows, std::uint64_t(fine), std::uint64_t(bandRows), true, 1, batch, fp64);
   // Columns: complex along y of the kept columns, x omitted.

@@ -163,8 +163,10 @@ struct NufftSpreadPush {
 };
 
 // The points sorted by tile before the spreading (nufft_bin.comp): 2^tileBits × 2^tileBits tiles of the unit
-// square per realization, about kNufftTileCells fine cells wide.
+// square per realization, about kNufftTileCells fine cells wide, and at most 2^14 tiles: one invocation scans a
+// realization's tiles, and lavapipe ends an invocation's loops after 65 535 iterations in all (docs/render.md).
 SS_CONST uint kNufftTileCells = 32u;
+SS_CONST uint kNufftMaxTileBits = 7u;
 struct NufftBinPush {
   uint n;  // points per realization
   uint realizations;

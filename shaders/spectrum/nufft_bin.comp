@@ -5,7 +5,8 @@
 // points: anywhere) every point's w rows are a cache miss. The order within a tile depends on the atomics' order,
 // which the fine grid does not (its sums are of integers).
 // SS_BIN_COUNT: each point's rank in its tile; SS_BIN_SCAN: the tiles' first slots, the counts back to 0 for
-// the next batch; SS_BIN_SCATTER: each point to its slot.
+// the next batch, one invocation per realization (at most 2^14 tiles: below lavapipe's cap on loop iterations,
+// shared.h); SS_BIN_SCATTER: each point to its slot.
 #include "shared.h"
 
 layout(local_size_x_id = 0) in;
