@@ -43,6 +43,16 @@ RenderResume renderInProgress(const StateFile& f, int width, int height, int cou
   return r;
 }
 
+// The checkpoint at `path` of the run `want` describes, holding `payload` (a `what`'s); else Error(Exit::input).
+StateFile readCheckpointOf(const fs::path& path, const std::string& payload, const char* what,
+                           const nlohmann::json& want) {
+  StateFile f = readStateFile(path);
+  if (f.payload != payload)
+    throw Error(Exit::input, path.string() + ": not a " + what + "'s checkpoint (it holds " + f.payload + ")");
+  checkCheckpointIsOfThisRun(path.string(), f.manifest, want);
+  return f;
+}
+
 }  // namespace
 
 void writeRenderCheckpoint(const fs::path& path, nlohmann::json manifest, const PixelStats& soFar, RenderProgress at,
@@ -58,9 +68,7 @@ void writeRenderCheckpoint(const fs::path& path, nlohmann::json manifest, const 
 RenderResume readRenderCheckpoint(const fs::path& path, const nlohmann::json& want) {
   const std::string name = path.string();
   auto refuse = [&](const std::string& why) { throw Error(Exit::input, name + ": " + why); };
-  const StateFile f = readStateFile(path);
-  if (f.payload != kWelfordImage) refuse("not a render's checkpoint (it holds " + f.payload + ")");
-  checkCheckpointIsOfThisRun(name, f.manifest, want);
+  const StateFile f = readCheckpointOf(path, kWelfordImage, "render", want);
   const nlohmann::json& config = want["config"];
   const int width = config["width"], height = config["height"];
   if (f.pixels.size() != PixelStats::valuesFor(width, height))
@@ -86,9 +94,7 @@ SheetResume readSheetCheckpoint(const fs::path& path, const nlohmann::json& want
                                 int held) {
   const std::string name = path.string();
   auto refuse = [&](const std::string& why) { throw Error(Exit::input, name + ": " + why); };
-  const StateFile f = readStateFile(path);
-  if (f.payload != kWelfordSheet) refuse("not a render sheet's checkpoint (it holds " + f.payload + ")");
-  checkCheckpointIsOfThisRun(name, f.manifest, want);
+  const StateFile f = readCheckpointOf(path, kWelfordSheet, "render sheet", want);
   const nlohmann::json& config = want["config"];
   const int width = config["width"], height = config["height"];
   const nlohmann::json done = f.manifest.value("done", nlohmann::json());

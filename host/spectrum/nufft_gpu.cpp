@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <functional>
 
 #include "common/error.h"
 #include "common/scope_exit.h"
@@ -27,6 +28,27 @@ void dispatchRows(vk::Context& ctx, VkCommandBuffer cmd, const vk::Program& prog
                   std::initializer_list<const vk::Buffer*> buffers, const void* push, std::uint32_t length,
                   std::uint32_t rows, std::uint32_t realizations) {
   vk::dispatch(ctx, cmd, program, buffers, push, ceilDiv(length, gpu::kNufftGroup), rows, realizations);
+}
+
+// The first `count` elements of `source` after the commands `record` records, in one submission with what `then`
+// records after the copy (the tests' views of one stage).
+template <typename T>
+std::vector<T> readBack(vk::Context& ctx, const vk::Buffer& source, std::uint64_t count,
+                        const std::function<void(VkCommandBuffer)>& record,
+                        const std::function<void(VkCommandBuffer)>& then = {}) {
+  const VkDeviceSize bytes = count * sizeof(T);
+  vk::Buffer host = vk::createBuffer(ctx, bytes, vk::Memory::host);
+  ScopeExit release([&] { vk::destroyBuffer(ctx, host); });
+  vk::submitAndWait(ctx, [&](VkCommandBuffer cmd) {
+    record(cmd);
+    vk::computeBarrier(cmd);
+    const VkBufferCopy region{0, 0, bytes};
+    vkCmdCopyBuffer(cmd, source.buffer, host.buffer, 1, &region);
+    vk::computeBarrier(cmd);
+    if (then) then(cmd);
+  });
+  const auto* values = static_cast<const T*>(host.mapped);
+  return {values, values + count};
 }
 
 }  // namespace
@@ -221,12 +243,9 @@ std::uint32_t NufftSpectrum::marks() const { return 3 * impl_->bands + 1; }
 
 void NufftSpectrum::warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const vk::Buffer& spectrum) {
   Impl& s = *impl_;
-  // Zero points sort and spread nothing; the counts and the grid stay 0.
-  const gpu::NufftBinPush bp{};
-  for (const vk::Program* p : {&s.binCount, &s.binScan, &s.binScatter})
-    vk::dispatch(s.ctx, cmd, *p, {&points, &s.counts, &s.offsets, &s.ranks, &s.sorted}, &bp, 1);
-  gpu::NufftSpreadPush sp{};
-  vk::dispatch(s.ctx, cmd, s.spread, {&s.sorted, &s.coef, &s.grid}, &sp, 1);
+  // Zero realizations sort and spread nothing; the counts and the grid stay 0.
+  s.recordSort(cmd, points, 0);
+  s.recordSpread(cmd, 0, 0);
   gpu::NufftConvertPush cp{};
   vk::dispatch(s.ctx, cmd, s.convert, {&s.grid, &s.rows}, &cp, 1);
   // llvmpipe compiles a pipeline at its first dispatch: VkFFT's take seconds, which are not the spectrum's time.
@@ -246,37 +265,23 @@ void NufftSpectrum::warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const 
 
 std::vector<std::uint32_t> NufftSpectrum::sortPoints(const vk::Buffer& points, std::uint32_t count) {
   Impl& s = *impl_;
-  const VkDeviceSize bytes = count * std::uint64_t(s.n) * 8;
-  vk::Buffer host = vk::createBuffer(s.ctx, bytes, vk::Memory::host);
-  ScopeExit release([&] { vk::destroyBuffer(s.ctx, host); });
-  vk::submitAndWait(s.ctx, [&](VkCommandBuffer cmd) {
-    s.recordSort(cmd, points, count);
-    const VkBufferCopy region{0, 0, bytes};
-    vkCmdCopyBuffer(cmd, s.sorted.buffer, host.buffer, 1, &region);
-    vk::computeBarrier(cmd);
-  });
-  const auto* words = static_cast<const std::uint32_t*>(host.mapped);
-  return {words, words + 2 * count * std::uint64_t(s.n)};
+  return readBack<std::uint32_t>(s.ctx, s.sorted, 2 * count * std::uint64_t(s.n),
+                                 [&](VkCommandBuffer cmd) { s.recordSort(cmd, points, count); });
 }
 
 std::vector<std::int64_t> NufftSpectrum::spreadGrids(const vk::Buffer& points, std::uint32_t count) {
   Impl& s = *impl_;
   if (s.bands != 1) throw Error(Exit::internal, "NufftSpectrum::spreadGrids: the grid is banded");
-  const VkDeviceSize bytes = count * std::uint64_t(s.nf) * s.nf * sizeof(std::int64_t);
-  vk::Buffer host = vk::createBuffer(s.ctx, bytes, vk::Memory::host);
-  ScopeExit release([&] { vk::destroyBuffer(s.ctx, host); });
-  vk::submitAndWait(s.ctx, [&](VkCommandBuffer cmd) {
-    s.recordSort(cmd, points, count);
-    s.recordSpread(cmd, count, 0);
-    vk::computeBarrier(cmd);
-    const VkBufferCopy region{0, 0, bytes};
-    vkCmdCopyBuffer(cmd, s.grid.buffer, host.buffer, 1, &region);
-    vk::computeBarrier(cmd);
-    vkCmdFillBuffer(cmd, s.grid.buffer, 0, VK_WHOLE_SIZE, 0);  // as the convert stage leaves it
-    vk::computeBarrier(cmd);
-  });
-  const auto* cells = static_cast<const std::int64_t*>(host.mapped);
-  return {cells, cells + count * std::uint64_t(s.nf) * s.nf};
+  return readBack<std::int64_t>(
+      s.ctx, s.grid, count * std::uint64_t(s.nf) * s.nf,
+      [&](VkCommandBuffer cmd) {
+        s.recordSort(cmd, points, count);
+        s.recordSpread(cmd, count, 0);
+      },
+      [&](VkCommandBuffer cmd) {  // the grid back to 0, as the convert stage leaves it
+        vkCmdFillBuffer(cmd, s.grid.buffer, 0, VK_WHOLE_SIZE, 0);
+        vk::computeBarrier(cmd);
+      });
 }
 
 }  // namespace stochspec
