@@ -4,7 +4,7 @@ match each precision mode, and the numpy separable method (per-sample 1D phasor 
 realization). Benchmark tools only, never runtime dependencies; run through bench/run_peers.sh, which makes the
 virtual environment under build/.
 
-Usage: peers.py BENCH.json [--quick]   (writes peers.json and peers.md beside BENCH.json)
+Usage: peers.py BENCH.json [--quick] [--stochspec PATH] [--rounds R]   (writes peers.json and peers.md beside BENCH.json)
 
 Our NUFFT rows (nufft32-EPS, nufft64-EPS) are also set against FINUFFT at the same EPS and precision (complex64
 for our fp32 NUFFT, complex128 for fp64), with the share of our time each stage took (GPU timestamps: spreading,
@@ -14,11 +14,24 @@ Errors are the largest |<S> - reference| over the whole K x K grid, the referenc
 in complex128 (fp64) on the same points; our rows' errors come from BENCH.json (fp64 direct sums at 512
 frequencies). Our time / peer time is taken at equal accuracy: the fastest of our modes whose error is no larger
 than the peer's.
+
+FINUFFT's own stages (its debug report: spreading, FFT, deconvolution; its upsampling, kernel width and fine grid)
+are read from a second pass over the same points. The FFT it reports is FFTW's on FINUFFT's fine grid: the FFT
+floor a CPU NUFFT reaches here.
+
+With --stochspec PATH (the binary), our NUFFT at eps 1e-6 on W3 and W4 (fp32 and fp64 arithmetic, the upsampling
+its cost model takes) and FINUFFT complex128 at 1e-6 are timed in alternation, R rounds (default 5): this
+machine's speed drifts between runs by more than the distance to the issue's goal, so the ratio that counts is the
+median of the rounds' ratios, each from two measurements seconds apart.
 """
+import ctypes
 import json
 import os
 import platform
+import re
+import subprocess
 import sys
+import tempfile
 import time
 
 import finufft
@@ -67,6 +80,66 @@ def nufft(x, y, eps, dtype):
     return f.T / len(x)
 
 
+def finufft_stages(points, eps, dtype):
+    """FINUFFT's debug report over the points, in ms per realization: its spreading, FFT and deconvolution, and the
+    upsampling, kernel width and fine grid it chose. Its report goes to C's stdout, caught here at the descriptor."""
+    libc = ctypes.CDLL(None)
+    totals, chosen = {"spread": 0.0, "fft": 0.0, "deconvolve": 0.0}, {}
+    with tempfile.TemporaryFile(mode="w+") as log:
+        sys.stdout.flush()
+        saved = os.dup(1)
+        os.dup2(log.fileno(), 1)
+        try:
+            for x, y in points:
+                c = np.ones(len(x), dtype=dtype)
+                finufft.nufft2d1((2 * np.pi * x).astype(c.real.dtype), (2 * np.pi * y).astype(c.real.dtype), c,
+                                 (K, K), eps=eps, isign=-1, nthreads=1, debug=1)
+                libc.fflush(None)
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved)
+        log.seek(0)
+        report = log.read()
+    for stage, label in (("spread", "spread"), ("fft", "FFT"), ("deconvolve", "deconvolve")):
+        totals[stage] = 1e3 * sum(float(v) for v in re.findall(rf"tot {label}:\s+([0-9.e+-]+) s", report)) / len(points)
+    for key, pattern, kind in (("upsampling", r"upsampfac=([0-9.]+)", float), ("width", r"chose ns=(\d+)", int),
+                               ("fine_grid", r"\(nf1,nf2,nf3\)=\((\d+),", int)):
+        found = re.findall(pattern, report)
+        chosen[key] = kind(found[-1]) if found else None
+    return {**totals, **chosen}
+
+
+def interleaved(stochspec, rounds, points_of):
+    """Our NUFFT at 1e-6 (fp32 and fp64) and FINUFFT complex128 at 1e-6, timed in alternation on W3 and W4."""
+    out = []
+    for name, n, m in workloads(False):
+        if name not in ("W3", "W4"):
+            continue
+        points = points_of(n, m)
+        finufft_run = lambda x, y: nufft(x, y, 1e-6, np.complex128)
+        finufft_run(*points[0])
+        for arithmetic, precision in (("fp32", "exact32"), ("fp64", "fp64")):
+            ours, theirs = [], []
+            with tempfile.TemporaryDirectory() as tmp:
+                command = [stochspec, "spectrum", "-s", "random", "-n", str(n), "-m", str(m), "-r", str(K),
+                           "--method", "nufft", "--tolerance", "1e-6", "--precision", precision, "--out", tmp]
+                for _ in range(rounds):
+                    subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                    manifest = json.load(open(os.path.join(tmp, "random.json"), encoding="utf-8"))
+                    ours.append(manifest["timings"]["spectrum_ms_per_realization"])
+                    theirs.append(measure(points, finufft_run)[0])
+            nufft_plan = manifest["config"]["method"]["nufft"]
+            ratios = [a / b for a, b in zip(ours, theirs)]
+            out.append({"workload": name, "n": n, "realizations": m, "arithmetic": arithmetic,
+                        "command": " ".join(["stochspec"] + command[1:-2]), "upsampling": nufft_plan["upsampling"],
+                        "width": nufft_plan["width"], "fine_grid": nufft_plan["fine_grid"],
+                        "ours_ms": ours, "finufft_ms": theirs, "ratios": ratios,
+                        "median_ratio": float(np.median(ratios))})
+            print(f"peers: interleaved {name} {arithmetic}: ours/FINUFFT {', '.join(f'{r:.2f}' for r in ratios)}",
+                  file=sys.stderr)
+    return out
+
+
 def measure(points, compute):
     total, start = None, time.perf_counter()
     for x, y in points:
@@ -79,12 +152,15 @@ def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
     bench_path, quick = sys.argv[1], "--quick" in sys.argv
+    option = lambda name, default: sys.argv[sys.argv.index(name) + 1] if name in sys.argv else default
+    stochspec, rounds = option("--stochspec", None), int(option("--rounds", "5"))
     bench = json.load(open(bench_path, encoding="utf-8"))
     ours = [r for r in bench["benchmarks"] if r.get("status") == "ok"]
     rng = np.random.default_rng(1)
-    rows = []
+    points_of = lambda n, m: [(rng.random(n), rng.random(n)) for _ in range(m)]
+    rows, finufft_own = [], {}
     for name, n, m in workloads(quick):
-        points = [(rng.random(n), rng.random(n)) for _ in range(m)]
+        points = points_of(n, m)
         _, ref = measure(points, lambda x, y: separable(x, y, np.complex128))
         peers = [("numpy separable complex64", None, lambda x, y: separable(x, y, np.complex64)),
                  ("numpy separable complex128", None, lambda x, y: separable(x, y, np.complex128))]
@@ -104,6 +180,8 @@ def main():
                          "ours_ms": best["time_per_realization_ms"] if best else None,
                          "ours_over_peer": best["time_per_realization_ms"] / ms if best else None})
             print(f"peers: {name} {peer:32s} {ms:9.2f} ms/realization  max error {err:.1e}", file=sys.stderr)
+        for eps, dtype in FINUFFT_RUNS:
+            finufft_own[(name, eps, np.dtype(dtype).name)] = finufft_stages(points, eps, dtype)
     floors = {d: fft_floor_ms(d) for d in (np.complex64, np.complex128)}
     versus = []
     for r in ours:
@@ -121,16 +199,20 @@ def main():
                        "finufft": peer["dtype"], "finufft_ms": peer["time_per_realization_ms"], "finufft_max_error": peer["max_error"],
                        "ours_over_finufft": r["time_per_realization_ms"] / peer["time_per_realization_ms"],
                        "spread_share": stages.get("spread", 0.0) / spent, "fft_share": stages.get("fft", 0.0) / spent,
-                       "fft_floor_ms": floors[np.complex128 if peer["dtype"] == "complex128" else np.complex64]})
+                       "fft_floor_ms": floors[np.complex128 if peer["dtype"] == "complex128" else np.complex64],
+                       "ours_fft_ms": stages.get("fft", 0.0) / r["realizations"],
+                       "finufft_stages": finufft_own[(r["workload"], r["tolerance"], peer["dtype"])]})
+    alternating = interleaved(stochspec, rounds, points_of) if stochspec and not quick else []
     out_dir = os.path.dirname(os.path.abspath(bench_path))
     result = {"context": {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "host": platform.processor()
                           or platform.machine(), "cpus": os.cpu_count(), "numpy": np.__version__,
+                          "finufft": finufft.__version__,
                           "command": " ".join(["bench/peers.py"] + sys.argv[1:]),
                           "ours_device": bench["context"]["device"]["name"],
                           "note": "same CPU; our device is lavapipe on this CPU: ratios compare like with like"},
               "fft_floor_ms": {"complex64": floors[np.complex64], "complex128": floors[np.complex128],
                                "grid": [2 * K, 2 * K], "what": "numpy.fft.fft2, best of 5, single thread"},
-              "peers": rows, "nufft_vs_finufft": versus}
+              "peers": rows, "nufft_vs_finufft": versus, "interleaved": alternating}
     json.dump(result, open(os.path.join(out_dir, "peers.json"), "w"), indent=2)
     md = ["# Peers beside stochspec on the same CPU", "",
           f"Command: `{result['context']['command']}` ({result['context']['date']}); ours from "
@@ -147,12 +229,28 @@ def main():
                f"FFT-only floor here: numpy's FFT of the {2 * K}x{2 * K} fine grid, "
                f"{floors[np.complex64]:.1f} ms (complex64) and {floors[np.complex128]:.1f} ms (complex128). "
                "Our stage shares are of the device time (spreading, the rest mostly the FFT and the deconvolution).", "",
-               "| workload | ours | ms | max error | FINUFFT | ms | max error | ours / FINUFFT | spreading | FFT |",
-               "|---|---|---|---|---|---|---|---|---|---|"]
+               "FINUFFT's own stages from its debug report (a second pass over the same points): its FFT is FFTW's on "
+               "its fine grid nf (σ, kernel width w as it chose them).", "",
+               "| workload | ours | ms | max error | FINUFFT | ms | max error | ours / FINUFFT | spreading | FFT "
+               "| our FFT ms | FINUFFT σ, w, nf | FINUFFT spread / FFT / deconvolve ms |",
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for v in versus:
+            f = v["finufft_stages"]
             md.append(f"| {v['workload']} | {v['mode']} | {v['ours_ms']:.2f} | {v['ours_max_error']:.1e} | "
                       f"{v['finufft']} | {v['finufft_ms']:.2f} | {v['finufft_max_error']:.1e} | {v['ours_over_finufft']:.2f} | "
-                      f"{100 * v['spread_share']:.0f} % | {100 * v['fft_share']:.0f} % |")
+                      f"{100 * v['spread_share']:.0f} % | {100 * v['fft_share']:.0f} % | {v['ours_fft_ms']:.2f} | "
+                      f"{f['upsampling']}, {f['width']}, {f['fine_grid']} | "
+                      f"{f['spread']:.2f} / {f['fft']:.2f} / {f['deconvolve']:.2f} |")
+    if alternating:
+        md += ["", f"## Our NUFFT and FINUFFT at ε = 1e-6 in alternation ({rounds} rounds)", "",
+               "Each round runs the command once (its GPU-timestamp ms per realization) and then FINUFFT complex128 "
+               "on the workload's points (wall ms per realization); the ratio is the median of the rounds' ratios.", "",
+               "| workload | ours | σ, w, nf | our ms (median) | FINUFFT ms (median) | ours / FINUFFT per round | median |",
+               "|---|---|---|---|---|---|---|"]
+        for a in alternating:
+            md.append(f"| {a['workload']} | {a['arithmetic']} `{a['command']}` | {a['upsampling']}, {a['width']}, "
+                      f"{a['fine_grid']} | {np.median(a['ours_ms']):.2f} | {np.median(a['finufft_ms']):.2f} | "
+                      f"{', '.join(f'{r:.2f}' for r in a['ratios'])} | {a['median_ratio']:.2f} |")
     open(os.path.join(out_dir, "peers.md"), "w").write("\n".join(md) + "\n")
 
 

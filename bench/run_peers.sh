@@ -8,4 +8,5 @@ venv=build/peers-venv
 "$venv/bin/python" -c "import finufft" 2>/dev/null || "$venv/bin/pip" install -q finufft
 bench_json=${1:-$(ls -t results/bench/*/bench.json | head -1)}
 shift || true
-"$venv/bin/python" bench/peers.py "$bench_json" "$@"
+stochspec=(); [ -x build/stochspec ] && stochspec=(--stochspec build/stochspec)
+"$venv/bin/python" bench/peers.py "$bench_json" "${stochspec[@]}" "$@"
