@@ -71,6 +71,15 @@ def nufft_row(workload, label):
             f"{peer['ours_over_finufft']:.2f} |")
 
 
+def alternating(workload, arithmetic, row=False):
+    """The median ratio of our NUFFT at 1e-6 to FINUFFT timed in alternation (peers.json), or its docs/nufft.md row's
+    rounds and median."""
+    a = next(r for r in load(f"{BENCH}/peers.json")["interleaved"]
+             if r["workload"] == workload and r["arithmetic"] == arithmetic)
+    median = f"{a['median_ratio']:.2f}"
+    return f"{', '.join(f'{v:.2f}' for v in a['ratios'])} | {median} |" if row else median
+
+
 def caps_row(run, label):
     """A row of the README's direct-kernel table: exact32 and fp64 at W1 and W3 from one of the caps runs."""
     rows = {(r["workload"], r["mode"]): r for r in load(f"results/bench/without-avx512/{run}/bench.json")["benchmarks"]
@@ -90,6 +99,10 @@ FIG2 = (("random", "random"), ("jitter", "jittered"), ("poisson", "Poisson disk 
 CLAIMS = [
     *[("docs/nufft.md", "| workload | exact32 direct |", lambda w=w, l=l: nufft_row(w, l))
       for w, l in (("W2", "W2 (N = 1024, M = 100)"), ("W3", "W3 (N = 4096, M = 20)"), ("W4", "W4 (N = 65 536, M = 4)"))],
+    *[("docs/nufft.md", "| workload | ours | command |", lambda w=w, a=a: alternating(w, a, row=True))
+      for w, a in (("W3", "fp64"), ("W3", "fp32"), ("W4", "fp32"), ("W4", "fp64"))],
+    *[("README.md", "For many points, the NUFFT", lambda w=w, a=a: alternating(w, a))
+      for w, a in (("W4", "fp32"), ("W3", "fp64"))],
     ("README.md", "| direct kernel |", lambda: caps_row("native", "with AVX-512")),
     ("README.md", "| direct kernel |", lambda: caps_row("caps-avx", "without AVX-512")),
     *[("README.md", "For many points, the NUFFT", lambda w=w, m=m: bench_ms(w, m))
