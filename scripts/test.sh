@@ -23,7 +23,7 @@ fi
 # whatever the CPU.
 echo "stochspec: gpu and hard tests on llvmpipe's SSE4.1 path" >&2
 GALLIUM_OVERRIDE_CPU_CAPS=sse4.1 ctest --test-dir build --output-on-failure -j "$(nproc)" -L "^(gpu|hard)$" -LE crosspath \
-  -E "^Modes/Nufft\.|NufftExact32|^RenderGpu\."
+  -E "^Modes/Nufft\.|NufftExact32|NufftEveryFrequencyAtTheLargeSizes|^RenderGpu\."
 
 # AddressSanitizer + UndefinedBehaviorSanitizer on the unit, cli and a gpu subset; then every parser fuzzed.
 scripts/sanitize.sh

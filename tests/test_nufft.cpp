@@ -1,8 +1,8 @@
 // The NUFFT path (docs/nufft.md) against the fp64 direct sum over every frequency of the grid: max |S − S_ref|
 // ≤ 10ε for fp32 (ε ≥ 1e-6) and fp64 (ε ≥ 1e-12) at upsampling σ = 2, and at σ = 1.25 where it reaches ε, on random and
 // jittered points and the hard cases (a point at 1 − 2⁻³², every point on one spot, points on fine-grid nodes, a
-// regular grid's aliases; the outermost frequencies ±K/2 are part of every comparison); its statistics against the
-// direct path's; reruns and batching bit for bit. Labels gpu and hard.
+// regular grid's aliases; the outermost frequencies ±K/2 are part of every comparison), also at N = 65 536 and
+// K = 2048; its statistics against the direct path's; reruns and batching bit for bit. Labels gpu and hard.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -245,6 +245,47 @@ TEST_F(GpuTest, NufftAtTheLargestGrid) {
     const std::size_t j = r.stats.index(omega.first, omega.second);
     EXPECT_LE(std::abs(std::complex<double>(r.stats.meanRe[j], r.stats.meanIm[j]) - want), 10 * o.tolerance)
         << "omega (" << omega.first << ", " << omega.second << ")";
+  }
+}
+
+// The largest sizes over every frequency of the grid, as the parametrized tests above do at K ≤ 128:
+// N = 65 536 random and jittered points on K = 512, and on K = 2048 (a 4096² fine grid at σ = 2) 1000 random
+// points and 1000 on one spot (|S| = 1 everywhere, the largest error at the outermost frequencies), at the tightest
+// tolerance of each arithmetic at σ = 2 (fp32 1e-6, fp64 1e-12) and of fp64 at σ = 1.25 (1e-8), against the fp64
+// direct sum on the device (the CPU's
+// would take minutes here; the direct path is held to the CPU's elsewhere).
+TEST_F(GpuTest, NufftEveryFrequencyAtTheLargeSizes) {
+  const struct {
+    const char* name;
+    PointSet set;
+    int k;
+  } cases[] = {{"random", randomPoints(65536, 21), 512},
+               {"jitter", generatePoints(makeRun("jitter", 65536, 22), 0, 1), 512},
+               {"random", randomPoints(1000, 23), 2048},
+               {"one spot", pointsOf(std::vector<std::uint32_t>(2000, 0x9e3779b9u)), 2048}};
+  for (const auto& [name, set, k] : cases) {
+    SpectrumOptions o;
+    o.k = k, o.realizations = 1, o.method = Method::direct, o.precision = Precision::fp64;
+    const SpectrumStats ref = computeSpectrumOfPoints(*ctx_, set, o).stats;
+    const struct {
+      Precision precision;
+      double tolerance;
+      Upsampling sigma;
+    } modes[] = {{Precision::exact32, 1e-6, Upsampling::two},
+                 {Precision::fp64, 1e-12, Upsampling::two},
+                 {Precision::fp64, 1e-8, Upsampling::fiveFourths}};
+    for (const auto& [precision, tolerance, sigma] : modes) {
+      o.method = Method::nufft, o.precision = precision, o.tolerance = tolerance, o.upsampling = sigma;
+      const SpectrumResult r = computeSpectrumOfPoints(*ctx_, set, o);
+      ASSERT_EQ(r.method, Method::nufft);
+      double worst = 0;
+      for (std::size_t i = 0; i < ref.meanRe.size(); ++i)
+        worst = std::max(worst, std::hypot(r.stats.meanRe[i] - ref.meanRe[i], r.stats.meanIm[i] - ref.meanIm[i]));
+      std::printf("%s, N = %d, K = %d, %s, eps %g (sigma %s, w %d, nf %d): max |S - S_ref| = %.2g, %.3f of 10 eps\n",
+                  name, set.n, k, precisionName(precision), tolerance, upsamplingName(r.nufft.upsampling),
+                  r.nufft.width, r.nufft.fine, worst, worst / (10 * tolerance));
+      EXPECT_LE(worst, 10 * tolerance) << name << ", N " << set.n << ", K " << k << ", " << precisionName(precision);
+    }
   }
 }
 
