@@ -11,8 +11,12 @@ namespace stochspec {
 namespace {
 
 struct Plan {
-  std::vector<VkBuffer> buffers;  // VkFFT keeps pointers to these four: they must not move after planning
+  std::vector<VkBuffer> buffers;  // VkFFT keeps pointers to these six: they must not move after planning
   std::vector<std::uint64_t> bytes;
+  // The columns' pass out of place from the rows, which it reads with their own stride (nf/2 + 1 complex values),
+  // when there is one band and one segment: none of nufft_crop.comp's copy then.
+  VkBuffer input = VK_NULL_HANDLE;
+  std::uint64_t inputBytes = 0, inputStride = 0;
   // Ours where the data lie in several buffers: VkFFT's own scratch for its four-step FFTs (a long axis, nf = 8192)
   // is one buffer of their total size, over the storage-buffer range that made the segments.
   std::vector<VkBuffer> temps;
@@ -40,6 +44,13 @@ void plan(vk::Context& ctx, VkFence& fence, Plan& p, std::uint64_t sizeX, std::u
   config.bufferNum = p.buffers.size();
   config.buffer = p.buffers.data();
   config.bufferSize = p.bytes.data();
+  if (p.input) {
+    config.isInputFormatted = 1;
+    config.inputBufferNum = 1;
+    config.inputBuffer = &p.input;
+    config.inputBufferSize = &p.inputBytes;
+    config.inputBufferStride[0] = p.inputStride;  // the later strides follow from it and the sizes
+  }
   if (!p.temps.empty()) {
     config.userTempBuffer = 1;
     config.tempBufferNum = p.temps.size();
@@ -68,6 +79,7 @@ struct FineFft::Impl {
   vk::Context& ctx;
   VkFence fence = VK_NULL_HANDLE;
   Plan rows, columns;
+  bool readsRows = false;           // the columns' pass reads the rows in place of a crop (Plan::input)
   std::vector<vk::Buffer> scratch;  // the columns' temps
   explicit Impl(vk::Context& c) : ctx(c) {}
   ~Impl() {
@@ -85,6 +97,12 @@ FineFft::FineFft(vk::Context& ctx, VkBuffer rows, std::uint64_t rowBytes, const 
   vk::check(vkCreateFence(ctx.device, &fenceInfo, nullptr, &impl_->fence), "vkCreateFence");
   impl_->rows.buffers = {rows}, impl_->rows.bytes = {rowBytes};
   impl_->columns.buffers = columns, impl_->columns.bytes.assign(columns.size(), columnSegmentBytes);
+  impl_->readsRows = bandRows == fine && columns.size() == 1 && columnPitch(halfK) <= fine / 2 + 1;
+  if (impl_->readsRows) {
+    // The columns past K/2 it reads are the rows' ωx ∈ (K/2, pitch), not zeros: transformed, and never read.
+    impl_->columns.input = rows, impl_->columns.inputBytes = rowBytes;
+    impl_->columns.inputStride = std::uint64_t(fine / 2 + 1);
+  }
   if (columns.size() > 1)
     for (std::size_t i = 0; i < columns.size(); ++i) {
       impl_->scratch.push_back(vk::createBuffer(ctx, columnSegmentBytes, vk::Memory::device));
@@ -102,6 +120,7 @@ FineFft::~FineFft() = default;
 
 void FineFft::recordRows(VkCommandBuffer cmd) { append(impl_->rows, cmd); }
 void FineFft::recordColumns(VkCommandBuffer cmd) { append(impl_->columns, cmd); }
+bool FineFft::columnsReadRows() const { return impl_->readsRows; }
 
 std::uint64_t FineFft::rowBytes(int fine, int rows, bool fp64) {
   return std::uint64_t(rows) * std::uint64_t(fine + 2) * (fp64 ? 8 : 4);

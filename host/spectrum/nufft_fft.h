@@ -17,8 +17,10 @@ namespace stochspec {
 //   rows:    in place on `rows`, per realization `bandRows` rows of nf + 2 reals holding the real grid → as
 //            many rows of nf/2 + 1 complex values F(ωx ∈ [0, nf/2], y) (real to complex along x); a grid over the
 //            storage-buffer range is transformed band by band (bandRows < nf), all bands through this buffer;
-//   columns: in place on `columns`, per realization nf rows of columnPitch(K/2) complex values (ωx ∈ [0, K/2],
-//            copied from `rows` by nufft_crop.comp, then zeros) → F(ωx, ωy), ωy ∈ [0, nf) (complex along y).
+//   columns: into `columns`, per realization nf rows of columnPitch(K/2) complex values → F(ωx, ωy) for
+//            ωx ∈ [0, K/2] (and up to the pitch, unused), ωy ∈ [0, nf) (complex along y). With one band and one
+//            segment (columnsReadRows) it reads the rows out of place, at their own stride; else in place, from
+//            what nufft_crop.comp copied of the rows (ωx ∈ [0, K/2], then zeros), band by band.
 //            The columns may lie in several storage buffers of equal size (VkFFT's multi-buffer sequence).
 // At nf = 2K that is about 3/8 of a whole complex 2D FFT's work.
 class FineFft {
@@ -32,6 +34,8 @@ class FineFft {
   // Each records its pass, F[k] = Σ f[i] exp(−2πi k·i/nf), for every realization of the batch.
   void recordRows(VkCommandBuffer cmd);
   void recordColumns(VkCommandBuffer cmd);
+  // Whether the columns' pass reads the rows itself (no crop between the passes).
+  bool columnsReadRows() const;
 
   // The columns' row length: the least 7-smooth number ≥ K/2 + 1. VkFFT plans an axis whose length has a prime
   // factor above 13 with Bluestein's algorithm even when the axis is omitted, and then binds a buffer it never

@@ -176,11 +176,13 @@ struct NufftSpectrum::Impl {
       // The crop between its passes counts as the FFT's: it is what makes the second pass a quarter.
       fft->recordRows(cmd);
       vk::computeBarrier(cmd);
-      // A band lies in one segment (bandRows divides segmentRows, or the batch is one segment).
-      const std::uint32_t seg = row0 / segmentRows;
-      gpu::NufftCropPush crp{nf, half, pitch, row0 - seg * segmentRows};
-      dispatchRows(ctx, cmd, crop, {&rows, &columns[seg]}, &crp, pitch, bandRows, count);
-      vk::computeBarrier(cmd);
+      if (!fft->columnsReadRows()) {
+        // A band lies in one segment (bandRows divides segmentRows, or the batch is one segment).
+        const std::uint32_t seg = row0 / segmentRows;
+        gpu::NufftCropPush crp{nf, half, pitch, row0 - seg * segmentRows};
+        dispatchRows(ctx, cmd, crop, {&rows, &columns[seg]}, &crp, pitch, bandRows, count);
+        vk::computeBarrier(cmd);
+      }
       timer.mark(cmd, "fft");
     }
     fft->recordColumns(cmd);
