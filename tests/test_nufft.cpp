@@ -252,8 +252,7 @@ TEST_F(GpuTest, NufftAtTheLargestGrid) {
 // N = 65 536 random and jittered points on K = 512, and on K = 2048 (a 4096² fine grid at σ = 2) 1000 random
 // points and 1000 on one spot (|S| = 1 everywhere, the largest error at the outermost frequencies), at the tightest
 // tolerance of each arithmetic at σ = 2 (fp32 1e-6, fp64 1e-12) and of fp64 at σ = 1.25 (1e-8), against the fp64
-// direct sum on the device (the CPU's
-// would take minutes here; the direct path is held to the CPU's elsewhere).
+// direct sum on the device (the CPU's would take minutes here; the direct path is held to the CPU's elsewhere).
 TEST_F(GpuTest, NufftEveryFrequencyAtTheLargeSizes) {
   const struct {
     const char* name;

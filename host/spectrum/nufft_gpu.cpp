@@ -173,7 +173,7 @@ struct NufftSpectrum::Impl {
       vk::computeBarrier(cmd);
       timer.mark(cmd, "convert");
       // VkFFT transforms the whole batch; realizations past `count` hold the previous batch's (unused) values.
-      // The crop between its passes counts as the FFT's: it is what makes the second pass a quarter.
+      // The crop between its passes, where there is one (FineFft::columnsReadRows), counts as the FFT's.
       fft->recordRows(cmd);
       vk::computeBarrier(cmd);
       if (!fft->columnsReadRows()) {
@@ -254,9 +254,11 @@ void NufftSpectrum::warmUp(VkCommandBuffer cmd, const vk::Buffer& points, const 
   vk::computeBarrier(cmd);
   s.fft->recordRows(cmd);
   vk::computeBarrier(cmd);
-  gpu::NufftCropPush crp{};
-  vk::dispatch(s.ctx, cmd, s.crop, {&s.rows, &s.columns[0]}, &crp, 1);
-  vk::computeBarrier(cmd);
+  if (!s.fft->columnsReadRows()) {
+    gpu::NufftCropPush crp{};
+    vk::dispatch(s.ctx, cmd, s.crop, {&s.rows, &s.columns[0]}, &crp, 1);
+    vk::computeBarrier(cmd);
+  }
   s.fft->recordColumns(cmd);
   vk::computeBarrier(cmd);
   gpu::NufftDeconvolvePush dp{};
