@@ -174,7 +174,7 @@ struct SpectrumAccumulator::Impl {
           vk::createProgram(ctx, mode.outerProduct,
                             {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER,
                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                            sizeof(gpu::OuterProductPush), {lanes, gpu::kOpRows, tileCols}),
+                            sizeof(gpu::OuterProductPush), {lanes, tileCols}),
           vk::createProgram(ctx, mode.accumulate, 2, sizeof(gpu::AccumulatePush), {gpu::kAccumulateGroup})};
     points = vk::createBuffer(ctx, batch * pointBytes, Memory::host);
     // The NUFFT path has no tables (one pack each keeps the warm-up's bindings valid).

@@ -29,8 +29,8 @@ const uint kTexelPhasors = kTablePack / 2u;
 
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint kLanes = kOpLanes;
-layout(constant_id = 1) const uint kRows = kOpRows;
-layout(constant_id = 2) const uint kCols = kOpCols;  // a multiple of kOpAlign
+const uint kRows = kOpRows;
+layout(constant_id = 1) const uint kCols = kOpCols;  // a multiple of kOpAlign (fp64 takes kOpAlign)
 layout(push_constant) uniform Push { OuterProductPush p; };
 layout(binding = 0, rgba32ui) uniform readonly uimageBuffer yTable;
 layout(binding = 1, rgba32ui) uniform readonly uimageBuffer xTable;
