@@ -141,9 +141,12 @@ TEST_P(Nufft, StatisticsMatchDirectRerunsBitwise) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, Nufft,
-                         // σ = 2: ε = 1e-4 (fp32) runs in stochspec bench, not here: each mode costs CI about 10 s.
+                         // σ = 2: fp32 at 1e-2, 1e-4 (the closest to 10ε of the decades from 1e-1 to 1e-6 with
+                         // w = ⌈log10(1/ε)⌉ + 1: 0.72 of it on the hard cases) and 1e-6; fp64 below, where w takes
+                         // a cell more. Each mode costs CI about 10 s.
                          // σ = 1.25 reaches fp32 down to 1e-4 and fp64 down to 1e-8 (w = 16; nufft.h).
                          ::testing::Values(Mode{Precision::exact32acc64, 1e-2, Upsampling::two, false},
+                                           Mode{Precision::exact32acc64, 1e-4, Upsampling::two, false},
                                            Mode{Precision::exact32acc64, 1e-6, Upsampling::two, true},
                                            Mode{Precision::fp64, 1e-9, Upsampling::two, false},
                                            Mode{Precision::fp64, 1e-12, Upsampling::two, true},

@@ -21,11 +21,13 @@ namespace {
 
 TEST(NufftPlan, WidthShapeAndGridFromTolerance) {
   const NufftPlan p = makeNufftPlan(1e-6, 64, 100, false, Upsampling::two);
-  EXPECT_EQ(p.width, 8);  // FINUFFT's 7, plus one (nufft.h)
-  EXPECT_DOUBLE_EQ(p.beta, 2.30 * 8);
+  EXPECT_EQ(p.width, 7);  // FINUFFT's 7 down to 1e-6, one more below (nufft.h)
+  EXPECT_DOUBLE_EQ(p.beta, 2.30 * 7);
   EXPECT_EQ(p.fine, 128);
   EXPECT_EQ(makeNufftPlan(1e-12, 64, 100, true, Upsampling::two).width, 14);
-  EXPECT_EQ(makeNufftPlan(1e-2, 64, 100, false, Upsampling::two).width, 4);
+  EXPECT_EQ(makeNufftPlan(1e-2, 64, 100, false, Upsampling::two).width, 3);
+  EXPECT_EQ(makeNufftPlan(1e-6, 64, 100, true, Upsampling::two).width, 7);
+  EXPECT_EQ(makeNufftPlan(9e-7, 64, 100, true, Upsampling::two).width, 9);
   EXPECT_EQ(p.scaleBits, 61 - 7);  // N = 100 < 2⁷
   EXPECT_EQ(makeNufftPlan(1e-6, 64, 1, false, Upsampling::two).scaleBits, 61);
   // σ = 1.25: FINUFFT's ⌈ln(1/ε)/(π√(1 − 1/σ))⌉ = 10 at 1e-6, plus 2; β = 0.97·π·(1 − 1/2.5)·w.

@@ -119,7 +119,7 @@ int nufftWidth(double tolerance, Upsampling sigma) {
   const double w =
       sigma == Upsampling::fiveFourths
           ? std::ceil(std::log(1 / tolerance) / (std::numbers::pi * std::sqrt(1 - 1 / 1.25))) + kExtraCells125
-          : std::ceil(std::log10(1 / tolerance)) + 2;
+          : std::ceil(std::log10(1 / tolerance)) + (tolerance >= kNufftMinTolerance32 ? 1 : 2);
   return w <= gpu::kNufftMaxWidth ? int(w) : 0;  // also 0 for a tolerance that is not a positive number
 }
 
