@@ -20,7 +20,7 @@ are read from a second pass over the same points. The FFT it reports is FFTW's o
 floor a CPU NUFFT reaches here.
 
 With --stochspec PATH (the binary), our NUFFT at eps 1e-6 on W3 and W4 (fp32 and fp64 arithmetic, the upsampling
-its cost model takes) and FINUFFT complex128 at 1e-6 are timed in alternation, R rounds (default 5): this
+its cost model takes) and FINUFFT complex128 at 1e-6 are timed in alternation, R rounds (default 9): this
 machine's speed drifts between runs by more than the distance to the issue's goal, so the ratio that counts is the
 median of the rounds' ratios, each from two measurements seconds apart.
 """
@@ -153,7 +153,7 @@ def main():
         sys.exit(__doc__)
     bench_path, quick = sys.argv[1], "--quick" in sys.argv
     option = lambda name, default: sys.argv[sys.argv.index(name) + 1] if name in sys.argv else default
-    stochspec, rounds = option("--stochspec", None), int(option("--rounds", "5"))
+    stochspec, rounds = option("--stochspec", None), int(option("--rounds", "9"))
     bench = json.load(open(bench_path, encoding="utf-8"))
     ours = [r for r in bench["benchmarks"] if r.get("status") == "ok"]
     rng = np.random.default_rng(1)

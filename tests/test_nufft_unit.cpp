@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "spectrum/nufft.h"
+#include "spectrum/nufft_gpu.h"
 #include "spectrum/reference.h"
 
 namespace stochspec {
@@ -135,6 +136,16 @@ TEST(NufftPlan, TilesPerSide) {
     EXPECT_EQ(nufftTileBits(fine), bits) << "nf = " << fine;
   EXPECT_EQ(nufftTile(0xffffffffu, 0xffffffffu, 7), (1u << 14) - 1);
   EXPECT_EQ(nufftTile(0x80000000u, 0x40000000u, 2), 4u * 1 + 2);
+}
+
+// The NUFFT's batches: the submissions `most` needs, as even as they go (VkFFT transforms the whole batch).
+TEST(NufftBatch, SubmissionsAsEvenAsTheyGo) {
+  EXPECT_EQ(NufftSpectrum::evenBatch(4, 3), 2u);  // 2 + 2, not 3 + 1
+  EXPECT_EQ(NufftSpectrum::evenBatch(4, 4), 4u);
+  EXPECT_EQ(NufftSpectrum::evenBatch(20, 4), 4u);
+  EXPECT_EQ(NufftSpectrum::evenBatch(100, 64), 50u);
+  EXPECT_EQ(NufftSpectrum::evenBatch(7, 3), 3u);  // 3 + 3 + 1: three submissions either way
+  EXPECT_EQ(NufftSpectrum::evenBatch(1, 64), 1u);
 }
 
 TEST(NufftMethod, AutoPicksDirectForFewPointsAndNufftForMany) {

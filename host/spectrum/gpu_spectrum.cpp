@@ -164,7 +164,11 @@ struct SpectrumAccumulator::Impl {
       }
     }
     batch = std::uint32_t(std::min<std::uint64_t>({fit, 64, std::uint64_t(options.realizations)}));
-    if (options.batch > 0) batch = std::min(batch, std::uint32_t(options.batch));
+    if (options.batch > 0) {
+      batch = std::min(batch, std::uint32_t(options.batch));
+    } else if (method == Method::nufft && batch > 0) {
+      batch = NufftSpectrum::evenBatch(std::uint64_t(options.realizations), batch);
+    }
     if (batch == 0)
       throw Error(Exit::usage,
                   "N = " + std::to_string(n) + ", K = " + std::to_string(k) +

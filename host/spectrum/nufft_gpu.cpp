@@ -211,6 +211,11 @@ std::uint64_t NufftSpectrum::bytesPerRealization(const NufftPlan& plan) {
                    FineFft::columnBytes(plan.fine, plan.k / 2, plan.fp64)});
 }
 
+std::uint32_t NufftSpectrum::evenBatch(std::uint64_t realizations, std::uint32_t most) {
+  const std::uint64_t submissions = (realizations + most - 1) / most;
+  return std::uint32_t((realizations + submissions - 1) / submissions);
+}
+
 NufftLayout NufftSpectrum::bandedLayout(const NufftPlan& plan, std::uint64_t range) {
   NufftLayout layout{plan.fine, 1};
   const std::uint64_t columnBytes = FineFft::columnBytes(plan.fine, plan.k / 2, plan.fp64);

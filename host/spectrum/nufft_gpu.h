@@ -24,6 +24,10 @@ class NufftSpectrum {
 
   // Bytes of the largest device buffer one realization needs without bands (a fine grid: fixed point or the FFT's).
   static std::uint64_t bytesPerRealization(const NufftPlan& plan);
+  // The batch for M realizations at most `most` per submission: as many submissions as `most` needs, as even as
+  // they go. VkFFT transforms the whole batch whatever its count, so M = 4 at 3 per submission runs 2 and 2, not
+  // 3 and 1, whose FFTs would do the work of 6.
+  static std::uint32_t evenBatch(std::uint64_t realizations, std::uint32_t most);
   // The fewest bands and segments whose buffers each fit `range` bytes for one realization; throws
   // Error(Exit::usage) if none does.
   static NufftLayout bandedLayout(const NufftPlan& plan, std::uint64_t range);
