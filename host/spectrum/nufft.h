@@ -26,8 +26,9 @@ Upsampling parseUpsampling(const std::string& name);  // throws Error(Exit::usag
 // The kernel width w for ε at σ, 0 where σ does not reach ε within kNufftMaxWidth (shaders/common/shared.h).
 // σ = 2: FINUFFT's w = ⌈log10(1/ε)⌉ + 1 is accurate to about ε in the relative ℓ2 norm. On sets with |S| = 1
 // everywhere (one spot, a grid's aliases) its largest error over the grid stays within 0.72 of the 10ε this path
-// promises from ε = 0.1 down to 1e-6 (fp32 and fp64, tests/test_nufft.cpp), but reached 15ε at 1e-9 and 14ε at
-// 1e-12 (fp64): so below 1e-6 one cell more, w = ⌈log10(1/ε)⌉ + 2. σ = 1.25:
+// promises from ε = 0.1 down to 1e-6 (fp32 and fp64, tests/test_nufft.cpp; one point at 24 × 24 offsets within a
+// cell, the CPU twin: 0.75, tests/test_nufft_unit.cpp), but reached 15ε at 1e-9 and 11–14ε at 1e-12 (fp64): so
+// below 1e-6 one cell more, w = ⌈log10(1/ε)⌉ + 2. σ = 1.25:
 // FINUFFT's w = ⌈ln(1/ε)/(π√(1 − 1/σ))⌉ plus the cells the same tests need (docs/nufft.md).
 int nufftWidth(double tolerance, Upsampling sigma);
 // The kernel's shape β: FINUFFT's 2.30·w at σ = 2, γ·π·(1 − 1/(2σ))·w with γ = 0.97 at σ = 1.25.
