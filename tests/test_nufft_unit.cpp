@@ -156,13 +156,26 @@ TEST(NufftMethod, AutoPicksDirectForFewPointsAndNufftForMany) {
             std::string::npos);
 }
 
-// The CPU twin alone is a NUFFT at either σ: within 10ε of the direct sum over every frequency, also at the wrap.
+// The CPU twin's largest |S − S_ref| over the K × K frequencies the direct reference holds.
+double twinError(const NufftPlan& plan, const PointSet& set, int k) {
+  const int half = k / 2, cols = k + 1;
+  const auto ref = referenceSpectrum(set, 0, k);
+  const std::vector<double> s = nufftSpectrumCpu(plan, set.xy.data(), set.n);
+  double worst = 0;
+  for (int row = 0; row <= half; ++row)
+    for (int c = 0; c < k; ++c) {  // ωx = c − K/2 < K/2: the columns the K×K reference holds
+      const std::complex<double> v(s[2 * std::size_t(row * cols + c)], s[2 * std::size_t(row * cols + c) + 1]);
+      worst = std::max(worst, std::abs(v - ref[std::size_t(row) * k + c]));
+    }
+  return worst;
+}
+
 // The width at σ = 2 against the worst a point set can do: one point, |S| = 1 at every frequency, so the
 // error at each is the kernel's own at that offset from the fine grid. Over 24 × 24 offsets within a cell (by
 // symmetry, y ≤ x) the fp64 twin stays within 10ε at every decade that takes FINUFFT's width (largest 0.75 of
 // it, at 1e-4) and at the finer ones that take a cell more (nufft.h).
 TEST(NufftCpuTwin, OnePointAtEveryOffsetWithinTenEps) {
-  const int k = 32, half = k / 2, cols = k + 1;
+  const int k = 32;
   for (const double eps : {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-9, 1e-12}) {
     const NufftPlan plan = makeNufftPlan(eps, k, 1, true, Upsampling::two);
     const double cell = 0x1p32 / plan.fine;
@@ -172,26 +185,20 @@ TEST(NufftCpuTwin, OnePointAtEveryOffsetWithinTenEps) {
         PointSet set;
         set.n = 1, set.realizations = 1;
         set.xy = {std::uint32_t((5 + ix / 24.0) * cell), std::uint32_t((9 + iy / 24.0) * cell)};
-        const auto ref = referenceSpectrum(set, 0, k);
-        const std::vector<double> s = nufftSpectrumCpu(plan, set.xy.data(), 1);
-        for (int row = 0; row <= half; ++row)
-          for (int c = 0; c < k; ++c) {
-            const std::complex<double> v(s[2 * std::size_t(row * cols + c)], s[2 * std::size_t(row * cols + c) + 1]);
-            worst = std::max(worst, std::abs(v - ref[std::size_t(row) * k + c]));
-          }
+        worst = std::max(worst, twinError(plan, set, k));
       }
     EXPECT_LE(worst, 10 * eps) << "eps " << eps << ", w " << plan.width;
   }
 }
 
+// The CPU twin alone is a NUFFT at either σ: within 10ε of the direct sum over every frequency, also at the wrap.
 TEST(NufftCpuTwin, MatchesDirectSum) {
   std::mt19937 rng(7);
   PointSet set;
   set.n = 50, set.realizations = 1;
   for (int i = 0; i < 2 * set.n; ++i) set.xy.push_back(std::uint32_t(rng()));
   set.xy[0] = 0xffffffffu;
-  const int k = 32, half = k / 2, cols = k + 1;
-  const auto ref = referenceSpectrum(set, 0, k);
+  const int k = 32;
   for (const auto& [eps, sigma] : {std::pair{1e-3, Upsampling::two},
                                    {1e-6, Upsampling::two},
                                    {1e-10, Upsampling::two},
@@ -200,14 +207,7 @@ TEST(NufftCpuTwin, MatchesDirectSum) {
                                    {1e-8, Upsampling::fiveFourths}}) {
     const NufftPlan plan = makeNufftPlan(eps, k, set.n, true, sigma);
     EXPECT_EQ(plan.fine, sigma == Upsampling::two ? 64 : 40);
-    const std::vector<double> s = nufftSpectrumCpu(plan, set.xy.data(), set.n);
-    double worst = 0;
-    for (int row = 0; row <= half; ++row)
-      for (int c = 0; c < k; ++c) {  // ωx = c − K/2 < K/2: the columns the K×K reference holds
-        const std::complex<double> v(s[2 * std::size_t(row * cols + c)], s[2 * std::size_t(row * cols + c) + 1]);
-        worst = std::max(worst, std::abs(v - ref[std::size_t(row) * k + c]));
-      }
-    EXPECT_LE(worst, 10 * eps) << eps << " sigma " << upsamplingName(sigma);
+    EXPECT_LE(twinError(plan, set, k), 10 * eps) << eps << " sigma " << upsamplingName(sigma);
   }
 }
 
